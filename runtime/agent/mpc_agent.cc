@@ -1,0 +1,276 @@
+#include "runtime/agent/mpc_agent.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace hmpc {
+namespace {
+
+State EmptyState(const mjModel* m) {
+  State s;
+  s.Allocate(m);
+  return s;
+}
+
+LinearFeedbackPolicy EmptyPolicy(const mjModel* m, int knots) {
+  LinearFeedbackPolicy p;
+  p.Allocate(m, knots);
+  p.knots = 0;  // no law until the first publication; storage stays allocated
+  return p;
+}
+
+}  // namespace
+
+std::unique_ptr<MpcAgent> MpcAgent::Create(const mjModel* planning_model, const BehaviorLibrary& library,
+                                           const IlqgOptions& options, std::string* error) {
+  std::unique_ptr<IlqgPlanner> planner = IlqgPlanner::Create(planning_model, library, options, error);
+  if (!planner) return nullptr;
+  return std::unique_ptr<MpcAgent>(new MpcAgent(planning_model, library, std::move(planner)));
+}
+
+MpcAgent::MpcAgent(const mjModel* planning_model, const BehaviorLibrary& library,
+                   std::unique_ptr<IlqgPlanner> planner)
+    : model_(planning_model),
+      library_(library),
+      planner_(std::move(planner)),
+      states_(EmptyState(planning_model)),
+      policies_(EmptyPolicy(planning_model, planner_->options().schedule.knots)),
+      evaluator_(planning_model),
+      lags_(new std::atomic<double>[kLagCapacity]) {
+  for (const CostDefinition& cost : library.costs) {
+    std::vector<double> w;
+    for (const TermDefinition& t : cost.terms) w.push_back(t.weight);
+    weights_.push_back(w);
+  }
+  parameters_ = library.DefaultParameters();
+  const int start = library.default_cost.empty() ? 0 : library.CostIndex(library.default_cost);
+  active_cost_ = start < 0 ? 0 : start;
+}
+
+MpcAgent::~MpcAgent() { StopPlanningThread(); }
+
+void MpcAgent::PublishState(const State& state) {
+  State& slot = states_.write_buffer();
+  slot.time = state.time;
+  std::copy(state.qpos.begin(), state.qpos.end(), slot.qpos.begin());
+  std::copy(state.qvel.begin(), state.qvel.end(), slot.qvel.begin());
+  std::copy(state.act.begin(), state.act.end(), slot.act.begin());
+  std::copy(state.mocap_pos.begin(), state.mocap_pos.end(), slot.mocap_pos.begin());
+  std::copy(state.mocap_quat.begin(), state.mocap_quat.end(), slot.mocap_quat.begin());
+  states_.Publish();
+  have_state_.store(true, std::memory_order_release);
+}
+
+void MpcAgent::ComputeControl(const State& state, double* ctrl) {
+  if (policies_.Fetch()) {
+    const LinearFeedbackPolicy& p = policies_.read_buffer();
+    if (p.sequence != last_sequence_) {
+      last_sequence_ = p.sequence;
+      const size_t slot = lag_count_.load(std::memory_order_relaxed);
+      lags_[slot % kLagCapacity].store(state.time - p.plan_time, std::memory_order_relaxed);
+      lag_count_.store(slot + 1, std::memory_order_release);
+    }
+  }
+  evaluator_.Evaluate(policies_.read_buffer(), state.time, state.qpos.data(), state.qvel.data(),
+                      state.act.data(), ctrl);
+}
+
+bool MpcAgent::PlanIteration() {
+  if (!have_state_.load(std::memory_order_acquire)) return false;
+  // The planner's own copy of the newest state: Fetch keeps the previous one if nothing new arrived.
+  states_.Fetch();
+  const State& state = states_.read_buffer();
+  ApplyCommands(state.time);
+
+  CostSnapshot snapshot;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    snapshot.cost_index = active_cost_;
+    snapshot.weights = weights_[snapshot.cost_index];
+    snapshot.parameters = parameters_;
+    snapshot.cost_entered_time = cost_entered_time_;
+  }
+  IterationRecord record;
+  record.report = planner_->Iterate(state, snapshot);
+  record.plan_time = state.time;
+  record.cost_index = snapshot.cost_index;
+  record.sequence = planner_->policy().sequence;
+
+  // Copy into the policy hand-over's write slot (sizes match: no allocation).
+  const LinearFeedbackPolicy& source = planner_->policy();
+  LinearFeedbackPolicy& slot = policies_.write_buffer();
+  slot.knots = source.knots;
+  slot.nq = source.nq;
+  slot.nv = source.nv;
+  slot.na = source.na;
+  slot.nu = source.nu;
+  slot.ndx = source.ndx;
+  slot.time = source.time;
+  slot.qpos = source.qpos;
+  slot.qvel = source.qvel;
+  slot.act = source.act;
+  slot.ctrl = source.ctrl;
+  slot.feedback = source.feedback;
+  slot.qpos_step = source.qpos_step;
+  slot.plan_time = source.plan_time;
+  slot.sequence = source.sequence;
+  slot.cost_index = source.cost_index;
+  pending_ = true;
+
+  std::lock_guard<std::mutex> lock(mutex_);
+  records_.push_back(record);
+  return true;
+}
+
+void MpcAgent::PublishPolicy() {
+  if (!pending_) return;
+  policies_.Publish();
+  pending_ = false;
+}
+
+void MpcAgent::StartPlanningThread() {
+  if (running_.exchange(true)) return;
+  thread_ = std::thread([this] {
+    while (running_.load()) {
+      if (PlanIteration()) {
+        PublishPolicy();
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
+  });
+}
+
+void MpcAgent::StopPlanningThread() {
+  running_.store(false);
+  if (thread_.joinable()) thread_.join();
+}
+
+void MpcAgent::Submit(const AgentCommand& command) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  commands_.push_back(command);
+}
+
+std::vector<CommandResult> MpcAgent::TakeCommandResults() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<CommandResult> out;
+  out.swap(results_);
+  return out;
+}
+
+std::vector<IterationRecord> MpcAgent::IterationRecords() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return records_;
+}
+
+IterationRecord MpcAgent::LastIteration() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return records_.empty() ? IterationRecord() : records_.back();
+}
+
+std::vector<double> MpcAgent::PolicyLags() const {
+  const size_t count = lag_count_.load(std::memory_order_acquire);
+  const size_t n = std::min(count, kLagCapacity);
+  std::vector<double> out;
+  out.reserve(n);
+  for (size_t i = count - n; i < count; i++) out.push_back(lags_[i % kLagCapacity].load());
+  return out;
+}
+
+std::vector<double> MpcAgent::Weights(int cost_index) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return weights_.at(cost_index);
+}
+
+void MpcAgent::ApplyCommands(double time) {
+  std::deque<AgentCommand> pending;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending.swap(commands_);
+  }
+  for (const AgentCommand& c : pending) {
+    CommandResult result = Apply(c, time);
+    std::lock_guard<std::mutex> lock(mutex_);
+    results_.push_back(result);
+  }
+}
+
+CommandResult MpcAgent::Apply(const AgentCommand& c, double time) {
+  CommandResult r;
+  r.id = c.id;
+  r.time = time;
+  std::lock_guard<std::mutex> lock(mutex_);
+  switch (c.kind) {
+    case AgentCommand::Kind::kSwitchCost: {
+      const int index = library_.CostIndex(c.cost);
+      if (index < 0) {
+        r.message = "unknown cost '" + c.cost + "'";
+        return r;
+      }
+      if (index != active_cost_) {
+        active_cost_ = index;
+        cost_entered_time_ = time;
+      }
+      r.accepted = true;
+      r.message = "switched to cost '" + c.cost + "'";
+      return r;
+    }
+    case AgentCommand::Kind::kSetWeight: {
+      const int cost_index = c.cost.empty() ? active_cost_.load() : library_.CostIndex(c.cost);
+      if (cost_index < 0) {
+        r.message = "unknown cost '" + c.cost + "'";
+        return r;
+      }
+      const CostDefinition& cost = library_.costs[cost_index];
+      int term = -1;
+      for (size_t k = 0; k < cost.terms.size(); k++) {
+        if (cost.terms[k].name == c.term) term = static_cast<int>(k);
+      }
+      if (term < 0) {
+        r.message = "cost '" + cost.name + "' has no term '" + c.term + "'";
+        return r;
+      }
+      if (c.values.size() != 1 || !std::isfinite(c.values[0])) {
+        r.message = "a weight is one finite number";
+        return r;
+      }
+      const TermDefinition& t = cost.terms[term];
+      if (c.values[0] < t.weight_min || c.values[0] > t.weight_max) {
+        r.message = "weight " + std::to_string(c.values[0]) + " of term '" + t.name + "' is outside [" +
+                    std::to_string(t.weight_min) + ", " + std::to_string(t.weight_max) + "]";
+        return r;
+      }
+      weights_[cost_index][term] = c.values[0];
+      r.accepted = true;
+      r.message = "weight of '" + cost.name + "." + t.name + "' set to " + std::to_string(c.values[0]);
+      return r;
+    }
+    case AgentCommand::Kind::kSetParameter: {
+      const int index = library_.ParameterIndex(c.parameter);
+      if (index < 0) {
+        r.message = "unknown parameter '" + c.parameter + "'";
+        return r;
+      }
+      const ParameterDefinition& p = library_.parameters[index];
+      if (c.values.size() != p.value.size()) {
+        r.message = "parameter '" + p.name + "' has " + std::to_string(p.value.size()) + " values, got " +
+                    std::to_string(c.values.size());
+        return r;
+      }
+      for (double v : c.values) {
+        if (!std::isfinite(v)) {
+          r.message = "parameter values must be finite";
+          return r;
+        }
+      }
+      for (size_t i = 0; i < c.values.size(); i++) parameters_[p.offset + i] = c.values[i];
+      r.accepted = true;
+      r.message = "parameter '" + p.name + "' set";
+      return r;
+    }
+  }
+  r.message = "unknown command";
+  return r;
+}
+
+}  // namespace hmpc

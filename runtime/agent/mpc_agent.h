@@ -1,0 +1,110 @@
+// The MPC agent (seed, section II and Algorithm II): a planning thread that makes a new policy every
+// iteration and a policy thread that evaluates the newest policy at a high rate.
+#pragma once
+
+#include <atomic>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "runtime/agent/agent_command.h"
+#include "runtime/cost/behavior_library.h"
+#include "runtime/cost/cost_snapshot.h"
+#include "runtime/model/state.h"
+#include "runtime/planner/ilqg/ilqg_planner.h"
+#include "runtime/policy/linear_feedback_policy.h"
+#include "runtime/util/triple_buffer.h"
+
+namespace hmpc {
+
+/// One planning iteration as the agent saw it.
+struct IterationRecord {
+  IterationReport report;
+  double plan_time = 0;   ///< state time the iteration planned from
+  int cost_index = 0;
+  unsigned long sequence = 0;
+};
+
+/// Owns the planner and the hand-over of states and policies between the two threads.
+///
+/// Threads: the policy thread (the 1 kHz loop) calls PublishState and ComputeControl, which never lock or
+/// allocate; the planning thread (StartPlanningThread, or a lockstep driver calling PlanIteration and
+/// PublishPolicy) runs the optimizer; any thread may Submit commands and read the records.
+class MpcAgent {
+ public:
+  static std::unique_ptr<MpcAgent> Create(const mjModel* planning_model, const BehaviorLibrary& library,
+                                          const IlqgOptions& options, std::string* error);
+  ~MpcAgent();
+
+  // --- policy thread ---
+  /// Hands the newest state estimate to the planner.
+  void PublishState(const State& state);
+  /// Evaluates the newest policy on `state` into `ctrl` (nu values); records the policy lag when a new
+  /// policy is taken up. Zeros before the first policy.
+  void ComputeControl(const State& state, double* ctrl);
+
+  // --- planning thread ---
+  /// Applies queued commands, then runs one iteration from the newest published state; the new policy
+  /// stays pending until PublishPolicy. Returns false when no state has been published yet.
+  bool PlanIteration();
+  /// Hands the pending policy to the policy thread.
+  void PublishPolicy();
+  /// Runs PlanIteration + PublishPolicy in a loop on a thread of its own until StopPlanningThread.
+  void StartPlanningThread();
+  void StopPlanningThread();
+
+  // --- any thread ---
+  /// Queues a command; it is applied before the next iteration.
+  void Submit(const AgentCommand& command);
+  std::vector<CommandResult> TakeCommandResults();
+  std::vector<IterationRecord> IterationRecords() const;
+  /// Policy lags (seconds) seen by the policy thread: time of first use minus plan time, per policy.
+  std::vector<double> PolicyLags() const;
+  /// The newest iteration's record (zeros before the first).
+  IterationRecord LastIteration() const;
+
+  const BehaviorLibrary& library() const { return library_; }
+  const IlqgPlanner& planner() const { return *planner_; }
+  /// Index of the active cost and the current weights of a cost (planning thread's view; copies).
+  int active_cost() const { return active_cost_.load(); }
+  std::vector<double> Weights(int cost_index) const;
+
+ private:
+  MpcAgent(const mjModel* planning_model, const BehaviorLibrary& library, std::unique_ptr<IlqgPlanner> planner);
+  void ApplyCommands(double time);
+  CommandResult Apply(const AgentCommand& command, double time);
+
+  const mjModel* model_;
+  const BehaviorLibrary& library_;
+  std::unique_ptr<IlqgPlanner> planner_;
+
+  TripleBuffer<State> states_;
+  TripleBuffer<LinearFeedbackPolicy> policies_;
+  PolicyEvaluator evaluator_;          // policy thread's
+  std::atomic<bool> have_state_{false};
+  bool pending_ = false;
+
+  // Cost state, owned by the planning thread; guarded by mutex_ for readers on other threads.
+  mutable std::mutex mutex_;
+  std::vector<std::vector<double>> weights_;  // per cost, per term: weights are not shared across costs
+  std::vector<double> parameters_;
+  double cost_entered_time_ = 0;
+  std::atomic<int> active_cost_{0};
+  std::deque<AgentCommand> commands_;
+  std::vector<CommandResult> results_;
+  std::vector<IterationRecord> records_;
+
+  // Policy lags, written by the policy thread into preallocated slots.
+  static constexpr size_t kLagCapacity = 1 << 16;
+  std::unique_ptr<std::atomic<double>[]> lags_;
+  std::atomic<size_t> lag_count_{0};
+  unsigned long last_sequence_ = 0;
+
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+};
+
+}  // namespace hmpc

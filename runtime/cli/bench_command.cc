@@ -1,0 +1,203 @@
+// `hmpc bench plan`: planner timing on the standing humanoid from a fixed set of states.
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "runtime/cli/commands.h"
+#include "runtime/cli/usage_error.h"
+#include "runtime/sim/closed_loop.h"
+#include "runtime/sim/closed_loop_system.h"
+#include "runtime/tasks/stand/stand_task.h"
+#include "runtime/util/json_writer.h"
+#include "runtime/util/statistics.h"
+
+namespace hmpc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Microseconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+JsonObject Spread(const std::vector<double>& v) {
+  JsonObject o;
+  o.Add("median", Median(v)).Add("p10", Quantile(v, 0.1)).Add("p90", Quantile(v, 0.9));
+  return o;
+}
+
+// States of a deterministic lockstep run of the standing humanoid (seed 1, one push), one every 50 ms: the
+// fixed set the benchmark plans from.
+std::vector<State> BenchmarkStates(const ClosedLoopSystemOptions& options, std::string* error) {
+  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(StandBehaviorLibrary(), options, error);
+  if (!system) return {};
+  system->robot->ResetStanding(1);
+  Push push;
+  push.force = 100;
+  push.time = 0.5;
+  push.dx = 0.6;
+  push.dy = 0.8;
+  system->robot->SetPushes({push});
+  std::vector<State> states;
+  ClosedLoopOptions loop;
+  loop.seconds = 0.05;
+  for (int i = 0; i < 40; i++) {
+    loop.warmup_iterations = i == 0 ? 20 : 0;
+    RunClosedLoop(*system->agent, *system->robot, loop, nullptr);
+    State s;
+    s.Allocate(system->robot->model());
+    system->robot->ReadState(&s);
+    states.push_back(s);
+  }
+  return states;
+}
+
+}  // namespace
+
+int BenchCommand(const std::vector<std::string>& args) {
+  ArgumentCursor cursor(args, "bench");
+  if (cursor.done()) throw UsageError("bench: name a benchmark (valid: plan)");
+  const std::string what = cursor.Next();
+  if (what != "plan") throw UsageError("bench: unknown benchmark '" + what + "' (valid: plan)");
+  ClosedLoopSystemOptions options;
+  bool json = false;
+  int passes = 5;
+  while (!cursor.done()) {
+    const std::string a = cursor.Next();
+    if (a == "--threads") {
+      options.planner.threads = cursor.Integer(a, 1, 256);
+    } else if (a == "--knots") {
+      options.planner.schedule.knots = cursor.Integer(a, 2, 1000);
+    } else if (a == "--horizon") {
+      options.planner.schedule.horizon = cursor.Number(a, 0.01, 100);
+    } else if (a == "--passes") {
+      passes = cursor.Integer(a, 1, 1000);
+    } else if (a == "--json") {
+      json = true;
+    } else if (a == "--model") {
+      options.robot_model = cursor.Value(a);
+    } else {
+      cursor.Unknown(a, {"--threads", "--knots", "--horizon", "--passes", "--json", "--model"});
+    }
+  }
+
+  std::string error;
+  // The states come from the default planner so that every configuration plans from the same ones.
+  ClosedLoopSystemOptions state_options;
+  state_options.robot_model = options.robot_model;
+  const std::vector<State> states = BenchmarkStates(state_options, &error);
+  if (states.empty()) {
+    std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
+    return 1;
+  }
+  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(StandBehaviorLibrary(), options, &error);
+  if (!system) {
+    std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
+    return 1;
+  }
+  MpcAgent& agent = *system->agent;
+  const IlqgPlanner& planner = agent.planner();
+  const int threads = planner.threads();
+
+  // Warm up on the first state, then one MPC iteration per state, in order, for every pass.
+  agent.PublishState(states[0]);
+  for (int i = 0; i < 20; i++) agent.PlanIteration();
+  const size_t first = agent.IterationRecords().size();
+  std::vector<double> fd_floor;
+  for (int pass = 0; pass < passes; pass++) {
+    for (const State& s : states) {
+      agent.PublishState(s);
+      agent.PlanIteration();
+      agent.PublishPolicy();
+    }
+    fd_floor.push_back(const_cast<IlqgPlanner&>(planner).BareFiniteDifferenceMs() / threads);
+  }
+  const std::vector<IterationRecord> records = agent.IterationRecords();
+  std::vector<double> total, rollout, derivatives, backward, line_search;
+  int improved = 0;
+  for (size_t i = first; i < records.size(); i++) {
+    const IterationReport& r = records[i].report;
+    total.push_back(r.total_ms);
+    rollout.push_back(r.rollout_ms);
+    derivatives.push_back(r.derivatives_ms);
+    backward.push_back(r.backward_ms);
+    line_search.push_back(r.line_search_ms);
+    improved += r.improved;
+  }
+
+  // mj_step on the simulated robot's model and on the planning model (first knot step), standing.
+  const mjModel* sim_model = system->robot->model();
+  UniqueData d(mj_makeData(sim_model));
+  std::vector<double> step_us;
+  for (int batch = 0; batch < 20; batch++) {
+    states[0].ToData(d.get());
+    mj_forward(sim_model, d.get());
+    const auto t0 = Clock::now();
+    for (int k = 0; k < 100; k++) mj_step(sim_model, d.get());
+    step_us.push_back(Microseconds(t0, Clock::now()) / 100);
+  }
+  UniqueModel plan_model = CopyModel(system->planning_model.get());
+  plan_model->opt.timestep = planner.steps()[0];
+  UniqueData pd(mj_makeData(plan_model.get()));
+  std::vector<double> plan_step_us;
+  for (int batch = 0; batch < 20; batch++) {
+    states[0].ToData(pd.get());
+    const auto t0 = Clock::now();
+    for (int k = 0; k < 10; k++) mj_step(plan_model.get(), pd.get());
+    plan_step_us.push_back(Microseconds(t0, Clock::now()) / 10);
+  }
+
+  // One policy evaluation, as the 1 kHz path does it.
+  std::vector<double> ctrl(sim_model->nu);
+  std::vector<double> eval_us;
+  for (int batch = 0; batch < 50; batch++) {
+    const State& s = states[batch % states.size()];
+    const auto t0 = Clock::now();
+    for (int k = 0; k < 200; k++) agent.ComputeControl(s, ctrl.data());
+    eval_us.push_back(Microseconds(t0, Clock::now()) / 200);
+  }
+
+  const double peak = PeakRssMb();
+  if (json) {
+    JsonObject phases;
+    phases.Add("rollout_ms", Median(rollout))
+        .Add("derivatives_ms", Median(derivatives))
+        .Add("backward_ms", Median(backward))
+        .Add("line_search_ms", Median(line_search));
+    JsonObject o;
+    o.Add("threads", threads)
+        .Add("knots", options.planner.schedule.knots)
+        .Add("horizon_s", options.planner.schedule.horizon)
+        .Add("iterations", static_cast<int>(total.size()))
+        .Add("improved_fraction", total.empty() ? 0.0 : static_cast<double>(improved) / total.size())
+        .Add("iteration_ms", Spread(total))
+        .Add("phase_median_ms", phases)
+        .Add("derivatives_ms", Spread(derivatives))
+        .Add("fd_floor_ms", Median(fd_floor))
+        .Add("derivatives_over_fd_floor", Median(derivatives) / Median(fd_floor))
+        .Add("mj_step_us", Median(step_us))
+        .Add("planning_mj_step_us", Median(plan_step_us))
+        .Add("policy_eval_us", Median(eval_us))
+        .Add("peak_rss_mb", peak);
+    std::printf("%s\n", o.str().c_str());
+  } else {
+    std::printf("hmpc bench plan: %d threads, %d knots over %.2f s, %zu iterations from %zu states\n", threads,
+                options.planner.schedule.knots, options.planner.schedule.horizon, total.size(), states.size());
+    std::printf("  iteration      median %6.2f ms  p10 %6.2f  p90 %6.2f\n", Median(total), Quantile(total, 0.1),
+                Quantile(total, 0.9));
+    std::printf("  rollout        median %6.2f ms\n", Median(rollout));
+    std::printf("  derivatives    median %6.2f ms  (fd floor %.2f ms, ratio %.2f)\n", Median(derivatives),
+                Median(fd_floor), Median(derivatives) / Median(fd_floor));
+    std::printf("  backward pass  median %6.2f ms\n", Median(backward));
+    std::printf("  line search    median %6.2f ms\n", Median(line_search));
+    std::printf("  improved       %d of %zu iterations\n", improved, total.size());
+    std::printf("  mj_step        %6.1f us (robot, 1 kHz)   %6.1f us (planning model, first knot)\n",
+                Median(step_us), Median(plan_step_us));
+    std::printf("  policy eval    %6.2f us\n", Median(eval_us));
+    std::printf("  peak RSS       %6.1f MB\n", peak);
+  }
+  return 0;
+}
+
+}  // namespace hmpc

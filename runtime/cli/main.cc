@@ -1,0 +1,43 @@
+// hmpc: one program with subcommands, like git.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "runtime/cli/commands.h"
+#include "runtime/cli/usage_error.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: hmpc <command> [arguments]\n"
+    "\n"
+    "commands:\n"
+    "  run stand [--lockstep|--realtime] [--seconds S] [--seed N] [--push F@T[:D][:DX,DY]]... [--json]\n"
+    "            [--threads N] [--plan-ms MS|measured] [--model FILE]\n"
+    "      closed-loop MPC of the humanoid in simulation, with pushes; progress once a second\n"
+    "  bench plan [--threads N] [--knots K] [--horizon H] [--iterations N] [--json] [--model FILE]\n"
+    "      planner timing on the standing humanoid\n"
+    "  help\n"
+    "      this text\n"
+    "\n"
+    "Models are found as given or under HMPC_MODEL_PATH (colon-separated), then " HMPC_DEFAULT_MODEL_PATH ".\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  const std::string command = args[0];
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  try {
+    if (command == "run") return hmpc::RunCommand(rest);
+    if (command == "bench") return hmpc::BenchCommand(rest);
+    throw hmpc::UsageError("unknown command '" + command + "' (valid: run, bench, help)");
+  } catch (const hmpc::UsageError& e) {
+    std::fprintf(stderr, "hmpc: error: %s\n", e.what());
+    return 2;
+  }
+}

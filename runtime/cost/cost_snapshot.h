@@ -1,0 +1,17 @@
+// The cost as one planning iteration sees it: fixed for the whole iteration.
+#pragma once
+
+#include <vector>
+
+namespace hmpc {
+
+/// One immutable view of the cost per planning iteration, used by the rollout, the derivatives and the line
+/// search alike, so that a weight change can never land half-way through an iteration.
+struct CostSnapshot {
+  int cost_index = 0;               ///< the active cost (index into BehaviorLibrary::costs)
+  std::vector<double> weights;      ///< one per term of the active cost
+  std::vector<double> parameters;   ///< BehaviorLibrary::parameter_dim values
+  double cost_entered_time = 0;     ///< time at which the active cost was entered
+};
+
+}  // namespace hmpc

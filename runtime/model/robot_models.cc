@@ -1,0 +1,99 @@
+#include "runtime/model/robot_models.h"
+
+#include <cstring>
+
+#include "runtime/cost/residual_sensor.h"
+
+namespace hmpc {
+namespace {
+
+std::string Directory(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+std::string BaseName(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+UniqueModel LoadXml(const std::string& path, const mjVFS* vfs, std::string* error) {
+  char message[1024] = "";
+  mjModel* m = mj_loadXML(path.c_str(), vfs, message, sizeof(message));
+  if (!m) *error = "cannot load model '" + path + "': " + message;
+  return UniqueModel(m);
+}
+
+std::string SensorName(const mjModel* m, int id) {
+  const char* name = mj_id2name(m, mjOBJ_SENSOR, id);
+  return name ? name : "";
+}
+
+}  // namespace
+
+UniqueModel LoadPlanningModel(const std::string& robot_path, const BehaviorLibrary& library,
+                              const PlanningModelOptions& options, std::string* error) {
+  // The wrapper lives in a virtual file beside the robot file, so that the robot's own includes and asset
+  // paths resolve against its folder as usual.
+  const std::string wrapper_name = "hmpc_planning_wrapper.xml";
+  const std::string wrapper =
+      "<mujoco model=\"hmpc planning model\">\n"
+      "  <include file=\"" + BaseName(robot_path) + "\"/>\n"
+      "  <size nuserdata=\"" + std::to_string(UserdataSize(library)) + "\"/>\n"
+      "  <sensor>\n"
+      "    <user name=\"" + std::string(kResidualSensorName) + "\" dim=\"" +
+      std::to_string(library.residual_dim) +
+      "\" needstage=\"acc\" datatype=\"real\" objtype=\"body\" objname=\"world\"/>\n"
+      "  </sensor>\n"
+      "</mujoco>\n";
+  std::unique_ptr<mjVFS> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), wrapper_name.c_str(), static_cast<int>(wrapper.size())) != 0) {
+    *error = "cannot create the planning-model wrapper in MuJoCo's virtual file system";
+    return nullptr;
+  }
+  const int index = mj_findFileVFS(vfs.get(), wrapper_name.c_str());
+  std::memcpy(vfs->filedata[index], wrapper.data(), wrapper.size());
+  UniqueModel m = LoadXml(Directory(robot_path) + "/" + wrapper_name, vfs.get(), error);
+  mj_deleteVFS(vfs.get());
+  if (!m) return nullptr;
+
+  for (int i = 0; i < m->nsensor; i++) {
+    if (m->sensor_type[i] == mjSENS_USER && SensorName(m.get(), i) !=
+                                                kResidualSensorName) {
+      *error = "robot model '" + robot_path + "' has user sensors of its own; hmpc reserves user sensors "
+               "for residuals";
+      return nullptr;
+    }
+  }
+  for (int i = 0; i < m->ngeom; i++) {
+    if (m->geom_solref[2 * i] > 0 && m->geom_solref[2 * i] < options.contact_timeconst) {
+      m->geom_solref[2 * i] = options.contact_timeconst;
+    }
+  }
+  m->opt.integrator = options.integrator;
+  return m;
+}
+
+UniqueModel LoadSimulationModel(const std::string& robot_path, const SimulationModelOptions& options,
+                                std::string* error) {
+  UniqueModel m = LoadXml(robot_path, nullptr, error);
+  if (!m) return nullptr;
+  m->opt.timestep = options.timestep;
+  if (options.contact_timeconst > 0) {
+    for (int i = 0; i < m->ngeom; i++) {
+      if (m->geom_solref[2 * i] > 0) m->geom_solref[2 * i] = options.contact_timeconst;
+    }
+  }
+  if (options.mass_scale != 1.0) {
+    for (int i = 0; i < m->nbody; i++) {
+      m->body_mass[i] *= options.mass_scale;
+      for (int k = 0; k < 3; k++) m->body_inertia[3 * i + k] *= options.mass_scale;
+    }
+  }
+  return m;
+}
+
+UniqueModel CopyModel(const mjModel* m) { return UniqueModel(mj_copyModel(nullptr, m)); }
+
+}  // namespace hmpc

@@ -1,0 +1,52 @@
+// The two models of a closed loop: the planner's (with residual sensors and smoothed contacts) and the
+// simulated robot's. They are separate objects from the start.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+
+#include "runtime/cost/behavior_library.h"
+
+namespace hmpc {
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using UniqueModel = std::unique_ptr<mjModel, ModelDeleter>;
+using UniqueData = std::unique_ptr<mjData, DataDeleter>;
+
+/// How the planning model differs from the robot file.
+struct PlanningModelOptions {
+  /// Contact smoothing: every geom's solref time constant is raised to at least this (seconds). Softer
+  /// contacts give the optimizer useful gradients; the simulated robot keeps its own.
+  double contact_timeconst = 0.02;
+  /// Integrator of the planning model; implicit-in-velocity stays stable at the long late knot steps.
+  int integrator = mjINT_IMPLICIT;
+};
+
+/// How the simulated robot's model differs from the robot file (the seed's model mismatch lives here).
+struct SimulationModelOptions {
+  double timestep = 0.001;  ///< 1 kHz physics
+  double mass_scale = 1.0;  ///< multiplies every body mass and inertia
+  double contact_timeconst = 0;  ///< when positive, every geom's solref time constant is set to this (s)
+};
+
+/// Loads the robot file `robot_path` wrapped with one user sensor of library.residual_dim rows (the
+/// residual vector) and userdata for the residual context; applies `options`. On failure returns null and
+/// says why in `error`.
+UniqueModel LoadPlanningModel(const std::string& robot_path, const BehaviorLibrary& library,
+                              const PlanningModelOptions& options, std::string* error);
+
+/// Loads the robot file as the simulated robot's model.
+UniqueModel LoadSimulationModel(const std::string& robot_path, const SimulationModelOptions& options,
+                                std::string* error);
+
+/// A copy of `m` (for a planner worker that changes opt.timestep knot by knot).
+UniqueModel CopyModel(const mjModel* m);
+
+}  // namespace hmpc

@@ -1,0 +1,120 @@
+// The iLQG trajectory optimizer (seed, Algorithm I) on MuJoCo, one iteration per MPC cycle.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "runtime/cost/behavior_library.h"
+#include "runtime/cost/cost_derivatives.h"
+#include "runtime/cost/cost_snapshot.h"
+#include "runtime/model/robot_models.h"
+#include "runtime/model/state.h"
+#include "runtime/planner/backward_pass.h"
+#include "runtime/planner/ilqg/trajectory.h"
+#include "runtime/planner/knot_schedule.h"
+#include "runtime/policy/linear_feedback_policy.h"
+#include "runtime/util/thread_pool.h"
+
+namespace hmpc {
+
+struct IlqgOptions {
+  KnotScheduleOptions schedule;
+  int threads = 0;                 ///< workers for derivatives and line search; 0 = one per core
+  double fd_epsilon = 1e-6;        ///< finite-difference step of mjd_transitionFD
+  bool fd_centered = false;
+  /// Line-search step sizes, rolled out in parallel; the best one that lowers the cost is taken.
+  std::vector<double> line_search = {1.0, 0.5, 0.25, 0.1, 0.03, 0.01};
+  double mu_initial = 1e-4;        ///< Levenberg-Marquardt regularization of Quu
+  double mu_min = 1e-8;
+  double mu_max = 1e4;
+  double mu_increase = 4;
+  double mu_decrease = 0.5;
+  int max_regularization_attempts = 12;
+  bool warm_start_feedback = true;  ///< roll the warm start out with the previous policy's feedback
+  double terminal_scale = 1.0;      ///< the terminal knot weighs like this many late steps
+  double policy_feedback = 1.0;     ///< scales the gains the policy carries (0: open-loop policy)
+};
+
+/// What one iteration did and how long each phase took.
+struct IterationReport {
+  bool improved = false;         ///< a line-search candidate lowered the cost
+  double alpha = 0;              ///< the accepted step (0 when none was)
+  double cost_before = 0;        ///< cost of the warm-start rollout
+  double cost_after = 0;         ///< cost of the trajectory the policy follows
+  double expected_reduction = 0; ///< of the accepted step
+  double mu = 0;                 ///< regularization used by the backward pass
+  int clamped_controls = 0;
+  double rollout_ms = 0, derivatives_ms = 0, backward_ms = 0, line_search_ms = 0, total_ms = 0;
+  bool backward_failed = false;  ///< no regularization up to mu_max made Quu positive definite
+};
+
+/// One planning model, one behavior library, a thread pool, and the warm start between iterations.
+class IlqgPlanner {
+ public:
+  /// Builds a planner for `model` (a planning model from LoadPlanningModel for `library`); null on failure,
+  /// with the reason in `error`. The planner keeps per-worker copies of the model; `model` and `library`
+  /// must outlive it.
+  static std::unique_ptr<IlqgPlanner> Create(const mjModel* model, const BehaviorLibrary& library,
+                                             const IlqgOptions& options, std::string* error);
+  ~IlqgPlanner();
+  IlqgPlanner(const IlqgPlanner&) = delete;
+  IlqgPlanner& operator=(const IlqgPlanner&) = delete;
+
+  /// One iLQG iteration from `state` under `snapshot`: warm-started rollout, derivatives of every knot in
+  /// parallel, backward pass, parallel line search. Updates policy().
+  IterationReport Iterate(const State& state, const CostSnapshot& snapshot);
+
+  /// The newest policy (from the last Iterate).
+  const LinearFeedbackPolicy& policy() const { return policy_; }
+  /// The trajectory the newest policy follows.
+  const Trajectory& nominal() const { return nominal_; }
+  /// Forgets the warm start (the next rollout starts from zero controls) and resets the regularization.
+  void Reset();
+
+  const std::vector<double>& steps() const { return steps_; }
+  int threads() const { return pool_.size(); }
+  const IlqgOptions& options() const { return options_; }
+  const mjModel* model() const { return model_; }
+
+  /// Times bare mjd_transitionFD at every knot of the current nominal, one after another on one thread:
+  /// the floor the derivative phase is measured against (divide by threads()). Milliseconds.
+  double BareFiniteDifferenceMs();
+
+ private:
+  struct Worker;
+  IlqgPlanner(const mjModel* model, const BehaviorLibrary& library, const IlqgOptions& options,
+              std::vector<int> ids);
+
+  void LoadKnotIntoData(const Trajectory& trajectory, int knot, const CostSnapshot& snapshot, mjData* d) const;
+  void SetUserdata(const CostSnapshot& snapshot, double time, mjData* d) const;
+  // Rolls out from `state`; control(i, d, ctrl) chooses the control of step i.
+  template <typename ControlLaw>
+  void Rollout(Worker& worker, const State& state, const CostSnapshot& snapshot, ControlLaw control,
+               Trajectory* trajectory) const;
+  void KnotDerivatives(Worker& worker, int knot, const CostSnapshot& snapshot);
+
+  const mjModel* model_;
+  const BehaviorLibrary& library_;
+  const IlqgOptions options_;
+  std::vector<int> ids_;
+  std::vector<double> steps_;
+  int ndx_, nu_, nr_, residual_address_;
+  ThreadPool pool_;
+  std::vector<std::unique_ptr<Worker>> workers_;
+
+  Trajectory nominal_;
+  std::vector<Trajectory> candidates_;
+  LinearFeedbackPolicy policy_;
+  bool have_policy_ = false;
+  double mu_;
+  std::vector<double> warm_k_;
+  std::vector<double> ctrl_lower_, ctrl_upper_;
+  // The local LQ model, one slot per knot.
+  std::vector<double> A_, B_, lx_, lu_, lxx_, luu_, lux_;
+  uint64_t sequence_ = 0;
+};
+
+}  // namespace hmpc

@@ -1,0 +1,138 @@
+#include "runtime/sim/closed_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+namespace hmpc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Shared by both modes: one 1 kHz tick of the robot under the newest policy.
+class Ticker {
+ public:
+  Ticker(MpcAgent& agent, SimulatedRobot& robot, const ClosedLoopOptions& options, ClosedLoopResult* result)
+      : agent_(agent), robot_(robot), options_(options), result_(result), ctrl_(robot.model()->nu, 0.0) {
+    state_.Allocate(robot.model());
+    result_->min_torso_height = robot.TorsoHeight();
+  }
+
+  void Tick() {
+    robot_.ReadState(&state_);
+    agent_.PublishState(state_);
+    agent_.ComputeControl(state_, ctrl_.data());
+    robot_.Step(ctrl_.data());
+    const double h = robot_.TorsoHeight();
+    result_->min_torso_height = std::min(result_->min_torso_height, h);
+    if (h < options_.fall_height) result_->fell = true;
+    if (robot_.Diverged()) result_->diverged = true;
+  }
+
+  void PublishOnly() {
+    robot_.ReadState(&state_);
+    agent_.PublishState(state_);
+  }
+
+ private:
+  MpcAgent& agent_;
+  SimulatedRobot& robot_;
+  const ClosedLoopOptions& options_;
+  ClosedLoopResult* result_;
+  State state_;
+  std::vector<double> ctrl_;
+};
+
+void Report(MpcAgent& agent, SimulatedRobot& robot, int iterations,
+            const std::function<void(const ClosedLoopProgress&)>& progress) {
+  if (!progress) return;
+  const IterationRecord last = agent.LastIteration();
+  const std::vector<double> lags = agent.PolicyLags();
+  ClosedLoopProgress p;
+  p.sim_time = robot.time();
+  p.cost = last.report.cost_after;
+  p.iteration_ms = last.report.total_ms;
+  p.policy_lag_ms = lags.empty() ? 0 : 1000 * lags.back();
+  p.torso_height = robot.TorsoHeight();
+  p.iterations = iterations;
+  p.active_cost = agent.library().costs[agent.active_cost()].name;
+  progress(p);
+}
+
+}  // namespace
+
+ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const ClosedLoopOptions& options,
+                               const std::function<void(const ClosedLoopProgress&)>& progress) {
+  ClosedLoopResult result;
+  Ticker ticker(agent, robot, options, &result);
+  const double dt = robot.model()->opt.timestep;
+  const auto wall_start = Clock::now();
+
+  // Warm-up: plan from the initial state while the robot waits, so the first policy is a good one and every
+  // buffer of the hot path has been touched.
+  ticker.PublishOnly();
+  for (int i = 0; i < options.warmup_iterations; i++) {
+    agent.PlanIteration();
+    agent.PublishPolicy();
+  }
+  const size_t warmup_records = agent.IterationRecords().size();
+  double next_report = robot.time() + options.progress_interval;
+  const double end = robot.time() + options.seconds;
+
+  if (options.mode == ClosedLoopOptions::Mode::kLockstep) {
+    int iterations = 0;
+    while (robot.time() < end - 0.5 * dt && !result.diverged) {
+      ticker.PublishOnly();
+      agent.PlanIteration();
+      iterations++;
+      // The robot runs on the old policy for the planning time, then the new policy takes over.
+      const double plan_time =
+          options.measured_plan_time ? agent.LastIteration().report.total_ms / 1000 : options.lockstep_plan_time;
+      const int ticks = std::max(1, static_cast<int>(std::lround(plan_time / dt)));
+      for (int k = 0; k < ticks && robot.time() < end - 0.5 * dt; k++) {
+        ticker.Tick();
+        if (robot.time() >= next_report - 0.5 * dt) {
+          Report(agent, robot, iterations, progress);
+          next_report += options.progress_interval;
+        }
+      }
+      agent.PublishPolicy();
+    }
+  } else {
+    agent.StartPlanningThread();
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
+    auto next = Clock::now();
+    while (robot.time() < end - 0.5 * dt && !result.diverged) {
+      ticker.Tick();
+      if (robot.time() >= next_report - 0.5 * dt) {
+        Report(agent, robot, static_cast<int>(agent.IterationRecords().size() - warmup_records), progress);
+        next_report += options.progress_interval;
+      }
+      next += period;
+      std::this_thread::sleep_until(next);
+    }
+    agent.StopPlanningThread();
+  }
+
+  result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  result.sim_seconds = options.seconds - std::max(0.0, end - robot.time());
+  const std::vector<IterationRecord> records = agent.IterationRecords();
+  for (size_t i = warmup_records; i < records.size(); i++) {
+    const IterationReport& r = records[i].report;
+    result.iteration_ms.push_back(r.total_ms);
+    result.rollout_ms.push_back(r.rollout_ms);
+    result.derivatives_ms.push_back(r.derivatives_ms);
+    result.backward_ms.push_back(r.backward_ms);
+    result.line_search_ms.push_back(r.line_search_ms);
+  }
+  result.iterations = static_cast<int>(result.iteration_ms.size());
+  const std::vector<double> lags = agent.PolicyLags();
+  // The warm-up's policies were taken up before the clock started; skip them.
+  for (size_t i = std::min(lags.size(), static_cast<size_t>(1)); i < lags.size(); i++) {
+    result.policy_lag_ms.push_back(1000 * lags[i]);
+  }
+  return result;
+}
+
+}  // namespace hmpc

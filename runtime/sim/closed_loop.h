@@ -1,0 +1,55 @@
+// The closed loop in simulation: robot, MPC agent and the 1 kHz policy evaluation.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "runtime/agent/mpc_agent.h"
+#include "runtime/sim/simulated_robot.h"
+
+namespace hmpc {
+
+struct ClosedLoopOptions {
+  enum class Mode { kLockstep, kRealtime };
+  Mode mode = Mode::kLockstep;
+  double seconds = 10;
+  /// Lockstep: virtual planning time per iteration (the robot runs this long on the old policy while the
+  /// planner works). When `measured_plan_time` is set, the iteration's measured wall time is used instead
+  /// (then a run is no longer reproducible).
+  double lockstep_plan_time = 0.02;
+  bool measured_plan_time = false;
+  int warmup_iterations = 20;   ///< planning iterations from the initial state before the clock starts
+  double fall_height = 0.8;     ///< the robot has fallen when its torso goes below this (m)
+  double progress_interval = 1.0;  ///< seconds of sim time between progress reports
+};
+
+/// One line of progress.
+struct ClosedLoopProgress {
+  double sim_time = 0;
+  double cost = 0;
+  double policy_lag_ms = 0;
+  double iteration_ms = 0;
+  double torso_height = 0;
+  int iterations = 0;
+  std::string active_cost;
+};
+
+struct ClosedLoopResult {
+  bool fell = false;
+  bool diverged = false;
+  double sim_seconds = 0;
+  double wall_seconds = 0;
+  int iterations = 0;
+  double min_torso_height = 0;
+  std::vector<double> iteration_ms;
+  std::vector<double> policy_lag_ms;
+  std::vector<double> rollout_ms, derivatives_ms, backward_ms, line_search_ms;
+};
+
+/// Runs the loop until options.seconds of sim time have passed. The agent must plan for a model whose
+/// state layout equals the robot's. `progress` (may be empty) is called every progress_interval.
+ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const ClosedLoopOptions& options,
+                               const std::function<void(const ClosedLoopProgress&)>& progress);
+
+}  // namespace hmpc

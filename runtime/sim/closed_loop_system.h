@@ -1,0 +1,35 @@
+// Everything a closed loop in simulation needs, built from a behavior library: the two models, the agent and
+// the simulated robot.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "runtime/agent/mpc_agent.h"
+#include "runtime/model/robot_models.h"
+#include "runtime/sim/simulated_robot.h"
+
+namespace hmpc {
+
+struct ClosedLoopSystemOptions {
+  std::string robot_model;  ///< model file; empty means the library's robot_model
+  IlqgOptions planner;
+  PlanningModelOptions planning_model;
+  SimulationModelOptions simulation_model;
+  std::string push_body = "torso";
+};
+
+/// Owns the pieces; members are destroyed agent first, so nothing outlives what it points to.
+struct ClosedLoopSystem {
+  std::string robot_path;
+  UniqueModel planning_model;
+  std::unique_ptr<MpcAgent> agent;
+  std::unique_ptr<SimulatedRobot> robot;
+};
+
+/// Resolves the model path, loads both models, and builds agent and robot. Null and why on failure.
+std::unique_ptr<ClosedLoopSystem> BuildClosedLoopSystem(const BehaviorLibrary& library,
+                                                        const ClosedLoopSystemOptions& options,
+                                                        std::string* error);
+
+}  // namespace hmpc

@@ -1,0 +1,70 @@
+#include "runtime/sim/simulated_robot.h"
+
+#include <cmath>
+#include <random>
+
+namespace hmpc {
+
+SimulatedRobot::SimulatedRobot(UniqueModel model, const std::string& push_body)
+    : model_(std::move(model)), data_(mj_makeData(model_.get())) {
+  push_body_ = mj_name2id(model_.get(), mjOBJ_BODY, push_body.c_str());
+  if (push_body_ < 0) push_body_ = model_->nbody > 1 ? 1 : 0;
+}
+
+void SimulatedRobot::ResetStanding(unsigned seed, double joint_noise, double velocity_noise) {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
+  mj_resetData(m, d);
+  if (seed != 0) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> unit(-1, 1);
+    for (int j = 0; j < m->njnt; j++) {
+      if (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE) continue;
+      double& q = d->qpos[m->jnt_qposadr[j]];
+      q += joint_noise * unit(rng);
+      if (m->jnt_limited[j]) q = std::min(std::max(q, m->jnt_range[2 * j]), m->jnt_range[2 * j + 1]);
+    }
+    for (int k = 0; k < 6 && k < m->nv; k++) d->qvel[k] = velocity_noise * unit(rng);
+  }
+  // Lower a free-floating root until the lowest geom just touches z = 0.
+  if (m->njnt > 0 && m->jnt_type[0] == mjJNT_FREE) {
+    mj_kinematics(m, d);
+    double lowest = INFINITY;
+    for (int g = 0; g < m->ngeom; g++) {
+      if (m->geom_bodyid[g] == 0) continue;  // the floor
+      const double* p = d->geom_xpos + 3 * g;
+      const double* R = d->geom_xmat + 9 * g;
+      double bottom = p[2] - m->geom_rbound[g];
+      if (m->geom_type[g] == mjGEOM_CAPSULE) {
+        bottom = p[2] - std::fabs(R[8]) * m->geom_size[3 * g + 1] - m->geom_size[3 * g];
+      } else if (m->geom_type[g] == mjGEOM_SPHERE) {
+        bottom = p[2] - m->geom_size[3 * g];
+      }
+      lowest = std::min(lowest, bottom);
+    }
+    if (std::isfinite(lowest)) d->qpos[m->jnt_qposadr[0] + 2] -= lowest + 0.0005;  // in light contact
+  }
+  mj_forward(m, d);
+}
+
+void SimulatedRobot::Step(const double* ctrl) {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
+  for (int i = 0; i < m->nu; i++) d->ctrl[i] = ctrl[i];
+  double* f = d->xfrc_applied + 6 * push_body_;
+  f[0] = f[1] = f[2] = 0;
+  for (const Push& p : pushes_) {
+    if (d->time >= p.time && d->time < p.time + p.duration) {
+      const double norm = std::sqrt(p.dx * p.dx + p.dy * p.dy);
+      f[0] += p.force * p.dx / norm;
+      f[1] += p.force * p.dy / norm;
+    }
+  }
+  mj_step(m, d);
+}
+
+double SimulatedRobot::TorsoHeight() const { return data_->xpos[3 * push_body_ + 2]; }
+
+bool SimulatedRobot::Diverged() const { return data_->warning[mjWARN_BADQACC].number > 0; }
+
+}  // namespace hmpc

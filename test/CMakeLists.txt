@@ -1,0 +1,8 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+file(GLOB HMPC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_executable(hmpc_tests ${HMPC_TEST_SOURCES})
+target_link_libraries(hmpc_tests PRIVATE hmpc_runtime Catch2::Catch2)
+# One ctest entry per Catch2 test case, so `ctest` reports each by name.
+catch_discover_tests(hmpc_tests)
