@@ -26,6 +26,17 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+# The planner's dense algebra (Eigen) runs about twice as fast with the build machine's vector units. Builds are
+# made where they run (the scripts and CI build from source), so this is on by default; turn it off to build a
+# binary for another x86-64 machine. Never -ffast-math: the derivative tests pin exact arithmetic.
+option(HMPC_NATIVE_ARCH "Compile for the build machine's processor (-march=native)" ON)
+if(HMPC_NATIVE_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native HMPC_HAS_MARCH_NATIVE)
+  if(HMPC_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 
 # The runtime core: models, costs, planner, policy, agent, closed loop, and the hand-written tasks.
 file(GLOB_RECURSE HMPC_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/*.cc)

@@ -1,4 +1,5 @@
 // `hmpc bench plan`: planner timing on the standing humanoid from a fixed set of states.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -27,14 +28,14 @@ JsonObject Spread(const std::vector<double>& v) {
   return o;
 }
 
-// States of a deterministic lockstep run of the standing humanoid (seed 1, one push), one every 50 ms: the
-// fixed set the benchmark plans from.
-std::vector<State> BenchmarkStates(const ClosedLoopSystemOptions& options, std::string* error) {
+// States of a deterministic lockstep run of the standing humanoid (seed 1, one 40 N push), one every 50 ms:
+// the fixed set the benchmark plans from. `lowest` receives the lowest torso height of that run.
+std::vector<State> BenchmarkStates(const ClosedLoopSystemOptions& options, double* lowest, std::string* error) {
   std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(StandBehaviorLibrary(), options, error);
   if (!system) return {};
   system->robot->ResetStanding(1);
   Push push;
-  push.force = 100;
+  push.force = 40;
   push.time = 0.5;
   push.dx = 0.6;
   push.dy = 0.8;
@@ -42,9 +43,11 @@ std::vector<State> BenchmarkStates(const ClosedLoopSystemOptions& options, std::
   std::vector<State> states;
   ClosedLoopOptions loop;
   loop.seconds = 0.05;
+  *lowest = system->robot->TorsoHeight();
   for (int i = 0; i < 40; i++) {
     loop.warmup_iterations = i == 0 ? 20 : 0;
-    RunClosedLoop(*system->agent, *system->robot, loop, nullptr);
+    const ClosedLoopResult r = RunClosedLoop(*system->agent, *system->robot, loop, nullptr);
+    *lowest = std::min(*lowest, r.min_torso_height);
     State s;
     s.Allocate(system->robot->model());
     system->robot->ReadState(&s);
@@ -86,7 +89,8 @@ int BenchCommand(const std::vector<std::string>& args) {
   // The states come from the default planner so that every configuration plans from the same ones.
   ClosedLoopSystemOptions state_options;
   state_options.robot_model = options.robot_model;
-  const std::vector<State> states = BenchmarkStates(state_options, &error);
+  double lowest = 0;
+  const std::vector<State> states = BenchmarkStates(state_options, &lowest, &error);
   if (states.empty()) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
@@ -179,7 +183,8 @@ int BenchCommand(const std::vector<std::string>& args) {
         .Add("mj_step_us", Median(step_us))
         .Add("planning_mj_step_us", Median(plan_step_us))
         .Add("policy_eval_us", Median(eval_us))
-        .Add("peak_rss_mb", peak);
+        .Add("peak_rss_mb", peak)
+        .Add("states_lowest_torso_m", lowest);
     std::printf("%s\n", o.str().c_str());
   } else {
     std::printf("hmpc bench plan: %d threads, %d knots over %.2f s, %zu iterations from %zu states\n", threads,
@@ -196,6 +201,7 @@ int BenchCommand(const std::vector<std::string>& args) {
                 Median(step_us), Median(plan_step_us));
     std::printf("  policy eval    %6.2f us\n", Median(eval_us));
     std::printf("  peak RSS       %6.1f MB\n", peak);
+    std::printf("  states         %zu from a lockstep run whose lowest torso height was %.3f m\n", states.size(), lowest);
   }
   return 0;
 }

@@ -72,6 +72,17 @@ UniqueModel LoadPlanningModel(const std::string& robot_path, const BehaviorLibra
     }
   }
   m->opt.integrator = options.integrator;
+  if (!options.self_collisions) {
+    // Robot geoms keep their contype and lose their affinity; world geoms accept every type. A pair collides
+    // when (contype1 & conaffinity2) || (contype2 & conaffinity1), so only robot-world pairs remain.
+    for (int i = 0; i < m->ngeom; i++) {
+      if (m->body_rootid[m->geom_bodyid[i]] == 0) {
+        if (m->geom_contype[i] || m->geom_conaffinity[i]) m->geom_conaffinity[i] = ~0;
+      } else {
+        m->geom_conaffinity[i] = 0;
+      }
+    }
+  }
   return m;
 }
 

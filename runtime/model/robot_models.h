@@ -25,8 +25,13 @@ struct PlanningModelOptions {
   /// Contact smoothing: every geom's solref time constant is raised to at least this (seconds). Softer
   /// contacts give the optimizer useful gradients; the simulated robot keeps its own.
   double contact_timeconst = 0.02;
-  /// Integrator of the planning model; implicit-in-velocity stays stable at the long late knot steps.
-  int integrator = mjINT_IMPLICIT;
+  /// Integrator of the planning model. Semi-implicit Euler costs 40 % of MuJoCo 2.2's implicit integrator
+  /// and stays stable at the knot steps of the default schedule (at most 0.04 s).
+  int integrator = mjINT_EULER;
+  /// Whether the robot's bodies collide with each other in the plan. Off by default (as in the seed's VRC
+  /// setting): the planner then checks only contacts with the world, which is cheaper; the simulated robot
+  /// keeps its self-collisions.
+  bool self_collisions = false;
 };
 
 /// How the simulated robot's model differs from the robot file (the seed's model mismatch lives here).

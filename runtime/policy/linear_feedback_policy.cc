@@ -1,7 +1,6 @@
 #include "runtime/policy/linear_feedback_policy.h"
 
 #include <algorithm>
-#include <cstdlib>
 
 namespace hmpc {
 
@@ -104,8 +103,7 @@ void PolicyEvaluator::Evaluate(const LinearFeedbackPolicy& p, double time, const
       fi += Ki[r * ndx + c] * dx_[c];
       fj += Kj[r * ndx + c] * dx_[c];
     }
-    const double kScale = 1.0;
-    u += kScale * ((1 - s) * fi + s * fj);
+    u += (1 - s) * fi + s * fj;
     if (model_->actuator_ctrllimited[r]) {
       u = std::min(std::max(u, model_->actuator_ctrlrange[2 * r]), model_->actuator_ctrlrange[2 * r + 1]);
     }

@@ -4,8 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "runtime/cost/residual_sensor.h"
@@ -112,6 +110,14 @@ IlqgPlanner::IlqgPlanner(const mjModel* model, const BehaviorLibrary& library, c
   lxx_.assign(t * ndx_ * ndx_, 0.0);
   luu_.assign(t * nu_ * nu_, 0.0);
   lux_.assign(t * nu_ * ndx_, 0.0);
+  C_.assign(t * nr_ * ndx_, 0.0);
+  D_.assign(t * nr_ * nu_, 0.0);
+  // Knots differentiated by finite differences: the first fd_exact_knots, then every fd_stride-th, and the last.
+  for (int i = 0; i < T; i++) {
+    const bool exact = i < options.fd_exact_knots || options.fd_stride <= 1 ||
+                       (i - options.fd_exact_knots + 1) % options.fd_stride == 0 || i == T - 1;
+    if (exact) fd_knots_.push_back(i);
+  }
 }
 
 IlqgPlanner::~IlqgPlanner() {
@@ -137,8 +143,11 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
   mjData* d = worker.data.get();
   const int T = tr->knots, nq = m->nq, nv = m->nv, na = m->na, nu = m->nu;
   const CostDefinition& cost = library_.costs[snapshot.cost_index];
-  mj_resetData(m, d);
+  // Only what a rollout reads is reset: mj_resetData would clear the whole arena (about 11 MB, 150 us).
   state.ToData(d);
+  std::fill(d->qacc_warmstart, d->qacc_warmstart + nv, 0.0);
+  std::fill(d->qfrc_applied, d->qfrc_applied + nv, 0.0);
+  std::fill(d->xfrc_applied, d->xfrc_applied + 6 * m->nbody, 0.0);
   const int bad_before = d->warning[mjWARN_BADQACC].number;
   tr->total_cost = 0;
   tr->diverged = false;
@@ -158,6 +167,7 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
       m->opt.timestep = steps_[i];
       mj_step(m, d);  // sensors (the residual) are computed at the state before the step
       scale = steps_[i];
+      for (int j = 0; j < nv && !tr->diverged; j++) tr->diverged = !(std::fabs(d->qvel[j]) <= options_.max_speed);
     } else {
       std::memcpy(u, u - nu, sizeof(double) * nu);
       std::memcpy(d->ctrl, u, sizeof(double) * nu);
@@ -168,7 +178,7 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
     tr->cost[i] = scale * CostValue(cost, snapshot.weights.data(), tr->residual.data() + i * nr_);
     tr->total_cost += tr->cost[i];
   }
-  if (d->warning[mjWARN_BADQACC].number != bad_before || !std::isfinite(tr->total_cost)) {
+  if (tr->diverged || d->warning[mjWARN_BADQACC].number != bad_before || !std::isfinite(tr->total_cost)) {
     tr->diverged = true;
     tr->total_cost = std::numeric_limits<double>::infinity();
   }
@@ -185,7 +195,7 @@ void IlqgPlanner::LoadKnotIntoData(const Trajectory& tr, int i, const CostSnapsh
   SetUserdata(snapshot, tr.time[i], d);
 }
 
-void IlqgPlanner::KnotDerivatives(Worker& worker, int i, const CostSnapshot& snapshot) {
+void IlqgPlanner::FiniteDifference(Worker& worker, int i, const CostSnapshot& snapshot) {
   mjModel* m = worker.model.get();
   mjData* d = worker.data.get();
   const int T = nominal_.knots;
@@ -196,9 +206,43 @@ void IlqgPlanner::KnotDerivatives(Worker& worker, int i, const CostSnapshot& sna
   double* B = B_.data() + static_cast<size_t>(i) * ndx_ * nu_;
   mjd_transitionFD(m, d, options_.fd_epsilon, options_.fd_centered, terminal ? nullptr : A,
                    terminal ? nullptr : B, worker.C.data(), terminal ? nullptr : worker.D.data());
-  // The residual rows of the sensor Jacobians.
-  const double* C = worker.C.data() + static_cast<size_t>(residual_address_) * ndx_;
-  const double* D = terminal ? nullptr : worker.D.data() + static_cast<size_t>(residual_address_) * nu_;
+  // Keep the residual rows of the sensor Jacobians.
+  std::memcpy(C_.data() + static_cast<size_t>(i) * nr_ * ndx_,
+              worker.C.data() + static_cast<size_t>(residual_address_) * ndx_, sizeof(double) * nr_ * ndx_);
+  if (!terminal) {
+    std::memcpy(D_.data() + static_cast<size_t>(i) * nr_ * nu_,
+                worker.D.data() + static_cast<size_t>(residual_address_) * nu_, sizeof(double) * nr_ * nu_);
+  }
+}
+
+void IlqgPlanner::InterpolateSkippedKnots() {
+  const int T = nominal_.knots;
+  auto blend = [](std::vector<double>& v, size_t size, int a, int b, int i, double w) {
+    const double* va = v.data() + a * size;
+    const double* vb = v.data() + b * size;
+    double* vi = v.data() + i * size;
+    for (size_t k = 0; k < size; k++) vi[k] = (1 - w) * va[k] + w * vb[k];
+  };
+  for (size_t k = 0; k + 1 < fd_knots_.size(); k++) {
+    const int a = fd_knots_[k], b = fd_knots_[k + 1];
+    // The terminal knot has no A, B, D: interpolate those towards the last knot that has them.
+    const int b_dynamics = b == T - 1 ? a : b;
+    for (int i = a + 1; i < b; i++) {
+      const double w = (nominal_.time[i] - nominal_.time[a]) / (nominal_.time[b] - nominal_.time[a]);
+      const double wd = b_dynamics == a ? 0.0 : w;
+      blend(A_, static_cast<size_t>(ndx_) * ndx_, a, b_dynamics, i, wd);
+      blend(B_, static_cast<size_t>(ndx_) * nu_, a, b_dynamics, i, wd);
+      blend(C_, static_cast<size_t>(nr_) * ndx_, a, b, i, w);
+      blend(D_, static_cast<size_t>(nr_) * nu_, a, b_dynamics, i, wd);
+    }
+  }
+}
+
+void IlqgPlanner::CostDerivativesAt(Worker& worker, int i, const CostSnapshot& snapshot) {
+  const int T = nominal_.knots;
+  const bool terminal = i == T - 1;
+  const double* C = C_.data() + static_cast<size_t>(i) * nr_ * ndx_;
+  const double* D = terminal ? nullptr : D_.data() + static_cast<size_t>(i) * nr_ * nu_;
   const double scale = terminal ? options_.terminal_scale * steps_.back() : steps_[i];
   worker.cost_derivatives.Compute(library_.costs[snapshot.cost_index], snapshot.weights.data(),
                                   nominal_.residual.data() + i * nr_, C, D, scale, lx_.data() + i * ndx_,
@@ -237,9 +281,13 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   report.cost_before = nominal_.total_cost;
   report.rollout_ms = MillisecondsSince(phase);
 
-  // 2) Derivatives of dynamics and cost at every knot, in parallel.
+  // 2) Derivatives: finite differences at the differentiated knots in parallel, linear interpolation in time
+  //    at the others, then the cost derivatives of every knot.
   phase = std::chrono::steady_clock::now();
-  pool_.ParallelFor(T, [&](int knot, int worker) { KnotDerivatives(*workers_[worker], knot, snapshot); });
+  pool_.ParallelFor(static_cast<int>(fd_knots_.size()),
+                    [&](int k, int worker) { FiniteDifference(*workers_[worker], fd_knots_[k], snapshot); });
+  InterpolateSkippedKnots();
+  pool_.ParallelFor(T, [&](int knot, int worker) { CostDerivativesAt(*workers_[worker], knot, snapshot); });
   report.derivatives_ms = MillisecondsSince(phase);
 
   // 3) Backward pass, raising the regularization until Quu is positive definite.
@@ -261,6 +309,7 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   BackwardPassResult backward;
   for (int attempt = 0; attempt < options_.max_regularization_attempts; attempt++) {
     backward = BackwardPass(lq, mu_, warm_k_);
+    report.backward_attempts++;
     if (backward.success) break;
     mu_ = std::min(options_.mu_max, std::max(options_.mu_min, mu_ * options_.mu_increase));
   }
@@ -285,20 +334,12 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
                 const double* K = backward.K.data() + static_cast<size_t>(i) * nu_ * ndx_;
                 for (int r = 0; r < nu_; r++) {
                   double v = nominal_.ctrl[i * nu_ + r] + alpha * backward.k[i * nu_ + r];
-                  static const double lsfb = getenv("HMPC_LS_FB") ? atof(getenv("HMPC_LS_FB")) : 1.0;
-                  for (int c = 0; c < ndx_; c++) v += lsfb * K[r * ndx_ + c] * w.dx[c];
+                  for (int c = 0; c < ndx_; c++) v += K[r * ndx_ + c] * w.dx[c];
                   u[r] = v;
                 }
               },
               &candidates_[a]);
     });
-    if (getenv("HMPC_DEBUG_LS")) {
-      for (int a = 0; a < alphas; a++) {
-        const double al = options_.line_search[a];
-        fprintf(stderr, "alpha %g actual %g expected %g\n", al, nominal_.total_cost - candidates_[a].total_cost,
-                -(al * backward.expected_linear + al * al * backward.expected_quadratic));
-      }
-    }
     for (int a = 0; a < alphas; a++) {
       const Trajectory& c = candidates_[a];
       if (c.diverged || !(c.total_cost < nominal_.total_cost)) continue;

@@ -25,15 +25,27 @@ struct IlqgOptions {
   int threads = 0;                 ///< workers for derivatives and line search; 0 = one per core
   double fd_epsilon = 1e-6;        ///< finite-difference step of mjd_transitionFD
   bool fd_centered = false;
+  /// Finite differences at the first fd_exact_knots knots, then at every fd_stride-th knot and the last; the
+  /// derivatives of the knots between are interpolated linearly in time (the late knots, which the policy
+  /// never reaches, cost half as much). fd_stride 1 differentiates every knot.
+  int fd_exact_knots = 3;
+  int fd_stride = 2;
   /// Line-search step sizes, rolled out in parallel; the best one that lowers the cost is taken.
   std::vector<double> line_search = {1.0, 0.5, 0.25, 0.1, 0.03, 0.01};
-  double mu_initial = 1e-4;        ///< Levenberg-Marquardt regularization of Quu
-  double mu_min = 1e-8;
+  double mu_initial = 1e-1;        ///< Levenberg-Marquardt regularization of Quu
+  /// Floor of mu. Below it the gains grow large enough to destabilize the humanoid's stiff contacts; the
+  /// standing humanoid stood in 6 of 6 seeds with 3e-2 and in 4 of 6 with 1e-2 (lockstep, 20 ms lag).
+  double mu_min = 3e-2;
   double mu_max = 1e4;
   double mu_increase = 4;
   double mu_decrease = 0.5;
   int max_regularization_attempts = 12;
-  bool warm_start_feedback = true;  ///< roll the warm start out with the previous policy's feedback
+  /// Roll the warm start out with the previous policy's feedback. Off by default: gains made for one knot grid,
+  /// applied on a grid shifted by the policy lag with explicit integration at the long late steps, can make
+  /// the rollout blow up; the open-loop shift of the previous controls cannot.
+  bool warm_start_feedback = false;
+  /// A rollout whose speeds exceed this (rad/s or m/s) has blown up numerically and counts as diverged.
+  double max_speed = 100;
   double terminal_scale = 1.0;      ///< the terminal knot weighs like this many late steps
   double policy_feedback = 1.0;     ///< scales the gains the policy carries (0: open-loop policy)
 };
@@ -49,6 +61,7 @@ struct IterationReport {
   int clamped_controls = 0;
   double rollout_ms = 0, derivatives_ms = 0, backward_ms = 0, line_search_ms = 0, total_ms = 0;
   bool backward_failed = false;  ///< no regularization up to mu_max made Quu positive definite
+  int backward_attempts = 0;     ///< backward passes run (each failure raises mu and tries again)
 };
 
 /// One planning model, one behavior library, a thread pool, and the warm start between iterations.
@@ -79,6 +92,9 @@ class IlqgPlanner {
   const IlqgOptions& options() const { return options_; }
   const mjModel* model() const { return model_; }
 
+  /// Number of knots differentiated by finite differences per iteration.
+  int differentiated_knots() const { return static_cast<int>(fd_knots_.size()); }
+
   /// Times bare mjd_transitionFD at every knot of the current nominal, one after another on one thread:
   /// the floor the derivative phase is measured against (divide by threads()). Milliseconds.
   double BareFiniteDifferenceMs();
@@ -94,7 +110,9 @@ class IlqgPlanner {
   template <typename ControlLaw>
   void Rollout(Worker& worker, const State& state, const CostSnapshot& snapshot, ControlLaw control,
                Trajectory* trajectory) const;
-  void KnotDerivatives(Worker& worker, int knot, const CostSnapshot& snapshot);
+  void FiniteDifference(Worker& worker, int knot, const CostSnapshot& snapshot);
+  void InterpolateSkippedKnots();
+  void CostDerivativesAt(Worker& worker, int knot, const CostSnapshot& snapshot);
 
   const mjModel* model_;
   const BehaviorLibrary& library_;
@@ -114,6 +132,8 @@ class IlqgPlanner {
   std::vector<double> ctrl_lower_, ctrl_upper_;
   // The local LQ model, one slot per knot.
   std::vector<double> A_, B_, lx_, lu_, lxx_, luu_, lux_;
+  std::vector<double> C_, D_;  // residual Jacobians, knots x nr x ndx and knots x nr x nu
+  std::vector<int> fd_knots_;  // the knots differentiated by finite differences, ascending
   uint64_t sequence_ = 0;
 };
 

@@ -17,7 +17,8 @@ constexpr int kStaticStability = 48;  // 2: CoM minus its closest point on the f
 constexpr int kFaceForward = 50;      // 6: torso forward axis minus pelvis, right foot, left foot forward axes (xy)
 constexpr int kUpright = 56;          // 9: z axes of torso, right foot, left foot minus world z
 constexpr int kHeight = 65;           // 1: torso height minus the target
-constexpr int kResidualDim = 66;
+constexpr int kComVelocity = 66;      // 2: centre-of-mass velocity in the ground plane
+constexpr int kResidualDim = 68;
 
 constexpr int kNu = 21;
 constexpr int kHinges = 21;
@@ -81,6 +82,11 @@ void StandResidual(const mjModel* m, mjData* d, const ResidualContext& context, 
   }
 
   r[kHeight] = d->xpos[3 * id[kTorso] + 2] - context.parameters[0];
+
+  // subtree_linvel is filled by mj_subtreeVel, which MuJoCo calls only for sensors that need it.
+  mj_subtreeVel(m, d);
+  r[kComVelocity + 0] = d->subtree_linvel[3 * id[kTorso] + 0];
+  r[kComVelocity + 1] = d->subtree_linvel[3 * id[kTorso] + 1];
 }
 
 TermDefinition Term(const char* name, int offset, int dim, NormType type, double a, double weight,
@@ -126,10 +132,11 @@ BehaviorLibrary MakeStandLibrary() {
       Term("joint_velocities", kJointVelocities, kHinges, NormType::kQuadratic, 0, 0.02, "common"),
       Term("pelvis_angular_velocity", kPelvisAngular, 3, NormType::kQuadratic, 0, 0.5, "common"),
       Term("head_acceleration", kHeadAcceleration, 3, NormType::kQuadratic, 0, 0.005, "common"),
-      Term("static_stability", kStaticStability, 2, NormType::kSmoothAbs, 0.02, 50, "standing"),
+      Term("static_stability", kStaticStability, 2, NormType::kSmoothAbs, 0.1, 50, "standing"),
       Term("face_forward", kFaceForward, 6, NormType::kSmoothAbs, 0.1, 5, "standing"),
       Term("stand_upright", kUpright, 9, NormType::kSmoothAbs, 0.1, 10, "standing"),
-      Term("stand_height", kHeight, 1, NormType::kSmoothAbs, 0.05, 100, "standing"),
+      Term("stand_height", kHeight, 1, NormType::kSmoothAbs, 0.2, 100, "standing"),
+      Term("com_velocity", kComVelocity, 2, NormType::kQuadratic, 0, 10, "standing"),
   };
   library.costs = {stand};
   library.default_cost = "stand";

@@ -1,0 +1,123 @@
+// The MPC agent: commands applied between iterations (weights, cost switches, parameters) and rejected with a
+// reason when wrong; policy hand-over and its lag.
+#include <catch2/catch.hpp>
+
+#include "runtime/agent/mpc_agent.h"
+#include "runtime/model/robot_models.h"
+#include "test/test_models.h"
+
+namespace hmpc {
+namespace {
+
+struct PendulumAgent {
+  UniqueModel model;
+  std::unique_ptr<MpcAgent> agent;
+  State state;
+};
+
+PendulumAgent MakeAgent() {
+  PendulumAgent p;
+  std::string error;
+  PlanningModelOptions planning;
+  p.model = LoadPlanningModel(test::WriteTemporaryModel("pendulum.xml", test::kPendulumXml), test::PendulumLibrary(),
+                              planning, &error);
+  REQUIRE(p.model);
+  IlqgOptions options;
+  options.schedule.knots = 11;
+  options.schedule.horizon = 0.5;
+  options.threads = 1;
+  p.agent = MpcAgent::Create(p.model.get(), test::PendulumLibrary(), options, &error);
+  INFO(error);
+  REQUIRE(p.agent);
+  p.state.Allocate(p.model.get());
+  p.state.qvel[0] = 0.1;
+  return p;
+}
+
+TEST_CASE("agent applies weight changes before the next iteration and rejects bad ones", "[agent]") {
+  PendulumAgent p = MakeAgent();
+  MpcAgent& agent = *p.agent;
+  REQUIRE_FALSE(agent.PlanIteration());  // no state yet
+  agent.PublishState(p.state);
+  REQUIRE(agent.PlanIteration());
+
+  AgentCommand good;
+  good.kind = AgentCommand::Kind::kSetWeight;
+  good.term = "torque";
+  good.values = {0.5};
+  good.id = 1;
+  AgentCommand unknown_term = good;
+  unknown_term.term = "torqeu";
+  unknown_term.id = 2;
+  AgentCommand out_of_range = good;
+  out_of_range.values = {-1};
+  out_of_range.id = 3;
+  AgentCommand unknown_cost = good;
+  unknown_cost.cost = "sideways";
+  unknown_cost.id = 4;
+  for (const AgentCommand& c : {good, unknown_term, out_of_range, unknown_cost}) agent.Submit(c);
+  CHECK(agent.Weights(0)[3] == 0.01);  // not applied until the next iteration
+  REQUIRE(agent.PlanIteration());
+  CHECK(agent.Weights(0)[3] == 0.5);
+  CHECK(agent.Weights(1)[3] == 0.01);  // weights are per cost
+
+  const std::vector<CommandResult> results = agent.TakeCommandResults();
+  REQUIRE(results.size() == 4);
+  CHECK(results[0].accepted);
+  CHECK_FALSE(results[1].accepted);
+  CHECK(results[1].message.find("no term 'torqeu'") != std::string::npos);
+  CHECK_FALSE(results[2].accepted);
+  CHECK(results[2].message.find("outside") != std::string::npos);
+  CHECK_FALSE(results[3].accepted);
+  CHECK(results[3].message.find("unknown cost 'sideways'") != std::string::npos);
+}
+
+TEST_CASE("agent switches cost between iterations and keeps the warm start", "[agent]") {
+  PendulumAgent p = MakeAgent();
+  MpcAgent& agent = *p.agent;
+  agent.PublishState(p.state);
+  for (int i = 0; i < 5; i++) REQUIRE(agent.PlanIteration());
+  const double cost_before_switch = agent.LastIteration().report.cost_after;
+  AgentCommand sw;
+  sw.kind = AgentCommand::Kind::kSwitchCost;
+  sw.cost = "down";
+  agent.Submit(sw);
+  REQUIRE(agent.PlanIteration());
+  CHECK(agent.active_cost() == 1);
+  CHECK(agent.LastIteration().cost_index == 1);
+  // "down" has the same terms: the warm-started rollout starts from the previous solution's cost.
+  CHECK(agent.LastIteration().report.cost_before == Approx(cost_before_switch).epsilon(1e-9));
+  AgentCommand bad;
+  bad.kind = AgentCommand::Kind::kSwitchCost;
+  bad.cost = "upside";
+  agent.Submit(bad);
+  REQUIRE(agent.PlanIteration());
+  const std::vector<CommandResult> results = agent.TakeCommandResults();
+  REQUIRE(results.size() == 2);
+  CHECK(results[0].accepted);
+  CHECK_FALSE(results[1].accepted);
+  CHECK(agent.active_cost() == 1);
+}
+
+TEST_CASE("policy thread sees a policy only once published and records its lag", "[agent]") {
+  PendulumAgent p = MakeAgent();
+  MpcAgent& agent = *p.agent;
+  double u = 7;
+  agent.ComputeControl(p.state, &u);
+  CHECK(u == 0.0);  // no policy yet
+  agent.PublishState(p.state);
+  REQUIRE(agent.PlanIteration());
+  agent.ComputeControl(p.state, &u);
+  CHECK(u == 0.0);  // planned but pending
+  agent.PublishPolicy();
+  State later = p.state;
+  later.time = 0.025;
+  agent.ComputeControl(later, &u);
+  CHECK(u != 0.0);
+  const std::vector<double> lags = agent.PolicyLags();
+  REQUIRE(lags.size() == 1);
+  CHECK(lags[0] == Approx(0.025));
+}
+
+}  // namespace
+}  // namespace hmpc

@@ -1,0 +1,127 @@
+#include "test/test_models.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+namespace hmpc {
+namespace test {
+
+std::string WriteTemporaryModel(const std::string& name, const std::string& xml) {
+  const char* tmp = std::getenv("TMPDIR");
+  std::string dir = std::string(tmp ? tmp : "/tmp") + "/hmpc-test-XXXXXX";
+  if (!mkdtemp(&dir[0])) return "";
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << xml;
+  return path;
+}
+
+const char* const kPendulumXml = R"(
+<mujoco model="pendulum">
+  <option timestep="0.01"/>
+  <worldbody>
+    <body name="pole" pos="0 0 1">
+      <joint name="hinge" type="hinge" axis="0 1 0" damping="0.05"/>
+      <geom type="capsule" fromto="0 0 0 0 0 -0.5" size="0.02" mass="0"/>
+      <geom type="sphere" pos="0 0 -0.5" size="0.05" mass="1"/>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor name="torque" joint="hinge" gear="1" ctrllimited="true" ctrlrange="-2 2"/>
+  </actuator>
+</mujoco>
+)";
+
+const char* const kCartPoleXml = R"(
+<mujoco model="cartpole">
+  <option timestep="0.01"/>
+  <worldbody>
+    <body name="cart" pos="0 0 1">
+      <joint name="slider" type="slide" axis="1 0 0" damping="0.1"/>
+      <geom type="box" size="0.1 0.05 0.05" mass="1"/>
+      <body name="pole">
+        <joint name="pole" type="hinge" axis="0 1 0" damping="0.01"/>
+        <geom type="capsule" fromto="0 0 0 0 0 0.6" size="0.02" mass="0.1"/>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor name="push" joint="slider" gear="10" ctrllimited="true" ctrlrange="-1 1"/>
+  </actuator>
+</mujoco>
+)";
+
+namespace {
+
+TermDefinition Quadratic(const char* name, int offset, int dim, double weight) {
+  TermDefinition t;
+  t.name = name;
+  t.residual_offset = offset;
+  t.dim = dim;
+  t.norm.type = NormType::kQuadratic;
+  t.weight = weight;
+  t.weight_max = 1e6;
+  return t;
+}
+
+// Pendulum: qpos 0 hangs down, pi is upright; periodic in the angle, so either way round is fine.
+void PendulumResidual(const mjModel*, mjData* d, const ResidualContext&, double* r) {
+  r[0] = 1 + std::cos(d->qpos[0]);
+  r[1] = std::sin(d->qpos[0]);
+  r[2] = d->qvel[0];
+  r[3] = d->ctrl[0];
+}
+
+// Cart-pole: pole qpos 0 is upright, pi hangs down; cart back to 0.
+void CartPoleResidual(const mjModel*, mjData* d, const ResidualContext&, double* r) {
+  r[0] = d->qpos[0];
+  r[1] = 1 - std::cos(d->qpos[1]);
+  r[2] = std::sin(d->qpos[1]);
+  r[3] = d->qvel[0];
+  r[4] = d->qvel[1];
+  r[5] = d->ctrl[0];
+}
+
+}  // namespace
+
+const BehaviorLibrary& PendulumLibrary() {
+  static const BehaviorLibrary library = [] {
+    BehaviorLibrary l;
+    l.name = "pendulum";
+    l.residual_dim = 4;
+    l.residual = PendulumResidual;
+    CostDefinition up;
+    up.name = "up";
+    up.terms = {Quadratic("angle_cos", 0, 1, 10), Quadratic("angle_sin", 1, 1, 10), Quadratic("velocity", 2, 1, 0.1),
+                Quadratic("torque", 3, 1, 0.01)};
+    CostDefinition down = up;
+    down.name = "down";
+    l.costs = {up, down};
+    l.default_cost = "up";
+    return l;
+  }();
+  return library;
+}
+
+const BehaviorLibrary& CartPoleLibrary() {
+  static const BehaviorLibrary library = [] {
+    BehaviorLibrary l;
+    l.name = "cartpole";
+    l.residual_dim = 6;
+    l.residual = CartPoleResidual;
+    CostDefinition up;
+    up.name = "balance";
+    up.terms = {Quadratic("cart", 0, 1, 1), Quadratic("pole_cos", 1, 1, 50), Quadratic("pole_sin", 2, 1, 5),
+                Quadratic("cart_velocity", 3, 1, 0.1), Quadratic("pole_velocity", 4, 1, 0.05),
+                Quadratic("force", 5, 1, 0.1)};
+    l.costs = {up};
+    return l;
+  }();
+  return library;
+}
+
+}  // namespace test
+}  // namespace hmpc

@@ -1,0 +1,24 @@
+// Small models and behavior libraries for planner tests: a pendulum and a cart-pole.
+#pragma once
+
+#include <string>
+
+#include "runtime/cost/behavior_library.h"
+
+namespace hmpc {
+namespace test {
+
+/// Writes `xml` to a fresh file under the system's temporary folder and returns its path.
+std::string WriteTemporaryModel(const std::string& name, const std::string& xml);
+
+/// A 1 kg, 0.5 m pendulum hanging at qpos 0 with a torque-limited motor (too weak to lift it directly).
+extern const char* const kPendulumXml;
+/// A cart-pole: slider "cart" and hinge "pole" (0 = up), force-limited cart motor.
+extern const char* const kCartPoleXml;
+
+/// Swing-up costs: residuals of the angle from upright (cosine and sine), velocities and controls, quadratic norms.
+const BehaviorLibrary& PendulumLibrary();
+const BehaviorLibrary& CartPoleLibrary();
+
+}  // namespace test
+}  // namespace hmpc
