@@ -43,23 +43,44 @@ LqProblem RandomProblem(int T, int n, int m, unsigned seed) {
   return p;
 }
 
+// The problem in the knot-major arrays the backward pass reads, with nominal controls `u0` and box [lo, hi].
+struct PackedProblem {
+  std::vector<double> A, B, lx, lu, lxx, luu, lux, ctrl, lower, upper;
+  LqModel model;
+
+  PackedProblem(const LqProblem& p, double u0, double lo, double hi) {
+    const int T = p.T, n = p.n, m = p.m;
+    A.resize(T * n * n);
+    B.resize(T * n * m);
+    lx.resize(T * n);
+    lu.resize(T * m);
+    lxx.resize(T * n * n);
+    luu.resize(T * m * m);
+    lux.resize(T * m * n);
+    ctrl.assign(T * m, u0);
+    lower.assign(m, lo);
+    upper.assign(m, hi);
+    for (int i = 0; i < T; i++) {
+      Eigen::Map<RowMatrix>(A.data() + i * n * n, n, n) = p.A[i];
+      Eigen::Map<RowMatrix>(B.data() + i * n * m, n, m) = p.B[i];
+      Eigen::Map<RowMatrix>(lxx.data() + i * n * n, n, n) = p.Q[i];
+      Eigen::Map<RowMatrix>(luu.data() + i * m * m, m, m) = p.R[i];
+      Eigen::Map<RowMatrix>(lux.data() + i * m * n, m, n) = p.N[i];
+      Eigen::Map<Eigen::VectorXd>(lx.data() + i * n, n) = p.q[i];
+      Eigen::Map<Eigen::VectorXd>(lu.data() + i * m, m) = p.r[i];
+    }
+    model = LqModel{T, n, m, A.data(), B.data(), lx.data(), lu.data(), lxx.data(), luu.data(), lux.data(),
+                    ctrl.data(), lower.data(), upper.data()};
+  }
+  PackedProblem(const PackedProblem&) = delete;
+};
+
 TEST_CASE("backward pass equals the Riccati recursion on an LQ problem", "[backward]") {
   const int T = 8, n = 4, m = 2;
   const LqProblem p = RandomProblem(T, n, m, 11);
-  std::vector<double> A(T * n * n), B(T * n * m), lx(T * n), lu(T * m), lxx(T * n * n), luu(T * m * m),
-      lux(T * m * n), ctrl(T * m, 0.0);
-  for (int i = 0; i < T; i++) {
-    Eigen::Map<RowMatrix>(A.data() + i * n * n, n, n) = p.A[i];
-    Eigen::Map<RowMatrix>(B.data() + i * n * m, n, m) = p.B[i];
-    Eigen::Map<RowMatrix>(lxx.data() + i * n * n, n, n) = p.Q[i];
-    Eigen::Map<RowMatrix>(luu.data() + i * m * m, m, m) = p.R[i];
-    Eigen::Map<RowMatrix>(lux.data() + i * m * n, m, n) = p.N[i];
-    Eigen::Map<Eigen::VectorXd>(lx.data() + i * n, n) = p.q[i];
-    Eigen::Map<Eigen::VectorXd>(lu.data() + i * m, m) = p.r[i];
-  }
-  const std::vector<double> inf(m, std::numeric_limits<double>::infinity()), minus_inf(m, -inf[0]);
-  LqModel lq{T, n, m, A.data(), B.data(), lx.data(), lu.data(), lxx.data(), luu.data(), lux.data(),
-             ctrl.data(), minus_inf.data(), inf.data()};
+  const double inf = std::numeric_limits<double>::infinity();
+  const PackedProblem packed(p, 0.0, -inf, inf);
+  const LqModel& lq = packed.model;
   const BackwardPassResult result = BackwardPass(lq, 0.0, {});
   REQUIRE(result.success);
 
@@ -119,20 +140,9 @@ TEST_CASE("backward pass with box limits gives feasible steps and no gain on cla
   const int T = 6, n = 3, m = 2;
   LqProblem p = RandomProblem(T, n, m, 5);
   for (int i = 0; i < T; i++) p.r[i] *= 20;  // strong pull that the box must stop
-  std::vector<double> A(T * n * n), B(T * n * m), lx(T * n), lu(T * m), lxx(T * n * n), luu(T * m * m),
-      lux(T * m * n), ctrl(T * m, 0.1);
-  for (int i = 0; i < T; i++) {
-    Eigen::Map<RowMatrix>(A.data() + i * n * n, n, n) = p.A[i];
-    Eigen::Map<RowMatrix>(B.data() + i * n * m, n, m) = p.B[i];
-    Eigen::Map<RowMatrix>(lxx.data() + i * n * n, n, n) = p.Q[i];
-    Eigen::Map<RowMatrix>(luu.data() + i * m * m, m, m) = p.R[i];
-    Eigen::Map<RowMatrix>(lux.data() + i * m * n, m, n) = p.N[i];
-    Eigen::Map<Eigen::VectorXd>(lx.data() + i * n, n) = p.q[i];
-    Eigen::Map<Eigen::VectorXd>(lu.data() + i * m, m) = p.r[i];
-  }
-  const std::vector<double> lower(m, -1.0), upper(m, 1.0);
-  LqModel lq{T, n, m, A.data(), B.data(), lx.data(), lu.data(), lxx.data(), luu.data(), lux.data(),
-             ctrl.data(), lower.data(), upper.data()};
+  const PackedProblem packed(p, 0.1, -1.0, 1.0);
+  const LqModel& lq = packed.model;
+  const std::vector<double>& ctrl = packed.ctrl;
   const BackwardPassResult result = BackwardPass(lq, 0.0, {});
   REQUIRE(result.success);
   CHECK(result.clamped_controls > 0);

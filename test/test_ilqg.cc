@@ -34,6 +34,9 @@ OfflineResult Optimize(const char* xml, const BehaviorLibrary& library, const st
   options.schedule.first_step = 0;  // uniform steps
   options.threads = 2;
   options.terminal_scale = terminal_scale;
+  // The regularization floor is scaled for the humanoid's costs; these small problems want a smaller one.
+  options.mu_min = 1e-6;
+  options.mu_initial = 1e-4;
   std::unique_ptr<IlqgPlanner> planner = IlqgPlanner::Create(model.get(), library, options, &error);
   INFO(error);
   REQUIRE(planner);

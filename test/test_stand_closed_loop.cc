@@ -46,9 +46,9 @@ Push MakePush(double time, double dx, double dy) {
   return p;
 }
 
-TEST_CASE("humanoid stands 10 s in lockstep without falling", "[closed_loop][stand]") {
+TEST_CASE("humanoid stands 10 s in lockstep without falling, pushed every 2 s", "[closed_loop][stand]") {
   for (unsigned seed : {1u, 2u}) {
-    const Outcome o = Stand(seed, 10, {});
+    const Outcome o = Stand(seed, 10, DefaultPushSchedule(10, kPushForce, seed));
     INFO("seed " << seed << " lowest torso " << o.result.min_torso_height);
     CHECK_FALSE(o.result.fell);
     CHECK_FALSE(o.result.diverged);

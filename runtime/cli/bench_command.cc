@@ -74,6 +74,8 @@ int BenchCommand(const std::vector<std::string>& args) {
       options.planner.schedule.knots = cursor.Integer(a, 2, 1000);
     } else if (a == "--horizon") {
       options.planner.schedule.horizon = cursor.Number(a, 0.01, 100);
+    } else if (a == "--fd-stride") {
+      options.planner.fd_stride = cursor.Integer(a, 1, 1000);
     } else if (a == "--passes") {
       passes = cursor.Integer(a, 1, 1000);
     } else if (a == "--json") {
@@ -81,7 +83,7 @@ int BenchCommand(const std::vector<std::string>& args) {
     } else if (a == "--model") {
       options.robot_model = cursor.Value(a);
     } else {
-      cursor.Unknown(a, {"--threads", "--knots", "--horizon", "--passes", "--json", "--model"});
+      cursor.Unknown(a, {"--threads", "--knots", "--horizon", "--fd-stride", "--passes", "--json", "--model"});
     }
   }
 
@@ -178,6 +180,7 @@ int BenchCommand(const std::vector<std::string>& args) {
         .Add("iteration_ms", Spread(total))
         .Add("phase_median_ms", phases)
         .Add("derivatives_ms", Spread(derivatives))
+        .Add("fd_knots", planner.differentiated_knots())
         .Add("fd_floor_ms", Median(fd_floor))
         .Add("derivatives_over_fd_floor", Median(derivatives) / Median(fd_floor))
         .Add("mj_step_us", Median(step_us))
@@ -192,8 +195,9 @@ int BenchCommand(const std::vector<std::string>& args) {
     std::printf("  iteration      median %6.2f ms  p10 %6.2f  p90 %6.2f\n", Median(total), Quantile(total, 0.1),
                 Quantile(total, 0.9));
     std::printf("  rollout        median %6.2f ms\n", Median(rollout));
-    std::printf("  derivatives    median %6.2f ms  (fd floor %.2f ms, ratio %.2f)\n", Median(derivatives),
-                Median(fd_floor), Median(derivatives) / Median(fd_floor));
+    std::printf("  derivatives    median %6.2f ms  (finite differences at %d of %d knots; fd floor %.2f ms, ratio %.2f)\n",
+                Median(derivatives), planner.differentiated_knots(), options.planner.schedule.knots, Median(fd_floor),
+                Median(derivatives) / Median(fd_floor));
     std::printf("  backward pass  median %6.2f ms\n", Median(backward));
     std::printf("  line search    median %6.2f ms\n", Median(line_search));
     std::printf("  improved       %d of %zu iterations\n", improved, total.size());

@@ -1,4 +1,7 @@
 // hmpc: one program with subcommands, like git.
+#include <mujoco/mujoco.h>
+
+#include <atomic>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -15,16 +18,23 @@ const char* kUsage =
     "  run stand [--lockstep|--realtime] [--seconds S] [--seed N] [--push F@T[:D][:DX,DY]]... [--json]\n"
     "            [--threads N] [--plan-ms MS|measured] [--model FILE]\n"
     "      closed-loop MPC of the humanoid in simulation, with pushes; progress once a second\n"
-    "  bench plan [--threads N] [--knots K] [--horizon H] [--iterations N] [--json] [--model FILE]\n"
+    "  bench plan [--threads N] [--knots K] [--horizon H] [--fd-stride N] [--passes N] [--json] [--model FILE]\n"
     "      planner timing on the standing humanoid\n"
     "  help\n"
     "      this text\n"
     "\n"
     "Models are found as given or under HMPC_MODEL_PATH (colon-separated), then " HMPC_DEFAULT_MODEL_PATH ".\n";
 
+// MuJoCo warns on stderr whenever a simulation goes unstable. Planner rollouts of rejected line-search steps do
+// that routinely and harmlessly (the planner detects and discards them; the simulated robot reports its own), so
+// the warnings are counted rather than printed.
+std::atomic<long> g_mujoco_warnings{0};
+void CountWarning(const char*) { g_mujoco_warnings.fetch_add(1, std::memory_order_relaxed); }
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  mju_user_warning = CountWarning;
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
     std::fputs(kUsage, args.empty() ? stderr : stdout);

@@ -45,46 +45,45 @@ void PolicyEvaluator::StateDifference(const double* qpos, const double* qvel, co
 
 namespace {
 
-// The interval [time[i], time[i+1]] containing t and the fraction s within it, clamped to the horizon.
-void Locate(const LinearFeedbackPolicy& p, double t, int* i, double* s) {
+// The knots i and j = i + 1 around t and the fraction s of the way from i to j, clamped to the horizon (then
+// j = i and s = 0). False for a policy without knots.
+bool Bracket(const LinearFeedbackPolicy& p, double t, int* i, int* j, double* s) {
+  if (p.knots <= 0) return false;
   *i = 0;
   *s = 0;
-  if (p.knots == 1 || t <= p.time[0]) return;
-  if (t >= p.time[p.knots - 1]) {
+  if (p.knots > 1 && t >= p.time[p.knots - 1]) {
     *i = p.knots - 1;
-    return;
+  } else if (p.knots > 1 && t > p.time[0]) {
+    *i = static_cast<int>(std::upper_bound(p.time.begin(), p.time.begin() + p.knots, t) - p.time.begin()) - 1;
+    const double span = p.time[*i + 1] - p.time[*i];
+    *s = span > 0 ? (t - p.time[*i]) / span : 0;
   }
-  *i = static_cast<int>(std::upper_bound(p.time.begin(), p.time.begin() + p.knots, t) - p.time.begin()) - 1;
-  const double span = p.time[*i + 1] - p.time[*i];
-  *s = span > 0 ? (t - p.time[*i]) / span : 0;
+  *j = std::min(*i + 1, p.knots - 1);
+  return true;
 }
 
 }  // namespace
 
 void PolicyEvaluator::ReferenceControl(const LinearFeedbackPolicy& p, double time, double* ctrl) const {
   const int nu = model_->nu;
-  if (p.knots <= 0) {
+  int i, j;
+  double s;
+  if (!Bracket(p, time, &i, &j, &s)) {
     std::fill(ctrl, ctrl + nu, 0.0);
     return;
   }
-  int i;
-  double s;
-  Locate(p, time, &i, &s);
-  const int j = std::min(i + 1, p.knots - 1);
   for (int r = 0; r < nu; r++) ctrl[r] = (1 - s) * p.ctrl[i * nu + r] + s * p.ctrl[j * nu + r];
 }
 
 void PolicyEvaluator::Evaluate(const LinearFeedbackPolicy& p, double time, const double* qpos,
                                const double* qvel, const double* act, double* ctrl) {
   const int nu = model_->nu;
-  if (p.knots <= 0) {
+  int i, j;
+  double s;
+  if (!Bracket(p, time, &i, &j, &s)) {
     std::fill(ctrl, ctrl + nu, 0.0);
     return;
   }
-  int i;
-  double s;
-  Locate(p, time, &i, &s);
-  const int j = std::min(i + 1, p.knots - 1);
   const int nq = p.nq, nv = p.nv, na = p.na, ndx = p.ndx;
 
   // Reference state at time t: qpos by integrating along the knot's tangent step, the rest linearly.

@@ -260,23 +260,29 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   // 1) Rollout of the warm start: the previous policy, shifted to the new start time by evaluating it at the
   //    knot times, with its feedback (or open loop), from the new state.
   auto phase = std::chrono::steady_clock::now();
-  {
-    Worker& w = *workers_[0];
-    if (have_policy_) {
-      const bool feedback = options_.warm_start_feedback;
-      Rollout(w, state, snapshot,
-              [&](int, const mjData* d, double* u) {
-                if (feedback) {
-                  w.evaluator.Evaluate(policy_, d->time, d->qpos, d->qvel, d->act, u);
-                } else {
-                  // Open-loop shift: the reference control at this time.
-                  w.evaluator.ReferenceControl(policy_, d->time, u);
-                }
-              },
-              &nominal_);
-    } else {
-      Rollout(w, state, snapshot, [&](int, const mjData*, double* u) { std::fill(u, u + nu_, 0.0); }, &nominal_);
+  if (have_policy_) {
+    // Both warm starts, in parallel: the previous controls shifted open loop, and the previous policy with its
+    // feedback; the cheaper one that did not blow up becomes the nominal.
+    const int ways = options_.warm_start_feedback ? 2 : 1;
+    pool_.ParallelFor(ways, [&](int way, int worker) {
+      Worker& w = *workers_[worker];
+      Trajectory* out = way == 0 ? &nominal_ : &candidates_[0];
+      if (way == 0) {
+        Rollout(w, state, snapshot, [&](int, const mjData* d, double* u) { w.evaluator.ReferenceControl(policy_, d->time, u); },
+                out);
+      } else {
+        Rollout(w, state, snapshot,
+                [&](int, const mjData* d, double* u) { w.evaluator.Evaluate(policy_, d->time, d->qpos, d->qvel, d->act, u); },
+                out);
+      }
+    });
+    if (ways == 2 && !candidates_[0].diverged && candidates_[0].total_cost < nominal_.total_cost) {
+      std::swap(nominal_, candidates_[0]);
+      report.warm_start_feedback = true;
     }
+  } else {
+    Rollout(*workers_[0], state, snapshot, [&](int, const mjData*, double* u) { std::fill(u, u + nu_, 0.0); },
+            &nominal_);
   }
   report.cost_before = nominal_.total_cost;
   report.rollout_ms = MillisecondsSince(phase);

@@ -40,10 +40,10 @@ struct IlqgOptions {
   double mu_increase = 4;
   double mu_decrease = 0.5;
   int max_regularization_attempts = 12;
-  /// Roll the warm start out with the previous policy's feedback. Off by default: gains made for one knot grid,
-  /// applied on a grid shifted by the policy lag with explicit integration at the long late steps, can make
-  /// the rollout blow up; the open-loop shift of the previous controls cannot.
-  bool warm_start_feedback = false;
+  /// Besides the open-loop shift of the previous controls, roll the warm start out with the previous policy's
+  /// feedback and keep the cheaper of the two. Feedback alone is not safe: gains made for one knot grid, applied
+  /// on a grid shifted by the policy lag with explicit integration at the long late steps, can blow up.
+  bool warm_start_feedback = true;
   /// A rollout whose speeds exceed this (rad/s or m/s) has blown up numerically and counts as diverged.
   double max_speed = 100;
   double terminal_scale = 1.0;      ///< the terminal knot weighs like this many late steps
@@ -62,6 +62,7 @@ struct IterationReport {
   double rollout_ms = 0, derivatives_ms = 0, backward_ms = 0, line_search_ms = 0, total_ms = 0;
   bool backward_failed = false;  ///< no regularization up to mu_max made Quu positive definite
   int backward_attempts = 0;     ///< backward passes run (each failure raises mu and tries again)
+  bool warm_start_feedback = false;  ///< the warm start with the previous policy's feedback was the cheaper
 };
 
 /// One planning model, one behavior library, a thread pool, and the warm start between iterations.

@@ -18,7 +18,8 @@ constexpr int kFaceForward = 50;      // 6: torso forward axis minus pelvis, rig
 constexpr int kUpright = 56;          // 9: z axes of torso, right foot, left foot minus world z
 constexpr int kHeight = 65;           // 1: torso height minus the target
 constexpr int kComVelocity = 66;      // 2: centre-of-mass velocity in the ground plane
-constexpr int kResidualDim = 68;
+constexpr int kSupportCentre = 68;    // 2: CoM minus the midpoint of the feet centres, ground plane
+constexpr int kResidualDim = 70;
 
 constexpr int kNu = 21;
 constexpr int kHinges = 21;
@@ -63,7 +64,10 @@ void StandResidual(const mjModel* m, mjData* d, const ResidualContext& context, 
   double right[3], left[3];
   FootCentre(d, id[kRightFoot], right);
   FootCentre(d, id[kLeftFoot], left);
-  SegmentOffsetXY(d->subtree_com + 3 * id[kTorso], right, left, r + kStaticStability);
+  const double* com = d->subtree_com + 3 * id[kTorso];
+  SegmentOffsetXY(com, right, left, r + kStaticStability);
+  r[kSupportCentre + 0] = com[0] - 0.5 * (right[0] + left[0]);
+  r[kSupportCentre + 1] = com[1] - 0.5 * (right[1] + left[1]);
 
   const double* torso = d->xmat + 9 * id[kTorso];
   const int others[3] = {id[kPelvis], id[kRightFoot], id[kLeftFoot]};
@@ -132,7 +136,11 @@ BehaviorLibrary MakeStandLibrary() {
       Term("joint_velocities", kJointVelocities, kHinges, NormType::kQuadratic, 0, 0.02, "common"),
       Term("pelvis_angular_velocity", kPelvisAngular, 3, NormType::kQuadratic, 0, 0.5, "common"),
       Term("head_acceleration", kHeadAcceleration, 3, NormType::kQuadratic, 0, 0.005, "common"),
-      Term("static_stability", kStaticStability, 2, NormType::kSmoothAbs, 0.1, 50, "standing"),
+      // The seed's static stability (CoM to the segment between the feet) is kept at weight 0: it costs nothing
+      // for lateral CoM motion between the feet, and with it the humanoid fell in 7 of 10 seeds under 50 N
+      // pushes; support_centre below, the CoM to the segment's midpoint, stood in 10 of 10 (BENCHMARKS.md).
+      Term("static_stability", kStaticStability, 2, NormType::kSmoothAbs, 0.1, 0, "standing"),
+      Term("support_centre", kSupportCentre, 2, NormType::kSmoothAbs, 0.1, 50, "standing"),
       Term("face_forward", kFaceForward, 6, NormType::kSmoothAbs, 0.1, 5, "standing"),
       Term("stand_upright", kUpright, 9, NormType::kSmoothAbs, 0.1, 10, "standing"),
       Term("stand_height", kHeight, 1, NormType::kSmoothAbs, 0.2, 100, "standing"),
