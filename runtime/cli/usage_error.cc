@@ -1,9 +1,19 @@
 #include "runtime/cli/usage_error.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace hmpc {
+namespace {
+
+std::string Short(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%g", v);
+  return buffer;
+}
+
+}  // namespace
 
 std::string ArgumentCursor::Value(const std::string& flag) {
   if (done()) throw UsageError(command_ + ": " + flag + " needs a value");
@@ -15,8 +25,8 @@ double ArgumentCursor::Number(const std::string& flag, double min, double max) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || *end != '\0' || !std::isfinite(v) || v < min || v > max) {
-    throw UsageError(command_ + ": " + flag + " expects a number in [" + std::to_string(min) + ", " +
-                     std::to_string(max) + "], got '" + text + "'");
+    throw UsageError(command_ + ": " + flag + " expects a number in [" + Short(min) + ", " + Short(max) +
+                     "], got '" + text + "'");
   }
   return v;
 }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <thread>
 
+#include "runtime/util/triple_buffer.h"
+
 namespace hmpc {
 namespace {
 
@@ -44,17 +46,17 @@ class Ticker {
   std::vector<double> ctrl_;
 };
 
-void Report(MpcAgent& agent, SimulatedRobot& robot, int iterations,
+void Report(MpcAgent& agent, double sim_time, double torso_height, int iterations,
             const std::function<void(const ClosedLoopProgress&)>& progress) {
   if (!progress) return;
   const IterationRecord last = agent.LastIteration();
   const std::vector<double> lags = agent.PolicyLags();
   ClosedLoopProgress p;
-  p.sim_time = robot.time();
+  p.sim_time = sim_time;
   p.cost = last.report.cost_after;
   p.iteration_ms = last.report.total_ms;
   p.policy_lag_ms = lags.empty() ? 0 : 1000 * lags.back();
-  p.torso_height = robot.TorsoHeight();
+  p.torso_height = torso_height;
   p.iterations = iterations;
   p.active_cost = agent.library().costs[agent.active_cost()].name;
   progress(p);
@@ -93,25 +95,49 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
       for (int k = 0; k < ticks && robot.time() < end - 0.5 * dt; k++) {
         ticker.Tick();
         if (robot.time() >= next_report - 0.5 * dt) {
-          Report(agent, robot, iterations, progress);
+          Report(agent, robot.time(), robot.TorsoHeight(), iterations, progress);
           next_report += options.progress_interval;
         }
       }
       agent.PublishPolicy();
     }
   } else {
+    // The 1 kHz loop runs on a thread of its own and never locks or allocates: it hands a progress sample to
+    // this thread through a triple buffer once per interval, and this thread does the reporting.
+    struct Sample {
+      double sim_time = 0;
+      double torso_height = 0;
+      bool done = false;
+    };
+    TripleBuffer<Sample> samples{Sample()};
     agent.StartPlanningThread();
-    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
-    auto next = Clock::now();
-    while (robot.time() < end - 0.5 * dt && !result.diverged) {
-      ticker.Tick();
-      if (robot.time() >= next_report - 0.5 * dt) {
-        Report(agent, robot, static_cast<int>(agent.IterationRecords().size() - warmup_records), progress);
-        next_report += options.progress_interval;
+    std::thread policy_thread([&] {
+      const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
+      auto next = Clock::now();
+      while (robot.time() < end - 0.5 * dt && !result.diverged) {
+        ticker.Tick();
+        if (robot.time() >= next_report - 0.5 * dt) {
+          samples.write_buffer() = Sample{robot.time(), robot.TorsoHeight(), false};
+          samples.Publish();
+          next_report += options.progress_interval;
+        }
+        next += period;
+        std::this_thread::sleep_until(next);
       }
-      next += period;
-      std::this_thread::sleep_until(next);
+      samples.write_buffer() = Sample{robot.time(), robot.TorsoHeight(), true};
+      samples.Publish();
+    });
+    for (bool done = false; !done;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      if (!samples.Fetch()) continue;
+      const Sample& sample = samples.read_buffer();
+      done = sample.done;
+      if (!done) {
+        Report(agent, sample.sim_time, sample.torso_height,
+               static_cast<int>(agent.IterationRecords().size() - warmup_records), progress);
+      }
     }
+    policy_thread.join();
     agent.StopPlanningThread();
   }
 

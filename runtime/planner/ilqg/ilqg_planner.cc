@@ -346,17 +346,22 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
               },
               &candidates_[a]);
     });
+    auto expected = [&](double alpha) {
+      return -(alpha * backward.expected_linear + alpha * alpha * backward.expected_quadratic);
+    };
     for (int a = 0; a < alphas; a++) {
       const Trajectory& c = candidates_[a];
-      if (c.diverged || !(c.total_cost < nominal_.total_cost)) continue;
+      const double actual = nominal_.total_cost - c.total_cost;
+      if (c.diverged || !(actual > 0)) continue;
+      if (actual < options_.min_reduction_ratio * expected(options_.line_search[a])) continue;
       if (best < 0 || c.total_cost < candidates_[best].total_cost) best = a;
     }
     if (best >= 0) {
       const double alpha = options_.line_search[best];
       report.improved = true;
       report.alpha = alpha;
-      report.expected_reduction =
-          -(alpha * backward.expected_linear + alpha * alpha * backward.expected_quadratic);
+      report.expected_reduction = expected(alpha);
+      report.reduction_ratio = (nominal_.total_cost - candidates_[best].total_cost) / report.expected_reduction;
       std::swap(nominal_, candidates_[best]);
       mu_ = std::max(options_.mu_min, mu_ * options_.mu_decrease);
     } else {

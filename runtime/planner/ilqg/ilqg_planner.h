@@ -30,8 +30,11 @@ struct IlqgOptions {
   /// never reaches, cost half as much). fd_stride 1 differentiates every knot.
   int fd_exact_knots = 3;
   int fd_stride = 2;
-  /// Line-search step sizes, rolled out in parallel; the best one that lowers the cost is taken.
+  /// Line-search step sizes, rolled out in parallel. A step is acceptable when its actual cost reduction is
+  /// at least min_reduction_ratio times the reduction the backward pass expected for it; the cheapest
+  /// acceptable one is taken.
   std::vector<double> line_search = {1.0, 0.5, 0.25, 0.1, 0.03, 0.01};
+  double min_reduction_ratio = 0.0;
   double mu_initial = 1e-1;        ///< Levenberg-Marquardt regularization of Quu
   /// Floor of mu. Below it the gains grow large enough to destabilize the humanoid's stiff contacts; the
   /// standing humanoid stood in 6 of 6 seeds with 3e-2 and in 4 of 6 with 1e-2 (lockstep, 20 ms lag).
@@ -57,6 +60,7 @@ struct IterationReport {
   double cost_before = 0;        ///< cost of the warm-start rollout
   double cost_after = 0;         ///< cost of the trajectory the policy follows
   double expected_reduction = 0; ///< of the accepted step
+  double reduction_ratio = 0;    ///< actual over expected reduction of the accepted step
   double mu = 0;                 ///< regularization used by the backward pass
   int clamped_controls = 0;
   double rollout_ms = 0, derivatives_ms = 0, backward_ms = 0, line_search_ms = 0, total_ms = 0;
