@@ -105,7 +105,7 @@ int RunCommand(const std::vector<std::string>& args) {
   size_t next_push = 0;
   const ClosedLoopResult result = RunClosedLoop(*system->agent, *system->robot, loop, [&](const ClosedLoopProgress& p) {
     std::string events;
-    while (next_push < pushes.size() && pushes[next_push].time <= p.sim_time) {
+    while (next_push < pushes.size() && pushes[next_push].time <= p.sim_time + 5e-4) {  // half a physics step
       char buffer[96];
       std::snprintf(buffer, sizeof(buffer), "  <- pushed %.0f N at t=%.2f s", pushes[next_push].force,
                     pushes[next_push].time);
