@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 namespace hmpc {
 namespace test {
@@ -85,41 +87,40 @@ void CartPoleResidual(const mjModel*, mjData* d, const ResidualContext&, double*
   r[5] = d->ctrl[0];
 }
 
+// A library of quadratic terms, one residual row each, under the given cost names (all with the same terms).
+BehaviorLibrary QuadraticLibrary(const char* name, ResidualFunction residual,
+                                 const std::vector<std::pair<const char*, double>>& terms,
+                                 const std::vector<const char*>& cost_names) {
+  BehaviorLibrary l;
+  l.name = name;
+  l.residual_dim = static_cast<int>(terms.size());
+  l.residual = residual;
+  for (const char* cost_name : cost_names) {
+    CostDefinition cost;
+    cost.name = cost_name;
+    for (size_t k = 0; k < terms.size(); k++) {
+      cost.terms.push_back(Quadratic(terms[k].first, static_cast<int>(k), 1, terms[k].second));
+    }
+    l.costs.push_back(cost);
+  }
+  l.default_cost = cost_names.front();
+  return l;
+}
+
 }  // namespace
 
 const BehaviorLibrary& PendulumLibrary() {
-  static const BehaviorLibrary library = [] {
-    BehaviorLibrary l;
-    l.name = "pendulum";
-    l.residual_dim = 4;
-    l.residual = PendulumResidual;
-    CostDefinition up;
-    up.name = "up";
-    up.terms = {Quadratic("angle_cos", 0, 1, 10), Quadratic("angle_sin", 1, 1, 10), Quadratic("velocity", 2, 1, 0.1),
-                Quadratic("torque", 3, 1, 0.01)};
-    CostDefinition down = up;
-    down.name = "down";
-    l.costs = {up, down};
-    l.default_cost = "up";
-    return l;
-  }();
+  static const BehaviorLibrary library = QuadraticLibrary(
+      "pendulum", PendulumResidual, {{"angle_cos", 10}, {"angle_sin", 10}, {"velocity", 0.1}, {"torque", 0.01}},
+      {"up", "down"});
   return library;
 }
 
 const BehaviorLibrary& CartPoleLibrary() {
-  static const BehaviorLibrary library = [] {
-    BehaviorLibrary l;
-    l.name = "cartpole";
-    l.residual_dim = 6;
-    l.residual = CartPoleResidual;
-    CostDefinition up;
-    up.name = "balance";
-    up.terms = {Quadratic("cart", 0, 1, 1), Quadratic("pole_cos", 1, 1, 50), Quadratic("pole_sin", 2, 1, 5),
-                Quadratic("cart_velocity", 3, 1, 0.1), Quadratic("pole_velocity", 4, 1, 0.05),
-                Quadratic("force", 5, 1, 0.1)};
-    l.costs = {up};
-    return l;
-  }();
+  static const BehaviorLibrary library = QuadraticLibrary(
+      "cartpole", CartPoleResidual,
+      {{"cart", 1}, {"pole_cos", 50}, {"pole_sin", 5}, {"cart_velocity", 0.1}, {"pole_velocity", 0.05}, {"force", 0.1}},
+      {"balance"});
   return library;
 }
 
