@@ -137,8 +137,8 @@ BehaviorLibrary MakeStandLibrary() {
       Term("pelvis_angular_velocity", kPelvisAngular, 3, NormType::kQuadratic, 0, 0.5, "common"),
       Term("head_acceleration", kHeadAcceleration, 3, NormType::kQuadratic, 0, 0.005, "common"),
       // The seed's static stability (CoM to the segment between the feet) is kept at weight 0: it costs nothing
-      // for lateral CoM motion between the feet, and with it the humanoid fell in 7 of 10 seeds under 50 N
-      // pushes; support_centre below, the CoM to the segment's midpoint, stood in 10 of 10 (BENCHMARKS.md).
+      // for lateral CoM motion between the feet, and with it the humanoid fell in 3 of 5 seeds under 50 N
+      // pushes; with support_centre below, the CoM to the segment's midpoint, 0 of 10 fell (BENCHMARKS.md).
       Term("static_stability", kStaticStability, 2, NormType::kSmoothAbs, 0.1, 0, "standing"),
       Term("support_centre", kSupportCentre, 2, NormType::kSmoothAbs, 0.1, 50, "standing"),
       Term("face_forward", kFaceForward, 6, NormType::kSmoothAbs, 0.1, 5, "standing"),
