@@ -96,25 +96,8 @@ bool MpcAgent::PlanIteration() {
   record.cost_index = snapshot.cost_index;
   record.sequence = planner_->policy().sequence;
 
-  // Copy into the policy hand-over's write slot (sizes match: no allocation).
-  const LinearFeedbackPolicy& source = planner_->policy();
-  LinearFeedbackPolicy& slot = policies_.write_buffer();
-  slot.knots = source.knots;
-  slot.nq = source.nq;
-  slot.nv = source.nv;
-  slot.na = source.na;
-  slot.nu = source.nu;
-  slot.ndx = source.ndx;
-  slot.time = source.time;
-  slot.qpos = source.qpos;
-  slot.qvel = source.qvel;
-  slot.act = source.act;
-  slot.ctrl = source.ctrl;
-  slot.feedback = source.feedback;
-  slot.qpos_step = source.qpos_step;
-  slot.plan_time = source.plan_time;
-  slot.sequence = source.sequence;
-  slot.cost_index = source.cost_index;
+  // Copy into the policy hand-over's write slot: the vectors have equal sizes, so assignment reuses their storage.
+  policies_.write_buffer() = planner_->policy();
   pending_ = true;
 
   std::lock_guard<std::mutex> lock(mutex_);
@@ -176,6 +159,8 @@ std::vector<double> MpcAgent::PolicyLags() const {
   for (size_t i = count - n; i < count; i++) out.push_back(lags_[i % kLagCapacity].load());
   return out;
 }
+
+double MpcAgent::BareFiniteDifferenceMs() { return planner_->BareFiniteDifferenceMs(); }
 
 std::vector<double> MpcAgent::Weights(int cost_index) const {
   std::lock_guard<std::mutex> lock(mutex_);

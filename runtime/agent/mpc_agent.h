@@ -68,6 +68,9 @@ class MpcAgent {
 
   const BehaviorLibrary& library() const { return library_; }
   const IlqgPlanner& planner() const { return *planner_; }
+  /// IlqgPlanner::BareFiniteDifferenceMs on the current nominal (for benchmarks; not while the planning thread
+  /// runs).
+  double BareFiniteDifferenceMs();
   /// Index of the active cost and the current weights of a cost (planning thread's view; copies).
   int active_cost() const { return active_cost_.load(); }
   std::vector<double> Weights(int cost_index) const;

@@ -117,7 +117,7 @@ int BenchCommand(const std::vector<std::string>& args) {
       agent.PlanIteration();
       agent.PublishPolicy();
     }
-    fd_floor.push_back(const_cast<IlqgPlanner&>(planner).BareFiniteDifferenceMs() / threads);
+    fd_floor.push_back(agent.BareFiniteDifferenceMs() / threads);
   }
   const std::vector<IterationRecord> records = agent.IterationRecords();
   std::vector<double> total, rollout, derivatives, backward, line_search;

@@ -26,6 +26,7 @@ struct IlqgPlanner::Worker {
   PolicyEvaluator evaluator;
   std::vector<double> C, D;  // finite-difference sensor Jacobians, all sensors
   std::vector<double> dx;
+  std::vector<double> A, B;  // dynamics Jacobians for BareFiniteDifferenceMs, which must not touch the LQ model
 
   Worker(const mjModel* source, int nr, int ndx)
       : model(CopyModel(source)),
@@ -34,7 +35,9 @@ struct IlqgPlanner::Worker {
         evaluator(model.get()),
         C(static_cast<size_t>(source->nsensordata) * ndx),
         D(static_cast<size_t>(source->nsensordata) * source->nu),
-        dx(ndx) {}
+        dx(ndx),
+        A(static_cast<size_t>(ndx) * ndx),
+        B(static_cast<size_t>(ndx) * source->nu) {}
 };
 
 std::unique_ptr<IlqgPlanner> IlqgPlanner::Create(const mjModel* model, const BehaviorLibrary& library,
@@ -407,8 +410,8 @@ double IlqgPlanner::BareFiniteDifferenceMs() {
   for (int i = 0; i < T; i++) {
     LoadKnotIntoData(nominal_, i, snapshot, w.data.get());
     w.model->opt.timestep = i < T - 1 ? steps_[i] : steps_.back();
-    mjd_transitionFD(w.model.get(), w.data.get(), options_.fd_epsilon, options_.fd_centered, A_.data(),
-                     B_.data(), w.C.data(), w.D.data());
+    mjd_transitionFD(w.model.get(), w.data.get(), options_.fd_epsilon, options_.fd_centered, w.A.data(),
+                     w.B.data(), w.C.data(), w.D.data());
   }
   return MillisecondsSince(start);
 }
