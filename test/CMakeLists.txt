@@ -1,9 +1,9 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-file(GLOB HMPC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+file(GLOB HMPC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cc)
 add_executable(hmpc_tests ${HMPC_TEST_SOURCES})
-target_link_libraries(hmpc_tests PRIVATE hmpc_runtime Catch2::Catch2)
+target_link_libraries(hmpc_tests PRIVATE hmpc_runtime hmpc_compiler hmpc_behaviors Catch2::Catch2)
 target_include_directories(hmpc_tests PRIVATE ${CMAKE_SOURCE_DIR})
 # One ctest entry per Catch2 test case, so `ctest` reports each by name.
 catch_discover_tests(hmpc_tests)

@@ -10,7 +10,7 @@
 #include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/sim/simulated_robot.h"
-#include "runtime/tasks/stand/stand_task.h"
+#include "test/test_models.h"
 
 namespace hmpc {
 namespace {
@@ -82,7 +82,7 @@ TEST_CASE("cost derivatives match finite differences for linear residuals", "[co
 }
 
 TEST_CASE("residual Jacobians from mjd_transitionFD equal finite differences of the stand residual", "[cost]") {
-  const BehaviorLibrary& library = StandBehaviorLibrary();
+  const BehaviorLibrary& library = test::CompiledLibrary("stand");
   std::string path, error;
   REQUIRE(ResolveModelPath(library.robot_model, &path, &error));
   UniqueModel m = LoadPlanningModel(path, library, PlanningModelOptions(), &error);

@@ -7,7 +7,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <utility>
+#include <stdexcept>
 #include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "runtime/cost/compiled_behaviors.h"
 
 namespace hmpc {
 namespace test {
@@ -122,6 +127,14 @@ const BehaviorLibrary& CartPoleLibrary() {
       {{"cart", 1}, {"pole_cos", 50}, {"pole_sin", 5}, {"cart_velocity", 0.1}, {"pole_velocity", 0.05}, {"force", 0.1}},
       {"balance"});
   return library;
+}
+
+const BehaviorLibrary& CompiledLibrary(const std::string& name) {
+  for (const BehaviorLibrary* library : CompiledBehaviors()) {
+    if (library->name == name) return *library;
+  }
+  FAIL("no compiled-in behavior library '" << name << "'");
+  throw std::logic_error("unreachable");
 }
 
 }  // namespace test

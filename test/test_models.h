@@ -20,5 +20,8 @@ extern const char* const kCartPoleXml;
 const BehaviorLibrary& PendulumLibrary();
 const BehaviorLibrary& CartPoleLibrary();
 
+/// The library compiled into the program from behaviors/NAME.yaml; fails the test when there is none.
+const BehaviorLibrary& CompiledLibrary(const std::string& name);
+
 }  // namespace test
 }  // namespace hmpc

@@ -4,7 +4,7 @@
 
 #include "runtime/sim/closed_loop.h"
 #include "runtime/sim/closed_loop_system.h"
-#include "runtime/tasks/stand/stand_task.h"
+#include "test/test_models.h"
 
 namespace hmpc {
 namespace {
@@ -21,7 +21,7 @@ Outcome Stand(unsigned seed, double seconds, const std::vector<Push>& pushes) {
   std::string error;
   ClosedLoopSystemOptions options;
   options.planner.threads = 2;
-  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(StandBehaviorLibrary(), options, &error);
+  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(test::CompiledLibrary("stand"), options, &error);
   INFO(error);
   REQUIRE(system);
   system->robot->ResetStanding(seed);

@@ -9,7 +9,7 @@
 #include "runtime/cli/usage_error.h"
 #include "runtime/sim/closed_loop.h"
 #include "runtime/sim/closed_loop_system.h"
-#include "runtime/tasks/stand/stand_task.h"
+#include "runtime/cli/behavior_selection.h"
 #include "runtime/util/json_writer.h"
 #include "runtime/util/statistics.h"
 
@@ -30,8 +30,9 @@ JsonObject Spread(const std::vector<double>& v) {
 
 // States of a deterministic lockstep run of the standing humanoid (seed 1, one 40 N push), one every 50 ms:
 // the fixed set the benchmark plans from. `lowest` receives the lowest torso height of that run.
-std::vector<State> BenchmarkStates(const ClosedLoopSystemOptions& options, double* lowest, std::string* error) {
-  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(StandBehaviorLibrary(), options, error);
+std::vector<State> BenchmarkStates(const BehaviorLibrary& library, const ClosedLoopSystemOptions& options,
+                                   double* lowest, std::string* error) {
+  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(library, options, error);
   if (!system) return {};
   system->robot->ResetStanding(1);
   Push push;
@@ -92,12 +93,17 @@ int BenchCommand(const std::vector<std::string>& args) {
   ClosedLoopSystemOptions state_options;
   state_options.robot_model = options.robot_model;
   double lowest = 0;
-  const std::vector<State> states = BenchmarkStates(state_options, &lowest, &error);
+  const SelectedBehaviors behaviors = SelectBehaviors("stand", "", &error);
+  if (!behaviors.library) {
+    std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
+    return 1;
+  }
+  const std::vector<State> states = BenchmarkStates(*behaviors.library, state_options, &lowest, &error);
   if (states.empty()) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
   }
-  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(StandBehaviorLibrary(), options, &error);
+  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(*behaviors.library, options, &error);
   if (!system) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;

@@ -10,5 +10,11 @@ namespace hmpc {
 int RunCommand(const std::vector<std::string>& args);
 /// `hmpc bench plan ...`: planner timing on the standing humanoid. Returns the exit status.
 int BenchCommand(const std::vector<std::string>& args);
+/// `hmpc check FILE...`: validate behavior specs and test-compile their generated code.
+int CheckCommand(const std::vector<std::string>& args);
+/// `hmpc explain FILE [COST]`: the flattened cost.
+int ExplainCommand(const std::vector<std::string>& args);
+/// `hmpc compile FILE -o LIB`: a behavior compiled into a loadable shared library.
+int CompileCommand(const std::vector<std::string>& args);
 
 }  // namespace hmpc

@@ -16,8 +16,14 @@ const char* kUsage =
     "\n"
     "commands:\n"
     "  run stand [--lockstep|--realtime] [--seconds S] [--seed N] [--push F@T[:D][:DX,DY]]... [--no-push]\n"
-    "            [--json] [--threads N] [--plan-ms MS|measured] [--model FILE]\n"
+    "            [--json] [--threads N] [--plan-ms MS|measured] [--model FILE] [--behaviors LIB] [--cost NAME]\n"
     "      closed-loop MPC of the humanoid in simulation, with pushes; progress once a second\n"
+    "  check FILE... [--format text|json] [--no-compile]\n"
+    "      validate behavior specs against their robot model and test-compile the generated code\n"
+    "  explain FILE [COST] [--format text|json]\n"
+    "      the flattened cost: terms with their origin class, residual, norm, weight; transitions\n"
+    "  compile FILE -o LIB.so [--emit-cpp FILE.cc]\n"
+    "      compile a behavior into a shared library for run --behaviors\n"
     "  bench plan [--threads N] [--knots K] [--horizon H] [--fd-stride N] [--passes N] [--json] [--model FILE]\n"
     "      planner timing on the standing humanoid\n"
     "  help\n"
@@ -45,7 +51,10 @@ int main(int argc, char** argv) {
   try {
     if (command == "run") return hmpc::RunCommand(rest);
     if (command == "bench") return hmpc::BenchCommand(rest);
-    throw hmpc::UsageError("unknown command '" + command + "' (valid: run, bench, help)");
+    if (command == "check") return hmpc::CheckCommand(rest);
+    if (command == "explain") return hmpc::ExplainCommand(rest);
+    if (command == "compile") return hmpc::CompileCommand(rest);
+    throw hmpc::UsageError("unknown command '" + command + "' (valid: run, bench, check, explain, compile, help)");
   } catch (const hmpc::UsageError& e) {
     std::fprintf(stderr, "hmpc: error: %s\n", e.what());
     return 2;

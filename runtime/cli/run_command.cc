@@ -4,11 +4,11 @@
 #include <string>
 #include <vector>
 
+#include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/sim/closed_loop.h"
 #include "runtime/sim/closed_loop_system.h"
-#include "runtime/tasks/stand/stand_task.h"
 #include "runtime/util/json_writer.h"
 #include "runtime/util/statistics.h"
 
@@ -38,6 +38,7 @@ int RunCommand(const std::vector<std::string>& args) {
   unsigned seed = 0;
   bool json = false;
   bool no_pushes = false;
+  std::string behaviors_file, start_cost;
   std::vector<Push> pushes;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
@@ -74,25 +75,47 @@ int RunCommand(const std::vector<std::string>& args) {
       }
     } else if (a == "--model") {
       system_options.robot_model = cursor.Value(a);
+    } else if (a == "--behaviors") {
+      behaviors_file = cursor.Value(a);
+    } else if (a == "--cost") {
+      start_cost = cursor.Value(a);
     } else {
       cursor.Unknown(a, {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
-                         "--threads", "--plan-ms", "--model"});
+                         "--threads", "--plan-ms", "--model", "--behaviors", "--cost"});
     }
   }
   if (pushes.empty() && !no_pushes) pushes = DefaultPushSchedule(loop.seconds, kDefaultPushForce, seed);
   if (no_pushes) pushes.clear();
 
-  const BehaviorLibrary& library = StandBehaviorLibrary();
   std::string error;
+  const SelectedBehaviors behaviors = SelectBehaviors(scenario, behaviors_file, &error);
+  if (!behaviors.library) {
+    std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
+    return 1;
+  }
+  const BehaviorLibrary& library = *behaviors.library;
+  if (!start_cost.empty() && library.CostIndex(start_cost) < 0) {
+    std::string costs;
+    for (const CostDefinition& c : library.costs) costs += (costs.empty() ? "" : ", ") + c.name;
+    throw UsageError("run: --cost: library '" + library.name + "' has no cost '" + start_cost + "' (valid: " + costs + ")");
+  }
   std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(library, system_options, &error);
   if (!system) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
   }
+  if (!start_cost.empty()) {
+    AgentCommand command;
+    command.kind = AgentCommand::Kind::kSwitchCost;
+    command.cost = start_cost;
+    system->agent->Submit(command);
+  }
   system->robot->ResetStanding(seed);
   system->robot->SetPushes(pushes);
 
   FILE* out = json ? stderr : stdout;
+  std::fprintf(out, "hmpc run %s: behaviors %s (%s, hash %s)\n", scenario.c_str(), library.name.c_str(),
+               library.source.c_str(), library.content_hash.c_str());
   std::fprintf(out, "hmpc run %s: %s mode, %.1f s, seed %u, %d planner threads, %d knots over %.2f s, model %s\n",
                scenario.c_str(), loop.mode == ClosedLoopOptions::Mode::kLockstep ? "lockstep" : "realtime",
                loop.seconds, seed, system->agent->planner().threads(), system_options.planner.schedule.knots,

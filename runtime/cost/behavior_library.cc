@@ -54,10 +54,45 @@ bool BehaviorLibrary::Validate(std::string* why) const {
       }
     }
   }
+  std::vector<bool> seen(transition_count, false);
+  for (size_t c = 0; c < costs.size(); c++) {
+    for (const TransitionDefinition& t : costs[c].transitions) {
+      const std::string where = "cost '" + costs[c].name + "', transition " + std::to_string(t.index) + ": ";
+      if (t.index < 0 || t.index >= transition_count || seen[t.index]) {
+        *why = where + "index is outside [0, " + std::to_string(transition_count) + ") or used twice";
+        return false;
+      }
+      seen[t.index] = true;
+      if (t.from_cost != static_cast<int>(c) || t.to_cost < 0 || t.to_cost >= static_cast<int>(costs.size())) {
+        *why = where + "from/to cost index is wrong";
+        return false;
+      }
+      if (t.condition_dim < 0 || t.condition_dim > max_condition_dim ||
+          (t.measure == ConditionMeasure::kValue && t.condition_dim != 1)) {
+        *why = where + "condition dimension " + std::to_string(t.condition_dim) + " does not fit its measure";
+        return false;
+      }
+      std::string norm_why;
+      if (t.measure == ConditionMeasure::kNorm && !ValidateNorm(t.norm, &norm_why)) {
+        *why = where + norm_why;
+        return false;
+      }
+      if ((t.condition_dim > 0 && !condition) || (!t.alterations.empty() && !alteration)) {
+        *why = where + "the library has no condition or alteration function";
+        return false;
+      }
+    }
+  }
   for (const ParameterDefinition& p : parameters) {
     if (p.offset < 0 || p.offset + static_cast<int>(p.value.size()) > parameter_dim) {
       *why = "parameter '" + p.name + "' lies outside the parameter vector";
       return false;
+    }
+    for (double v : p.value) {
+      if (!(p.min <= v && v <= p.max)) {
+        *why = "parameter '" + p.name + "': default value " + std::to_string(v) + " is outside its range";
+        return false;
+      }
     }
   }
   if (!default_cost.empty() && CostIndex(default_cost) < 0) {

@@ -46,13 +46,51 @@ int ResidualAddress(const mjModel* m) {
   return id < 0 ? -1 : m->sensor_adr[id];
 }
 
+namespace {
+
+// The size an object has in `m`, as ObjectReference::size counts it.
+int ObjectSize(const mjModel* m, mjtObj type, int id) {
+  switch (type) {
+    case mjOBJ_JOINT: {
+      const int next = id + 1 < m->njnt ? m->jnt_qposadr[id + 1] : m->nq;
+      return next - m->jnt_qposadr[id];
+    }
+    case mjOBJ_SENSOR:
+      return m->sensor_dim[id];
+    case mjOBJ_BODY:
+      return m->body_mocapid[id] >= 0 ? 1 : 0;
+    default:
+      return -1;
+  }
+}
+
+bool SizeMatches(const char* what, int expected, int actual, std::string* why) {
+  if (expected < 0 || expected == actual) return true;
+  *why = std::string("the behavior code was compiled for a model with ") + what + " = " +
+         std::to_string(expected) + ", this model has " + std::to_string(actual) + "; recompile the behavior";
+  return false;
+}
+
+}  // namespace
+
 bool ResolveObjects(const mjModel* m, const BehaviorLibrary& library, std::vector<int>* ids, std::string* why) {
   ids->clear();
+  const ModelSizes& sizes = library.model_sizes;
+  if (!SizeMatches("nq", sizes.nq, m->nq, why) || !SizeMatches("nv", sizes.nv, m->nv, why) ||
+      !SizeMatches("nu", sizes.nu, m->nu, why) || !SizeMatches("na", sizes.na, m->na, why)) {
+    return false;
+  }
   for (const ObjectReference& object : library.objects) {
     const int id = mj_name2id(m, object.type, object.name.c_str());
+    const char* type = mju_type2Str(object.type);
     if (id < 0) {
-      const char* type = mju_type2Str(object.type);
       *why = std::string("the model has no ") + (type ? type : "object") + " named '" + object.name + "'";
+      return false;
+    }
+    const int size = ObjectSize(m, object.type, id);
+    if (object.size >= 0 && size != object.size) {
+      *why = std::string("the ") + (type ? type : "object") + " '" + object.name + "' has size " +
+             std::to_string(size) + " in this model, the behavior code assumes " + std::to_string(object.size);
       return false;
     }
     ids->push_back(id);

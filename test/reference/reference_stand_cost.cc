@@ -1,8 +1,9 @@
-#include "runtime/tasks/stand/stand_task.h"
+#include "test/reference/reference_stand_cost.h"
 
 #include <mujoco/mujoco.h>
 
 namespace hmpc {
+namespace test {
 namespace {
 
 // Object ids, in the order of BehaviorLibrary::objects.
@@ -110,7 +111,7 @@ TermDefinition Term(const char* name, int offset, int dim, NormType type, double
 
 BehaviorLibrary MakeStandLibrary() {
   BehaviorLibrary library;
-  library.name = "stand (hand-written)";
+  library.name = "stand (hand-written reference)";
   library.robot_model = "humanoid/humanoid.xml";
   library.residual_dim = kResidualDim;
   library.parameter_dim = 1;
@@ -153,9 +154,10 @@ BehaviorLibrary MakeStandLibrary() {
 
 }  // namespace
 
-const BehaviorLibrary& StandBehaviorLibrary() {
+const BehaviorLibrary& ReferenceStandLibrary() {
   static const BehaviorLibrary library = MakeStandLibrary();
   return library;
 }
 
+}  // namespace test
 }  // namespace hmpc

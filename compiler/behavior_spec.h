@@ -1,0 +1,110 @@
+// A behavior file as written: what the loader read, with the place of everything, before inheritance is
+// resolved and names are checked against the model.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "compiler/diagnostics.h"
+#include "runtime/cost/behavior_library.h"
+#include "runtime/cost/norm.h"
+
+namespace hmpc {
+namespace compiler {
+
+/// An expression as text, with where it starts in the file.
+struct ExpressionText {
+  std::string text;
+  SourceLocation location;  ///< of the first character of `text`
+  bool present = false;
+};
+
+struct NormSpec {
+  Norm norm;
+  SourceLocation location;
+  bool present = false;
+};
+
+struct WeightSpec {
+  double value = 0;
+  double min = 0;
+  double max = 1e4;
+  SourceLocation location;
+  bool present = false;
+};
+
+/// A term in `terms` (all of residual, norm, weight) or in `override` (any of norm, weight).
+struct TermSpec {
+  std::string name;
+  SourceLocation location;
+  ExpressionText residual;
+  NormSpec norm;
+  WeightSpec weight;
+  bool dormant = false;  ///< weight 0 on purpose (the operator raises it): no warning
+};
+
+struct AlterationSpec {
+  ExpressionText target;  ///< a parameter name, mocap_pos(body) or mocap_quat(body)
+  ExpressionText value;
+};
+
+struct TransitionSpec {
+  SourceLocation location;
+  std::string to;
+  SourceLocation to_location;
+  ExpressionText condition;  ///< `when.residual`; not present for a transition on time alone
+  ConditionMeasure measure = ConditionMeasure::kL2;
+  Norm norm;
+  SourceLocation measure_location;
+  bool below = true;
+  double threshold = 0;
+  double dwell = 0;
+  std::vector<AlterationSpec> alterations;
+};
+
+struct NamedReference {
+  std::string name;
+  SourceLocation location;
+};
+
+struct ClassSpec {
+  std::string name;
+  SourceLocation location;
+  NamedReference extends;  ///< empty name: no parent
+  bool abstract = false;
+  std::vector<TermSpec> terms;
+  std::vector<TermSpec> overrides;
+  std::vector<NamedReference> removes;
+  std::vector<TransitionSpec> transitions;
+};
+
+enum class ParameterType { kScalar, kVector, kPosition };
+
+struct ParameterSpec {
+  std::string name;
+  SourceLocation location;
+  ParameterType type = ParameterType::kScalar;
+  std::vector<double> value;
+  std::string unit;
+  double min = -1e300;
+  double max = 1e300;
+};
+
+struct ResidualSpec {
+  std::string name;
+  SourceLocation location;
+  ExpressionText expression;
+};
+
+struct BehaviorSpec {
+  std::string file;
+  std::string name;  ///< the file's stem: the library's name
+  NamedReference robot;
+  NamedReference default_cost;
+  std::vector<ParameterSpec> parameters;
+  std::vector<ResidualSpec> residuals;
+  std::vector<ClassSpec> classes;
+};
+
+}  // namespace compiler
+}  // namespace hmpc

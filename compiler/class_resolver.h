@@ -1,0 +1,37 @@
+// Class inheritance (section IV-B of the seed): each concrete class flattened into the cost it defines.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "compiler/behavior_spec.h"
+
+namespace hmpc {
+namespace compiler {
+
+struct FlatTerm {
+  TermSpec term;       ///< residual, norm and weight after every override
+  std::string origin;  ///< the class that declared the term
+  std::vector<std::string> overridden_in;  ///< classes that changed it, from the root down
+};
+
+struct FlatTransition {
+  TransitionSpec transition;
+  std::string origin;
+};
+
+/// A concrete class with everything it inherits: terms in declaration order from the root class down, then
+/// transitions, its own first, then its parent's, and so on up.
+struct FlatCost {
+  std::string name;
+  SourceLocation location;
+  std::vector<FlatTerm> terms;
+  std::vector<FlatTransition> transitions;
+};
+
+/// Flattens every concrete class of `spec`. Reports missing parents, cycles, overrides and removals of terms
+/// that are not inherited, and terms added twice. Returns the costs in file order.
+std::vector<FlatCost> ResolveClasses(const BehaviorSpec& spec, Diagnostics* diagnostics);
+
+}  // namespace compiler
+}  // namespace hmpc

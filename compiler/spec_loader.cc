@@ -1,0 +1,399 @@
+#include "compiler/spec_loader.h"
+
+#include <cctype>
+
+namespace hmpc {
+namespace compiler {
+
+bool IsIdentifier(const std::string& name) {
+  if (name.empty() || name.size() > 64) return false;
+  if (!std::isalpha(static_cast<unsigned char>(name[0])) && name[0] != '_') return false;
+  for (char c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+  }
+  return true;
+}
+
+namespace {
+
+class SpecReader {
+ public:
+  SpecReader(const YamlSource& source, Diagnostics* diagnostics) : source_(source), d_(diagnostics) {}
+
+  void Read(BehaviorSpec* spec) {
+    spec->file = source_.file;
+    MappingReader top(source_, source_.root, "behavior file", d_);
+    ReadName(top.Required("robot"), "robot", &spec->robot);
+    ReadName(top.Required("default_cost"), "default_cost", &spec->default_cost);
+    std::string description;
+    const YAML::Node description_node = top.Optional("description");
+    if (description_node.IsDefined()) ReadString(source_, description_node, "description", d_, &description);
+    const YAML::Node parameters = top.Optional("parameters");
+    if (parameters.IsDefined()) ReadParameters(parameters, spec);
+    const YAML::Node residuals = top.Optional("residuals");
+    if (residuals.IsDefined()) ReadResiduals(residuals, spec);
+    const YAML::Node classes = top.Required("classes");
+    if (classes.IsDefined()) ReadClasses(classes, spec);
+    top.Finish();
+  }
+
+ private:
+  void ReadName(const YAML::Node& node, const std::string& what, NamedReference* out) {
+    if (!node.IsDefined()) return;
+    out->location = source_.Where(node);
+    ReadString(source_, node, what, d_, &out->name);
+  }
+
+  // Iterates a mapping of named entries, checking each key is an identifier.
+  template <typename F>
+  void ForEachNamed(const YAML::Node& node, const std::string& what, F f) {
+    if (!node.IsMap()) {
+      d_->Error(source_.Where(node), what + ": expected a mapping of names, found " + NodeKind(node));
+      return;
+    }
+    std::vector<std::string> seen;
+    for (const auto& item : node) {
+      if (!item.first.IsScalar() || !IsIdentifier(item.first.Scalar())) {
+        d_->Error(source_.Where(item.first),
+                  what + ": '" + (item.first.IsScalar() ? item.first.Scalar() : NodeKind(item.first)) +
+                      "' is not a valid name (letters, digits and '_', not starting with a digit)");
+        continue;
+      }
+      const std::string& name = item.first.Scalar();
+      bool duplicate = false;
+      for (const std::string& s : seen) duplicate = duplicate || s == name;
+      if (duplicate) {
+        d_->Error(source_.Where(item.first), what + ": '" + name + "' is defined twice");
+        continue;
+      }
+      seen.push_back(name);
+      f(name, source_.Where(item.first), item.second);
+    }
+  }
+
+  ExpressionText ReadExpression(const YAML::Node& node, const std::string& what) {
+    ExpressionText e;
+    if (!node.IsDefined()) return e;
+    if (!node.IsScalar()) {
+      d_->Error(source_.Where(node), what + ": expected an expression (a string), found " + NodeKind(node));
+      return e;
+    }
+    e.text = node.Scalar();
+    e.location = source_.WhereInScalar(node, 0);
+    e.present = true;
+    return e;
+  }
+
+  void ReadParameters(const YAML::Node& node, BehaviorSpec* spec) {
+    ForEachNamed(node, "parameters", [&](const std::string& name, const SourceLocation& where, const YAML::Node& value) {
+      ParameterSpec p;
+      p.name = name;
+      p.location = where;
+      const std::string what = "parameter '" + name + "'";
+      bool typed = false;
+      if (value.IsMap()) {
+        MappingReader r(source_, value, what, d_);
+        ReadNumbers(source_, r.Required("value"), what + " value", d_, &p.value);
+        const YAML::Node type = r.Optional("type");
+        if (type.IsDefined()) {
+          std::string t;
+          if (ReadString(source_, type, what + " type", d_, &t)) {
+            typed = true;
+            if (t == "scalar") {
+              p.type = ParameterType::kScalar;
+            } else if (t == "vector") {
+              p.type = ParameterType::kVector;
+            } else if (t == "position") {
+              p.type = ParameterType::kPosition;
+            } else {
+              d_->Error(source_.Where(type), what + ": unknown type '" + t + "'; valid: scalar, vector, position");
+              typed = false;
+            }
+          }
+        }
+        const YAML::Node unit = r.Optional("unit");
+        if (unit.IsDefined()) ReadString(source_, unit, what + " unit", d_, &p.unit);
+        const YAML::Node min = r.Optional("min"), max = r.Optional("max");
+        if (min.IsDefined()) ReadNumber(source_, min, what + " min", d_, &p.min);
+        if (max.IsDefined()) ReadNumber(source_, max, what + " max", d_, &p.max);
+        std::string description;
+        const YAML::Node desc = r.Optional("description");
+        if (desc.IsDefined()) ReadString(source_, desc, what + " description", d_, &description);
+        r.Finish();
+      } else {
+        ReadNumbers(source_, value, what, d_, &p.value);
+      }
+      if (!typed) p.type = p.value.size() == 1 ? ParameterType::kScalar : ParameterType::kVector;
+      if (p.type == ParameterType::kScalar && p.value.size() != 1) {
+        d_->Error(where, what + ": a scalar has one value, found " + std::to_string(p.value.size()));
+      }
+      if (p.type == ParameterType::kPosition && p.value.size() != 3) {
+        d_->Error(where, what + ": a position has three values (x, y, z), found " + std::to_string(p.value.size()));
+      }
+      if (!(p.min <= p.max)) d_->Error(where, what + ": min is larger than max");
+      for (double v : p.value) {
+        if (!(p.min <= v && v <= p.max)) {
+          d_->Error(where, what + ": value " + std::to_string(v) + " is outside [min, max]");
+          break;
+        }
+      }
+      spec->parameters.push_back(p);
+    });
+  }
+
+  void ReadResiduals(const YAML::Node& node, BehaviorSpec* spec) {
+    ForEachNamed(node, "residuals", [&](const std::string& name, const SourceLocation& where, const YAML::Node& value) {
+      ResidualSpec r;
+      r.name = name;
+      r.location = where;
+      r.expression = ReadExpression(value, "residual '" + name + "'");
+      if (r.expression.present) spec->residuals.push_back(r);
+    });
+  }
+
+  NormSpec ReadNorm(const YAML::Node& node, const std::string& what) {
+    NormSpec n;
+    n.location = source_.Where(node);
+    std::string type_name;
+    if (node.IsMap()) {
+      MappingReader r(source_, node, what + " norm", d_);
+      // A fresh node: assigning to a YAML::Node would overwrite the document's node it refers to.
+      const YAML::Node type_node = r.Required("type");
+      if (!type_node.IsDefined() || !ReadString(source_, type_node, what + " norm type", d_, &type_name)) return n;
+      if (!NormTypeFromName(type_name, &n.norm.type)) {
+        d_->Error(source_.Where(type_node), what + ": unknown norm '" + type_name + "'" + SuggestName(type_name, AllNormNames()));
+        return n;
+      }
+      const std::vector<std::string> names = NormParameterNames(n.norm.type);
+      bool complete = true;
+      for (size_t i = 0; i < names.size(); i++) {
+        const YAML::Node v = r.Required(names[i]);
+        complete = v.IsDefined() &&
+                   ReadNumber(source_, v, what + " norm parameter " + names[i], d_, &n.norm.parameter[i]) && complete;
+      }
+      r.Finish();
+      if (!complete) return n;
+    } else {
+      if (!ReadString(source_, node, what + " norm", d_, &type_name)) return n;
+      if (!NormTypeFromName(type_name, &n.norm.type)) {
+        d_->Error(source_.Where(node), what + ": unknown norm '" + type_name + "'" + SuggestName(type_name, AllNormNames()));
+        return n;
+      }
+      const std::vector<std::string> names = NormParameterNames(n.norm.type);
+      if (!names.empty()) {
+        std::string list;
+        for (const std::string& p : names) list += " " + p + ": ...,";
+        list.pop_back();
+        d_->Error(source_.Where(node), what + ": norm " + type_name + " has parameters; write {type: " + type_name + "," + list + "}");
+        return n;
+      }
+    }
+    std::string why;
+    if (!ValidateNorm(n.norm, &why)) {
+      d_->Error(source_.Where(node), what + ": " + why);
+      return n;
+    }
+    n.present = true;
+    return n;
+  }
+
+  WeightSpec ReadWeight(const YAML::Node& node, const std::string& what) {
+    WeightSpec w;
+    w.location = source_.Where(node);
+    bool has_max = false;
+    if (node.IsMap()) {
+      MappingReader r(source_, node, what + " weight", d_);
+      const YAML::Node value = r.Required("value");
+      if (value.IsDefined() && !ReadNumber(source_, value, what + " weight value", d_, &w.value)) return w;
+      const YAML::Node min = r.Optional("min"), max = r.Optional("max");
+      if (min.IsDefined() && !ReadNumber(source_, min, what + " weight min", d_, &w.min)) return w;
+      if (max.IsDefined()) {
+        if (!ReadNumber(source_, max, what + " weight max", d_, &w.max)) return w;
+        has_max = true;
+      }
+      r.Finish();
+      if (!value.IsDefined()) return w;
+    } else if (!ReadNumber(source_, node, what + " weight", d_, &w.value)) {
+      return w;
+    }
+    if (!has_max && w.value > w.max) {
+      d_->Error(w.location, what + ": weight " + std::to_string(w.value) +
+                                " is above the default maximum 1e4; give {value: ..., max: ...}");
+      return w;
+    }
+    if (w.min < 0) d_->Error(w.location, what + ": weights cannot be negative (min " + std::to_string(w.min) + ")");
+    if (!(w.min <= w.value && w.value <= w.max)) {
+      d_->Error(w.location, what + ": weight " + std::to_string(w.value) + " is outside its range [" +
+                                std::to_string(w.min) + ", " + std::to_string(w.max) + "]");
+      return w;
+    }
+    w.present = true;
+    return w;
+  }
+
+  void ReadTerms(const YAML::Node& node, const std::string& class_name, bool overriding, std::vector<TermSpec>* out) {
+    const std::string section = "class '" + class_name + "' " + (overriding ? "override" : "terms");
+    ForEachNamed(node, section, [&](const std::string& name, const SourceLocation& where, const YAML::Node& value) {
+      TermSpec t;
+      t.name = name;
+      t.location = where;
+      const std::string what = "term '" + name + "'";
+      MappingReader r(source_, value, what, d_);
+      if (!r.ok()) return;
+      const YAML::Node residual = overriding ? YAML::Node(YAML::NodeType::Undefined) : r.Required("residual");
+      const YAML::Node norm = overriding ? r.Optional("norm") : r.Required("norm");
+      const YAML::Node weight = overriding ? r.Optional("weight") : r.Required("weight");
+      const YAML::Node dormant = r.Optional("dormant");
+      if (residual.IsDefined()) t.residual = ReadExpression(residual, what + " residual");
+      if (norm.IsDefined()) t.norm = ReadNorm(norm, what);
+      if (weight.IsDefined()) t.weight = ReadWeight(weight, what);
+      if (dormant.IsDefined()) ReadBool(source_, dormant, what + " dormant", d_, &t.dormant);
+      if (overriding && !norm.IsDefined() && !weight.IsDefined() && !dormant.IsDefined()) {
+        d_->Error(where, what + ": an override changes norm, weight or dormant; none given");
+      }
+      r.Finish();
+      out->push_back(t);
+    });
+  }
+
+  void ReadTransitions(const YAML::Node& node, const std::string& class_name, std::vector<TransitionSpec>* out) {
+    if (!node.IsSequence()) {
+      d_->Error(source_.Where(node), "class '" + class_name + "' transitions: expected a list (they are tried in order), found " +
+                                         NodeKind(node));
+      return;
+    }
+    int number = 0;
+    for (const YAML::Node& item : node) {
+      number++;
+      const std::string what = "class '" + class_name + "' transition " + std::to_string(number);
+      TransitionSpec t;
+      t.location = source_.Where(item);
+      MappingReader r(source_, item, what, d_);
+      if (!r.ok()) continue;
+      const YAML::Node to = r.Required("to");
+      if (to.IsDefined()) {
+        t.to_location = source_.Where(to);
+        ReadString(source_, to, what + " to", d_, &t.to);
+      }
+      const YAML::Node when = r.Optional("when");
+      const YAML::Node after = r.Optional("after");
+      const YAML::Node alter = r.Optional("alter");
+      if (after.IsDefined() && ReadNumber(source_, after, what + " after", d_, &t.dwell) && t.dwell < 0) {
+        d_->Error(source_.Where(after), what + ": 'after' is a time in seconds, it cannot be negative");
+      }
+      if (!when.IsDefined() && !after.IsDefined()) {
+        d_->Error(t.location, what + ": needs 'when' (a condition), 'after' (seconds in the cost), or both");
+      }
+      if (when.IsDefined()) ReadCondition(when, what, &t);
+      if (alter.IsDefined()) {
+        if (!alter.IsMap()) {
+          d_->Error(source_.Where(alter), what + " alter: expected a mapping of target: expression, found " + NodeKind(alter));
+        } else {
+          for (const auto& a : alter) {
+            AlterationSpec s;
+            s.target = ReadExpression(a.first, what + " alteration target");
+            s.value = ReadExpression(a.second, what + " alteration value");
+            if (s.target.present && s.value.present) t.alterations.push_back(s);
+          }
+        }
+      }
+      r.Finish();
+      out->push_back(t);
+    }
+  }
+
+  void ReadCondition(const YAML::Node& node, const std::string& what, TransitionSpec* t) {
+    MappingReader r(source_, node, what + " when", d_);
+    if (!r.ok()) return;
+    t->condition = ReadExpression(r.Required("residual"), what + " residual");
+    const YAML::Node measure = r.Optional("norm");
+    t->measure_location = source_.Where(node);
+    if (measure.IsDefined()) {
+      t->measure_location = source_.Where(measure);
+      if (measure.IsScalar() && measure.Scalar() == "l2") {
+        t->measure = ConditionMeasure::kL2;
+      } else if (measure.IsScalar() && measure.Scalar() == "max_abs") {
+        t->measure = ConditionMeasure::kMaxAbs;
+      } else if (measure.IsScalar() && measure.Scalar() == "value") {
+        t->measure = ConditionMeasure::kValue;
+      } else if (measure.IsScalar() && !measure.Scalar().empty()) {
+        NormType type;
+        if (!NormTypeFromName(measure.Scalar(), &type)) {
+          std::vector<std::string> valid = {"l2", "max_abs", "value"};
+          for (const std::string& n : AllNormNames()) valid.push_back(n);
+          d_->Error(source_.Where(measure), what + ": unknown condition norm '" + measure.Scalar() + "'" +
+                                                SuggestName(measure.Scalar(), valid));
+        } else {
+          const NormSpec n = ReadNorm(measure, what);
+          t->measure = ConditionMeasure::kNorm;
+          t->norm = n.norm;
+        }
+      } else {
+        const NormSpec n = ReadNorm(measure, what);
+        t->measure = ConditionMeasure::kNorm;
+        t->norm = n.norm;
+      }
+    }
+    const YAML::Node below = r.Optional("below"), above = r.Optional("above");
+    if (below.IsDefined() == above.IsDefined()) {
+      d_->Error(source_.Where(node), what + ": give exactly one of 'below' and 'above' (the threshold)");
+    } else {
+      t->below = below.IsDefined();
+      ReadNumber(source_, t->below ? below : above, what + (t->below ? " below" : " above"), d_, &t->threshold);
+    }
+    r.Finish();
+  }
+
+  void ReadClasses(const YAML::Node& node, BehaviorSpec* spec) {
+    ForEachNamed(node, "classes", [&](const std::string& name, const SourceLocation& where, const YAML::Node& value) {
+      ClassSpec c;
+      c.name = name;
+      c.location = where;
+      const std::string what = "class '" + name + "'";
+      MappingReader r(source_, value, what, d_);
+      if (!r.ok()) return;
+      const YAML::Node extends = r.Optional("extends");
+      if (extends.IsDefined()) ReadName(extends, what + " extends", &c.extends);
+      const YAML::Node abstract = r.Optional("abstract");
+      if (abstract.IsDefined()) ReadBool(source_, abstract, what + " abstract", d_, &c.abstract);
+      std::string description;
+      const YAML::Node desc = r.Optional("description");
+      if (desc.IsDefined()) ReadString(source_, desc, what + " description", d_, &description);
+      const YAML::Node terms = r.Optional("terms");
+      if (terms.IsDefined() && !terms.IsNull()) ReadTerms(terms, name, false, &c.terms);
+      const YAML::Node overrides = r.Optional("override");
+      if (overrides.IsDefined()) ReadTerms(overrides, name, true, &c.overrides);
+      const YAML::Node removes = r.Optional("remove");
+      if (removes.IsDefined()) {
+        if (!removes.IsSequence()) {
+          d_->Error(source_.Where(removes), what + " remove: expected a list of term names, found " + NodeKind(removes));
+        } else {
+          for (const YAML::Node& item : removes) {
+            NamedReference ref;
+            ReadName(item, what + " remove", &ref);
+            if (!ref.name.empty()) c.removes.push_back(ref);
+          }
+        }
+      }
+      const YAML::Node transitions = r.Optional("transitions");
+      if (transitions.IsDefined()) ReadTransitions(transitions, name, &c.transitions);
+      r.Finish();
+      spec->classes.push_back(c);
+    });
+  }
+
+  const YamlSource& source_;
+  Diagnostics* d_;
+};
+
+}  // namespace
+
+bool ReadBehaviorSpec(const YamlSource& source, Diagnostics* diagnostics, BehaviorSpec* spec) {
+  const int errors_before = diagnostics->error_count();
+  SpecReader reader(source, diagnostics);
+  reader.Read(spec);
+  return diagnostics->error_count() == errors_before;
+}
+
+}  // namespace compiler
+}  // namespace hmpc
