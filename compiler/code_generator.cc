@@ -1,5 +1,6 @@
 #include "compiler/code_generator.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -119,6 +120,8 @@ class ExpressionEmitter {
     cache_.clear();
   }
   std::string& code() { return code_; }
+  /// Makes `key` resolve to the existing local `name` (a value computed outside this block).
+  void Seed(const std::string& key, const std::string& name) { cache_[key] = name; }
 
   // The name of a local that holds `e` (indexable: e[i], row-major for matrices).
   std::string Emit(const TypedExpression& e) {
@@ -267,7 +270,7 @@ class ExpressionEmitter {
         int offset = 0;
         for (size_t k = 0; k < a.size(); k++) {
           const int size = e.args[k].shape.size();
-          Line("mju_copy(" + name + " + " + Int(offset) + ", " + a[k] + ", " + Int(size) + ");");
+          Line("hmpc::generated::Copy(" + name + " + " + Int(offset) + ", " + a[k] + ", " + Int(size) + ");");
           offset += size;
         }
         return name;
@@ -423,23 +426,99 @@ class Generator {
     if (uses_parameters) out_ += "  (void)parameter;\n";
   }
 
+  // Whether computing `e` is more than pointing at mjData or copying a few values: such subexpressions are
+  // worth computing once when several residual slots share them.
+  static bool WorthSharing(const TypedExpression& e) {
+    switch (e.op) {
+      case Op::kConstant: case Op::kParameter: case Op::kQpos: case Op::kQvel: case Op::kCtrl: case Op::kAct:
+      case Op::kTime: case Op::kTimeInCost: case Op::kGravity: case Op::kPos: case Op::kMat: case Op::kAxis:
+      case Op::kSubtreeCom: case Op::kSubtreeLinvel: case Op::kJointQpos: case Op::kJointQvel:
+      case Op::kActuatorCtrl: case Op::kSensor: case Op::kSelect:
+        return false;
+      default:
+        return true;
+    }
+  }
+
+  struct Shared {
+    const TypedExpression* expression;
+    std::vector<int> slots;
+    std::string name;
+  };
+
+  // Post-order (children first), so that a shared value's shared parts are computed before it.
+  static void Collect(const TypedExpression& e, int slot, std::vector<Shared>* all) {
+    for (const TypedExpression& a : e.args) Collect(a, slot, all);
+    if (!WorthSharing(e)) return;
+    for (Shared& s : *all) {
+      if (s.expression->key == e.key) {
+        if (s.slots.back() != slot) s.slots.push_back(slot);
+        return;
+      }
+    }
+    all->push_back({&e, {slot}, ""});
+  }
+
+  static std::string AnyUses(const std::vector<int>& slots) {
+    std::string condition;
+    for (int k : slots) condition += (condition.empty() ? "" : " || ") + std::string("kUses[cost][") + Int(k) + "]";
+    return condition;
+  }
+
   void ResidualFunction() {
     out_ += "void Residual(const mjModel* m, mjData* d, const hmpc::ResidualContext& context, double* r) {\n";
     out_ += "  const int cost = context.cost_index;\n";
-    out_ += "  if (cost < 0 || cost >= kCostCount) {\n    mju_zero(r, kResidualDim);\n    return;\n  }\n";
+    out_ += "  if (cost < 0 || cost >= kCostCount) {\n    hmpc::generated::Zero(r, kResidualDim);\n    return;\n  }\n";
     Prologue(true);
     out_ += "  if (kNeedsAcceleration[cost]) mj_rnePostConstraint(m, d);\n";
     out_ += "  if (kNeedsSubtreeVelocity[cost]) mj_subtreeVel(m, d);\n";
+
+    std::vector<Shared> all;
+    for (size_t i = 0; i < b_.slots.size(); i++) Collect(b_.slots[i].expression, static_cast<int>(i), &all);
+    // Values used by several slots, except parts of a larger shared value used by the same slots (a key
+    // contains the keys of its parts).
+    std::vector<Shared> shared;
+    for (const Shared& s : all) {
+      if (s.slots.size() < 2) continue;
+      bool part = false;
+      for (const Shared& t : all) {
+        part = part || (&t != &s && t.slots == s.slots && t.expression->key.size() > s.expression->key.size() &&
+                        t.expression->key.find(s.expression->key) != std::string::npos);
+      }
+      if (!part) shared.push_back(s);
+    }
+    for (size_t k = 0; k < shared.size(); k++) {
+      Shared& s = shared[k];
+      s.name = "shared" + Int(static_cast<int>(k));
+      const int dim = s.expression->shape.size();
+      std::string users;
+      for (int slot : s.slots) users += (users.empty() ? "" : ", ") + b_.slots[slot].label;
+      out_ += "\n  // Shared by " + users + "\n";
+      out_ += "  double " + s.name + "[" + Int(dim) + "] = {};\n";
+      out_ += "  if (" + AnyUses(s.slots) + ") {\n";
+      ExpressionEmitter emitter(object_names_, &counter_);
+      emitter.Begin("    ");
+      for (size_t j = 0; j < k; j++) emitter.Seed(shared[j].expression->key, shared[j].name);
+      const std::string value = emitter.Emit(*s.expression);
+      out_ += emitter.code();
+      out_ += "    hmpc::generated::Copy(" + s.name + ", " + value + ", " + Int(dim) + ");\n  }\n";
+    }
+
     for (size_t i = 0; i < b_.slots.size(); i++) {
-      const ResidualSlot& s = b_.slots[i];
-      out_ += "\n  // " + s.label + ": " + OneLine(s.text) + "\n";
+      const ResidualSlot& slot = b_.slots[i];
+      out_ += "\n  // " + slot.label + ": " + OneLine(slot.text) + "\n";
       out_ += "  if (kUses[cost][" + Int(static_cast<int>(i)) + "]) {\n";
       ExpressionEmitter emitter(object_names_, &counter_);
       emitter.Begin("    ");
-      const std::string value = emitter.Emit(s.expression);
+      for (const Shared& s : shared) {
+        if (std::find(s.slots.begin(), s.slots.end(), static_cast<int>(i)) != s.slots.end()) {
+          emitter.Seed(s.expression->key, s.name);
+        }
+      }
+      const std::string value = emitter.Emit(slot.expression);
       out_ += emitter.code();
-      out_ += "    mju_copy(r + " + Int(s.offset) + ", " + value + ", " + Int(s.dim) + ");\n";
-      out_ += "  } else {\n    mju_zero(r + " + Int(s.offset) + ", " + Int(s.dim) + ");\n  }\n";
+      out_ += "    hmpc::generated::Copy(r + " + Int(slot.offset) + ", " + value + ", " + Int(slot.dim) + ");\n";
+      out_ += "  } else {\n    hmpc::generated::Zero(r + " + Int(slot.offset) + ", " + Int(slot.dim) + ");\n  }\n";
     }
     out_ += "}\n\n";
   }
@@ -460,7 +539,7 @@ class Generator {
         emitter.Begin("      ");
         const std::string value = emitter.Emit(t.condition);
         out_ += emitter.code();
-        out_ += "      mju_copy(c, " + value + ", " + Int(t.definition.condition_dim) + ");\n      return;\n    }\n";
+        out_ += "      hmpc::generated::Copy(c, " + value + ", " + Int(t.definition.condition_dim) + ");\n      return;\n    }\n";
       }
     }
     out_ += "    default:\n      return;\n  }\n}\n\n";
@@ -494,7 +573,7 @@ class Generator {
           emitter.code() += "      double " + copy + "[" + Int(dim) + "];  // " +
                             OneLine(t.definition.alterations[k].target) + " = " +
                             OneLine(t.definition.alterations[k].expression) + "\n";
-          emitter.code() += "      mju_copy(" + copy + ", " + v + ", " + Int(dim) + ");\n";
+          emitter.code() += "      hmpc::generated::Copy(" + copy + ", " + v + ", " + Int(dim) + ");\n";
           values.push_back(copy);
         }
         out_ += emitter.code();
@@ -509,7 +588,7 @@ class Generator {
             target = a.target == CompiledAlteration::Target::kMocapPos ? "d->mocap_pos + 3 * " + mocap
                                                                         : "d->mocap_quat + 4 * " + mocap;
           }
-          out_ += "      mju_copy(" + target + ", " + values[k] + ", " + Int(dim) + ");\n";
+          out_ += "      hmpc::generated::Copy(" + target + ", " + values[k] + ", " + Int(dim) + ");\n";
         }
         out_ += "      return;\n    }\n";
       }

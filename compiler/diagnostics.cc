@@ -1,18 +1,32 @@
 #include "compiler/diagnostics.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "runtime/util/json_writer.h"
 
 namespace hmpc {
 namespace compiler {
 
+// An inherited term is checked once per cost that has it; its errors are reported once.
+bool Diagnostics::Seen(Severity severity, const SourceLocation& where, const std::string& message) const {
+  for (const Diagnostic& d : all_) {
+    if (d.severity == severity && d.location.file == where.file && d.location.line == where.line &&
+        d.location.column == where.column && d.message == message) {
+      return true;
+    }
+  }
+  return false;
+}
+
 void Diagnostics::Error(const SourceLocation& where, const std::string& message) {
+  if (Seen(Severity::kError, where, message)) return;
   all_.push_back({Severity::kError, where, message});
   error_count_++;
 }
 
 void Diagnostics::Warning(const SourceLocation& where, const std::string& message) {
+  if (Seen(Severity::kWarning, where, message)) return;
   all_.push_back({Severity::kWarning, where, message});
 }
 
@@ -72,6 +86,12 @@ std::string Diagnostics::FormatJson() const {
     first = false;
   }
   return out + "]";
+}
+
+std::string FormatNumber(double v) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", v);
+  return text;
 }
 
 std::string SuggestName(const std::string& name, const std::vector<std::string>& candidates) {

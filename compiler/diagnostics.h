@@ -38,9 +38,13 @@ class Diagnostics {
   std::string FormatJson() const;
 
  private:
+  bool Seen(Severity severity, const SourceLocation& where, const std::string& message) const;
   std::vector<Diagnostic> all_;
   int error_count_ = 0;
 };
+
+/// A number as people write it in messages: 0.1, 2, 1e+04.
+std::string FormatNumber(double v);
 
 /// " (did you mean 'x'?)" when a candidate is close to `name`, else "; valid: a, b, c" (at most 12 listed).
 std::string SuggestName(const std::string& name, const std::vector<std::string>& candidates);

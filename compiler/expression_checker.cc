@@ -309,9 +309,15 @@ class Checker {
   };
 
   ObjectArgument Object(const Expression& call, const Expression& arg, const std::vector<mjtObj>& allowed) {
+    // Geoms are taken only as geom:NAME (a geom often shares its body's name), so a bare name means the rest.
+    std::vector<mjtObj> bare;
+    for (mjtObj t : allowed) {
+      if (t != mjOBJ_GEOM || allowed.size() == 1) bare.push_back(t);
+    }
+    const std::vector<mjtObj>& listed = arg.kind == Expression::Kind::kTypedName ? allowed : bare;
     std::string allowed_words;
-    for (size_t i = 0; i < allowed.size(); i++) {
-      allowed_words += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + std::string(ObjectTypeWord(allowed[i]));
+    for (size_t i = 0; i < listed.size(); i++) {
+      allowed_words += (i == 0 ? "" : i + 1 == listed.size() ? " or " : ", ") + std::string(ObjectTypeWord(listed[i]));
     }
     if (arg.kind == Expression::Kind::kTypedName) {
       mjtObj type = mjOBJ_UNKNOWN;
@@ -333,8 +339,7 @@ class Checker {
     }
     std::vector<ObjectArgument> found;
     std::vector<std::string> candidates;
-    for (mjtObj t : allowed) {
-      if (t == mjOBJ_GEOM && allowed.size() > 1) continue;  // geoms only as geom:NAME
+    for (mjtObj t : bare) {
       const int index = model_.Find(t, arg.name);
       if (index >= 0) found.push_back({t, index, arg.name});
       const std::vector<std::string>& names = model_.Names(t);
@@ -434,6 +439,9 @@ class Checker {
       return ObjectNode(Op::kSensor, Vector(dim), o, dim);
     }
 
+    bool known = false;
+    for (const std::string& name : BuiltinFunctions()) known = known || name == f;
+    if (!known) Fail(e, "unknown function '" + f + "'" + SuggestName(f, BuiltinFunctions()));
     std::vector<TypedExpression> args;
     for (const auto& a : e.args) args.push_back(Check(*a));
     auto vector_arg = [&](size_t i, int rows) {
@@ -474,7 +482,7 @@ class Checker {
     if (f == "atan2" || f == "min" || f == "max") {
       Arity(e, 2);
       vector_arg(0, -1);
-      vector_arg(1, args[0].shape.rows);
+      if (!args[1].shape.is_scalar()) vector_arg(1, args[0].shape.rows);
       const Shape shape = args[0].shape;
       return Node(f == "atan2" ? Op::kAtan2 : f == "min" ? Op::kMin : Op::kMax, shape, f, std::move(args));
     }

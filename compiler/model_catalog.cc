@@ -1,6 +1,8 @@
 #include "compiler/model_catalog.h"
 
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include "runtime/model/model_search_path.h"
@@ -74,6 +76,18 @@ bool LoadModelCatalog(const std::string& file, const std::string& spec_directory
   std::ifstream in(path, std::ios::binary);
   std::ostringstream bytes;
   bytes << in.rdbuf();
+  // Checking many specs against one robot (hmpc check behaviors/*.yaml) loads it once: MuJoCo's compiler takes
+  // most of a check's time. The cache is keyed by path and content, so an edited model is loaded again.
+  static std::mutex cache_mutex;
+  static std::map<std::string, ModelCatalog> cache;
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex);
+    const auto cached = cache.find(path);
+    if (cached != cache.end() && cached->second.text == bytes.str()) {
+      *catalog = cached->second;
+      return true;
+    }
+  }
   catalog->path = path;
   catalog->text = bytes.str();
 
@@ -105,6 +119,8 @@ bool LoadModelCatalog(const std::string& file, const std::string& spec_directory
   catalog->body_is_mocap.clear();
   for (int b = 0; b < m->nbody; b++) catalog->body_is_mocap.push_back(m->body_mocapid[b] >= 0);
   mj_deleteModel(m);
+  std::lock_guard<std::mutex> lock(cache_mutex);
+  cache[path] = *catalog;
   return true;
 }
 

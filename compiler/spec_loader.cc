@@ -132,8 +132,9 @@ class SpecReader {
       }
       if (!(p.min <= p.max)) d_->Error(where, what + ": min is larger than max");
       for (double v : p.value) {
-        if (!(p.min <= v && v <= p.max)) {
-          d_->Error(where, what + ": value " + std::to_string(v) + " is outside [min, max]");
+        if (v < p.min || v > p.max) {
+          d_->Error(where, what + ": value " + FormatNumber(v) + (v < p.min ? " is below min " + FormatNumber(p.min)
+                                                                             : " is above max " + FormatNumber(p.max)));
           break;
         }
       }
@@ -217,14 +218,17 @@ class SpecReader {
       return w;
     }
     if (!has_max && w.value > w.max) {
-      d_->Error(w.location, what + ": weight " + std::to_string(w.value) +
+      d_->Error(w.location, what + ": weight " + FormatNumber(w.value) +
                                 " is above the default maximum 1e4; give {value: ..., max: ...}");
       return w;
     }
-    if (w.min < 0) d_->Error(w.location, what + ": weights cannot be negative (min " + std::to_string(w.min) + ")");
+    if (w.min < 0) {
+      d_->Error(w.location, what + ": weights cannot be negative (min " + FormatNumber(w.min) + ")");
+      return w;
+    }
     if (!(w.min <= w.value && w.value <= w.max)) {
-      d_->Error(w.location, what + ": weight " + std::to_string(w.value) + " is outside its range [" +
-                                std::to_string(w.min) + ", " + std::to_string(w.max) + "]");
+      d_->Error(w.location, what + ": weight " + FormatNumber(w.value) + " is outside its range [" +
+                                FormatNumber(w.min) + ", " + FormatNumber(w.max) + "]");
       return w;
     }
     w.present = true;

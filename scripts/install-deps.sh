@@ -10,6 +10,8 @@ packages=(
   liblcm-dev liblcm-bin
   catch2
   iproute2 util-linux
+  # The test that keeps spec/behavior.schema.json true to the loader validates with them.
+  python3 python3-yaml python3-jsonschema
 )
 
 missing=()

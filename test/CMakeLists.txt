@@ -5,5 +5,11 @@ file(GLOB HMPC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc $
 add_executable(hmpc_tests ${HMPC_TEST_SOURCES})
 target_link_libraries(hmpc_tests PRIVATE hmpc_runtime hmpc_compiler hmpc_behaviors Catch2::Catch2)
 target_include_directories(hmpc_tests PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(hmpc_tests PRIVATE HMPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # One ctest entry per Catch2 test case, so `ctest` reports each by name.
 catch_discover_tests(hmpc_tests)
+
+# The JSON Schema of the behavior format agrees with the loader (python3-jsonschema, python3-yaml).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME "behavior JSON Schema accepts the project's behaviors and rejects malformed specs"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py ${CMAKE_SOURCE_DIR})

@@ -7,6 +7,16 @@
 namespace hmpc {
 namespace generated {
 
+/// to[0, n) = from[0, n). Inline, unlike mju_copy: generated code copies many short vectors.
+inline void Copy(double* to, const double* from, int n) {
+  for (int i = 0; i < n; i++) to[i] = from[i];
+}
+
+/// to[0, n) = 0.
+inline void Zero(double* to, int n) {
+  for (int i = 0; i < n; i++) to[i] = 0;
+}
+
 /// Offset from the closest point of segment [a, b] to p, in the ground plane (2 values).
 inline void SegmentOffsetXY(const double* p, const double* a, const double* b, double* out) {
   const double ab[2] = {b[0] - a[0], b[1] - a[1]};

@@ -1,0 +1,24 @@
+#include "test/compiler_fixtures.h"
+
+namespace hmpc {
+namespace test {
+
+CompileResult CompileSpec(const std::string& yaml) {
+  CompileResult result;
+  result.ok = compiler::CompileBehaviorText("spec.yaml", yaml, &result.diagnostics, &result.behavior);
+  return result;
+}
+
+bool HasDiagnostic(const CompileResult& result, compiler::Severity severity, int line, int column,
+                   const std::string& substring) {
+  for (const compiler::Diagnostic& d : result.diagnostics.all()) {
+    if (d.severity == severity && d.location.line == line && (column == 0 || d.location.column == column) &&
+        d.message.find(substring) != std::string::npos) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace test
+}  // namespace hmpc

@@ -1,0 +1,167 @@
+// What the compiler makes of a valid spec: inheritance, expression shapes, the residual layout, transitions,
+// and deterministic output.
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "compiler/code_generator.h"
+#include "compiler/explain.h"
+#include "test/compiler_fixtures.h"
+
+namespace hmpc {
+namespace {
+
+const compiler::CompiledCost& Cost(const compiler::CompiledBehavior& b, const std::string& name) {
+  for (const compiler::CompiledCost& c : b.costs) {
+    if (c.name == name) return c;
+  }
+  FAIL("no cost " << name);
+  throw std::logic_error("unreachable");
+}
+
+std::vector<std::string> TermNames(const compiler::CompiledCost& c) {
+  std::vector<std::string> names;
+  for (const compiler::CompiledTerm& t : c.terms) names.push_back(t.definition.name);
+  return names;
+}
+
+const char* const kHierarchy =
+    "robot: humanoid/humanoid.xml\n"
+    "default_cost: leaf\n"
+    "classes:\n"
+    "  root:\n"
+    "    abstract: true\n"
+    "    terms:\n"
+    "      torque: {residual: ctrl, norm: quadratic, weight: 1}\n"
+    "      velocity: {residual: qvel, norm: quadratic, weight: 2}\n"
+    "      height: {residual: pos(torso).z - 1.2, norm: {type: smooth_abs, a: 0.1}, weight: 3}\n"
+    "    transitions:\n"
+    "      - {to: leaf, after: 5}\n"
+    "  middle:\n"
+    "    extends: root\n"
+    "    abstract: true\n"
+    "    override:\n"
+    "      velocity: {weight: 20}\n"
+    "    remove: [torque]\n"
+    "    terms:\n"
+    "      head: {residual: pos(head).xy, norm: quadratic, weight: 4}\n"
+    "    transitions:\n"
+    "      - {to: other, after: 1}\n"
+    "  leaf:\n"
+    "    extends: middle\n"
+    "    override:\n"
+    "      height: {norm: {type: cosh, a: 0.5}}\n"
+    "      velocity: {weight: {value: 30, min: 1, max: 50}}\n"
+    "    terms:\n"
+    "      torque: {residual: ctrl, norm: quadratic, weight: 7}\n"
+    "    transitions:\n"
+    "      - to: other\n"
+    "        when: {residual: time_in_cost, norm: value, above: 0.5}\n"
+    "  other:\n"
+    "    extends: root\n";
+
+}  // namespace
+
+TEST_CASE("inheritance: overrides, removals and additions over several levels", "[compiler]") {
+  const test::CompileResult r = test::CompileSpec(kHierarchy);
+  INFO(r.text());
+  REQUIRE(r.ok);
+  // Abstract classes are not costs.
+  REQUIRE(r.behavior.costs.size() == 2);
+  const compiler::CompiledCost& leaf = Cost(r.behavior, "leaf");
+  // The parent's order, the removed term gone, additions appended level by level.
+  CHECK(TermNames(leaf) == std::vector<std::string>{"velocity", "height", "head", "torque"});
+  const TermDefinition& velocity = leaf.terms[0].definition;
+  CHECK(velocity.weight == 30);
+  CHECK(velocity.weight_min == 1);
+  CHECK(velocity.weight_max == 50);
+  CHECK(velocity.origin == "root");
+  CHECK(leaf.terms[0].overridden_in == std::vector<std::string>{"middle", "leaf"});
+  const TermDefinition& height = leaf.terms[1].definition;
+  CHECK(height.norm.type == NormType::kCosh);
+  CHECK(height.norm.parameter[0] == 0.5);
+  CHECK(height.weight == 3);  // the norm was overridden, the weight kept
+  CHECK(leaf.terms[2].definition.origin == "middle");
+  CHECK(leaf.terms[3].definition.origin == "leaf");
+  CHECK(leaf.terms[3].definition.weight == 7);
+
+  const compiler::CompiledCost& other = Cost(r.behavior, "other");
+  CHECK(TermNames(other) == std::vector<std::string>{"torque", "velocity", "height"});
+  CHECK(other.terms[1].definition.weight == 2);  // overrides in middle do not reach a sibling branch
+
+  // Transitions: the class's own first, then its parents', in the order declared.
+  REQUIRE(leaf.transitions.size() == 3);
+  CHECK(leaf.transitions[0].definition.origin == "leaf");
+  CHECK(leaf.transitions[0].definition.measure == ConditionMeasure::kValue);
+  CHECK_FALSE(leaf.transitions[0].definition.below);
+  CHECK(leaf.transitions[0].definition.threshold == 0.5);
+  CHECK(leaf.transitions[1].definition.origin == "middle");
+  CHECK(leaf.transitions[1].definition.dwell == 1);
+  CHECK(leaf.transitions[2].definition.origin == "root");
+  CHECK(leaf.transitions[2].definition.dwell == 5);
+  // Global indices are distinct and dense.
+  std::vector<bool> seen(r.behavior.transition_count, false);
+  for (const compiler::CompiledCost& c : r.behavior.costs) {
+    for (const compiler::CompiledTransition& t : c.transitions) {
+      REQUIRE(t.definition.index < r.behavior.transition_count);
+      CHECK_FALSE(seen[t.definition.index]);
+      seen[t.definition.index] = true;
+    }
+  }
+  CHECK(r.behavior.transition_count == 4);
+
+  // Equal residuals share rows: ctrl, qvel and the height appear in both costs but once in the layout.
+  CHECK(r.behavior.residual_dim == 21 + 27 + 1 + 2);
+  CHECK(Cost(r.behavior, "other").terms[0].slot == leaf.terms[3].slot);
+
+  // explain names every term with its origin and the classes that changed it.
+  const std::string text = compiler::ExplainCostText(r.behavior, 0);
+  CHECK(text.find("velocity") != std::string::npos);
+  CHECK(text.find("root, changed in middle, changed in leaf") != std::string::npos);
+  CHECK(text.find("1. to 'other' when value(time_in_cost) above 0.5") != std::string::npos);
+}
+
+TEST_CASE("expressions have the dimensions the compiler computes", "[compiler]") {
+  struct Case {
+    const char* expression;
+    int dim;
+  };
+  const std::vector<Case> cases = {
+      {"ctrl", 21}, {"qpos", 28}, {"qvel", 27}, {"qvel[6:]", 21}, {"qpos[0:3]", 3}, {"qvel[2]", 1},
+      {"pos(torso)", 3}, {"pos(torso).xy", 2}, {"pos(torso).zyx", 3}, {"mat(torso)", 9}, {"axis_z(pelvis)", 3},
+      {"heading(torso)", 3}, {"linvel(head)", 3}, {"angacc(head)", 3}, {"com", 3}, {"subtree_linvel(torso)", 3},
+      {"qpos(root)", 7}, {"qvel(root)", 6}, {"qpos(right_knee)", 1}, {"ctrl(abdomen_y)", 1}, {"time", 1},
+      {"time_in_cost", 1}, {"gravity", 3}, {"dot(pos(torso), pos(head))", 1}, {"cross(pos(torso), pos(head))", 3},
+      {"norm(qvel)", 1}, {"normalize(pos(head).xy)", 2}, {"[pos(torso), qvel[0], 1]", 5},
+      {"mat(torso) * pos(head)", 3}, {"transpose(mat(torso)) * mat(head)", 9}, {"2 * pos(torso) - 1", 3},
+      {"pos(torso) / [1, 2, 4]", 3}, {"segment_offset_xy(com, pos(left_foot), pos(right_foot))", 2},
+      {"segment_offset(com, pos(left_foot), pos(right_foot))", 3}, {"clamp(qvel, -1, 1)", 27},
+      {"atan2(pos(torso).y, pos(torso).x)", 1}, {"pos(geom:torso)", 3}, {"-abs(sin(qpos[7:10]))", 3},
+  };
+  for (const Case& c : cases) {
+    const std::string yaml = std::string("robot: humanoid/humanoid.xml\ndefault_cost: c\nclasses:\n  c:\n    terms:\n") +
+                             "      t: {residual: \"" + c.expression + "\", norm: quadratic, weight: 1}\n";
+    const test::CompileResult r = test::CompileSpec(yaml);
+    INFO(c.expression << "\n" << r.text());
+    REQUIRE(r.ok);
+    CHECK(r.behavior.costs[0].terms[0].definition.dim == c.dim);
+  }
+}
+
+TEST_CASE("generated code is deterministic and keyed by a content hash", "[compiler]") {
+  const test::CompileResult a = test::CompileSpec(kHierarchy);
+  const test::CompileResult b = test::CompileSpec(kHierarchy);
+  REQUIRE(a.ok);
+  REQUIRE(b.ok);
+  CHECK(a.behavior.content_hash.size() == 16);
+  CHECK(a.behavior.content_hash == b.behavior.content_hash);
+  CHECK(compiler::GenerateBehaviorSource(a.behavior) == compiler::GenerateBehaviorSource(b.behavior));
+  // Any change of the spec, even a comment, changes the hash.
+  const test::CompileResult c = test::CompileSpec(std::string(kHierarchy) + "# a comment\n");
+  REQUIRE(c.ok);
+  CHECK(c.behavior.content_hash != a.behavior.content_hash);
+  CHECK(compiler::GenerateBehaviorSource(c.behavior).find(c.behavior.content_hash) != std::string::npos);
+}
+
+}  // namespace hmpc
