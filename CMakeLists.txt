@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.18)
+cmake_minimum_required(VERSION 3.19)
 project(hmpc VERSION 0.1.0 LANGUAGES CXX)
 
 # hmpc: real-time whole-body MPC for humanoids. Every dependency comes from Debian bookworm's packages

@@ -13,3 +13,7 @@ catch_discover_tests(hmpc_tests)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME "behavior JSON Schema accepts the project's behaviors and rejects malformed specs"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py ${CMAKE_SOURCE_DIR})
+
+# hmpc check, explain, compile and run --behaviors end to end: their output and exit status.
+add_test(NAME "hmpc check, explain and compile report and exit as documented"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/behavior_commands.sh $<TARGET_FILE:hmpc> ${CMAKE_SOURCE_DIR})

@@ -247,6 +247,11 @@ CommandResult MpcAgent::Apply(const AgentCommand& c, double time) {
           r.message = "parameter values must be finite";
           return r;
         }
+        if (v < p.min || v > p.max) {
+          r.message = "parameter '" + p.name + "': value " + std::to_string(v) + " is outside [" +
+                      std::to_string(p.min) + ", " + std::to_string(p.max) + "]";
+          return r;
+        }
       }
       for (size_t i = 0; i < c.values.size(); i++) parameters_[p.offset + i] = c.values[i];
       r.accepted = true;

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# End-to-end test of `hmpc check`, `explain` and `compile` and of `run --behaviors`: output and exit status.
+# Usage: behavior_commands.sh HMPC SOURCE_DIR
+set -uo pipefail
+hmpc=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+
+expect() {  # expect STATUS PATTERN -- command...: the status, and PATTERN in stdout+stderr
+  local status=$1 pattern=$2
+  shift 3
+  local out
+  out=$("$@" 2>&1)
+  local got=$?
+  if [ "$got" -ne "$status" ] || ! grep -qE -- "$pattern" <<<"$out"; then
+    echo "FAIL: $* -> status $got (want $status), output:"
+    echo "$out" | head -20
+    echo "(wanted /$pattern/)"
+    failures=$((failures + 1))
+  else
+    echo "ok: $*"
+  fi
+}
+
+expect 0 "stand.yaml: ok: 1 costs, 10 terms, 70 residual rows" -- "$hmpc" check "$src"/behaviors/stand.yaml
+expect 0 '"errors":0,"warnings":0,"compiled":true' -- "$hmpc" check --format json "$src"/behaviors/stand.yaml
+sed 's/norm: quadratic, weight: 0.1}/norm: quadratc, weight: 0.1}/' "$src"/behaviors/stand.yaml > "$work/broken.yaml"
+line=$(grep -n "joint_torques:" "$work/broken.yaml" | cut -d: -f1)
+expect 1 "broken.yaml:$line:45: error: term 'joint_torques': unknown norm 'quadratc' \(did you mean 'quadratic'\?\)" -- \
+  "$hmpc" check "$work/broken.yaml"
+expect 1 '"severity":"error"' -- "$hmpc" check --format json "$work/broken.yaml"
+expect 2 "check: --format is text or json" -- "$hmpc" check --format xml "$src"/behaviors/stand.yaml
+expect 2 "name one or more behavior files" -- "$hmpc" check
+expect 1 "cannot open file" -- "$hmpc" check "$work/missing.yaml"
+expect 0 "static_stability +standing +2 +smooth_abs\(a=0.1\) +0 \[0, 10000\] dormant" -- \
+  "$hmpc" explain "$src"/behaviors/stand.yaml stand
+expect 0 '"cost":"stand"' -- "$hmpc" explain --format json "$src"/behaviors/stand.yaml stand
+expect 1 "has no cost 'stnd' \(did you mean 'stand'\?\)" -- "$hmpc" explain "$src"/behaviors/stand.yaml stnd
+expect 0 "compiled library 'stand'" -- "$hmpc" compile "$src"/behaviors/stand.yaml -o "$work/stand.so"
+expect 0 "behaviors stand \(.*stand.yaml, hash [0-9a-f]{16}\)" -- \
+  "$hmpc" run stand --behaviors "$work/stand.so" --seconds 0.3 --no-push
+expect 1 "cannot load behavior library" -- "$hmpc" run stand --behaviors "$work/nothing.so" --seconds 0.1
+expect 2 "has no cost 'walk' \(valid: stand\)" -- "$hmpc" run stand --cost walk --seconds 0.1
+echo "$failures failures"
+exit $((failures > 0))
