@@ -370,10 +370,14 @@ class Compilation {
     for (const CompiledCost& c : out_->costs) {
       for (const CompiledTransition& t : c.transitions) reached[t.definition.to_cost] = true;
     }
+    for (const ClassSpec& c : spec_.classes) {
+      const int index = c.entry ? CostIndex(c.name) : -1;
+      if (index >= 0) reached[index] = true;
+    }
     for (size_t i = 0; i < out_->costs.size() && i < flat.size(); i++) {
       if (!reached[i]) {
         d_->Warning(flat[i].location, "cost '" + flat[i].name +
-                                          "' is not the default cost and no transition reaches it (only the operator can switch to it)");
+                                          "' is not the default cost, no transition reaches it, and it is not marked entry: true");
       }
     }
     // Terms whose weight is zero in every cost that has them.

@@ -72,6 +72,7 @@ struct ClassSpec {
   SourceLocation location;
   NamedReference extends;  ///< empty name: no parent
   bool abstract = false;
+  bool entry = false;  ///< a cost runs start in (operator, scenario): no warning when no transition reaches it
   std::vector<TermSpec> terms;
   std::vector<TermSpec> overrides;
   std::vector<NamedReference> removes;

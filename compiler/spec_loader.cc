@@ -360,6 +360,8 @@ class SpecReader {
       if (extends.IsDefined()) ReadName(extends, what + " extends", &c.extends);
       const YAML::Node abstract = r.Optional("abstract");
       if (abstract.IsDefined()) ReadBool(source_, abstract, what + " abstract", d_, &c.abstract);
+      const YAML::Node entry = r.Optional("entry");
+      if (entry.IsDefined()) ReadBool(source_, entry, what + " entry", d_, &c.entry);
       std::string description;
       const YAML::Node desc = r.Optional("description");
       if (desc.IsDefined()) ReadString(source_, desc, what + " description", d_, &description);

@@ -210,14 +210,18 @@ TEST_CASE("warnings: unreachable costs, terms at weight zero everywhere, unused 
       "      c: {residual: pos(torso), norm: quadratic, weight: 0, dormant: true}\n"
       "  island:\n"
       "    terms:\n"
-      "      d: {residual: ctrl, norm: quadratic, weight: 1}\n");
+      "      d: {residual: ctrl, norm: quadratic, weight: 1}\n"
+      "  start_here:\n"
+      "    entry: true\n"
+      "    terms:\n"
+      "      e: {residual: ctrl, norm: quadratic, weight: 1}\n");
   INFO(result.text());
   CHECK(result.ok);
   CHECK(result.diagnostics.error_count() == 0);
   CHECK(result.diagnostics.all().size() == 3);
   CHECK(test::HasDiagnostic(result, Severity::kWarning, 4, 3, "residual 'unused' is not used"));
   CHECK(test::HasDiagnostic(result, Severity::kWarning, 9, 7, "term 'b' has weight 0 in every cost"));
-  CHECK(test::HasDiagnostic(result, Severity::kWarning, 11, 3, "cost 'island' is not the default cost and no transition reaches it"));
+  CHECK(test::HasDiagnostic(result, Severity::kWarning, 11, 3, "cost 'island' is not the default cost, no transition reaches it"));
 }
 
 }  // namespace hmpc

@@ -1,5 +1,6 @@
 #include "runtime/agent/mpc_agent.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -25,14 +26,17 @@ std::unique_ptr<MpcAgent> MpcAgent::Create(const mjModel* planning_model, const 
                                            const IlqgOptions& options, std::string* error) {
   std::unique_ptr<IlqgPlanner> planner = IlqgPlanner::Create(planning_model, library, options, error);
   if (!planner) return nullptr;
-  return std::unique_ptr<MpcAgent>(new MpcAgent(planning_model, library, std::move(planner)));
+  std::unique_ptr<CostMachine> machine = CostMachine::Create(planning_model, library, error);
+  if (!machine) return nullptr;
+  return std::unique_ptr<MpcAgent>(new MpcAgent(planning_model, library, std::move(planner), std::move(machine)));
 }
 
 MpcAgent::MpcAgent(const mjModel* planning_model, const BehaviorLibrary& library,
-                   std::unique_ptr<IlqgPlanner> planner)
+                   std::unique_ptr<IlqgPlanner> planner, std::unique_ptr<CostMachine> machine)
     : model_(planning_model),
       library_(library),
       planner_(std::move(planner)),
+      machine_(std::move(machine)),
       states_(EmptyState(planning_model)),
       policies_(EmptyPolicy(planning_model, planner_->options().schedule.knots)),
       evaluator_(planning_model),
@@ -42,9 +46,20 @@ MpcAgent::MpcAgent(const mjModel* planning_model, const BehaviorLibrary& library
     for (const TermDefinition& t : cost.terms) w.push_back(t.weight);
     weights_.push_back(w);
   }
-  parameters_ = library.DefaultParameters();
+  cost_state_.parameters = library.DefaultParameters();
   const int start = library.default_cost.empty() ? 0 : library.CostIndex(library.default_cost);
-  active_cost_ = start < 0 ? 0 : start;
+  cost_state_.cost = start < 0 ? 0 : start;
+  active_cost_ = cost_state_.cost;
+  planning_state_.Allocate(planning_model);
+  // Mocap targets start where the model puts them.
+  for (int b = 0; b < planning_model->nbody; b++) {
+    const int id = planning_model->body_mocapid[b];
+    if (id < 0) continue;
+    std::copy(planning_model->body_pos + 3 * b, planning_model->body_pos + 3 * b + 3, planning_state_.mocap_pos.begin() + 3 * id);
+    std::copy(planning_model->body_quat + 4 * b, planning_model->body_quat + 4 * b + 4, planning_state_.mocap_quat.begin() + 4 * id);
+  }
+  mocap_pos_ = planning_state_.mocap_pos;
+  mocap_quat_ = planning_state_.mocap_quat;
 }
 
 MpcAgent::~MpcAgent() { StopPlanningThread(); }
@@ -79,16 +94,36 @@ bool MpcAgent::PlanIteration() {
   if (!have_state_.load(std::memory_order_acquire)) return false;
   // The planner's own copy of the newest state: Fetch keeps the previous one if nothing new arrived.
   states_.Fetch();
-  const State& state = states_.read_buffer();
-  ApplyCommands(state.time);
+  const State& estimate = states_.read_buffer();
+  State& state = planning_state_;
+  state.time = estimate.time;
+  std::copy(estimate.qpos.begin(), estimate.qpos.end(), state.qpos.begin());
+  std::copy(estimate.qvel.begin(), estimate.qvel.end(), state.qvel.begin());
+  std::copy(estimate.act.begin(), estimate.act.end(), state.act.begin());
+  std::copy(mocap_pos_.begin(), mocap_pos_.end(), state.mocap_pos.begin());
+  std::copy(mocap_quat_.begin(), mocap_quat_.end(), state.mocap_quat.begin());
+
+  bool switched = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    CostSwitch event;
+    if (machine_->Step(&state, &cost_state_, &event)) {
+      switched = true;
+      active_cost_ = cost_state_.cost;
+      std::copy(state.mocap_pos.begin(), state.mocap_pos.end(), mocap_pos_.begin());
+      std::copy(state.mocap_quat.begin(), state.mocap_quat.end(), mocap_quat_.begin());
+      switches_.push_back(event);
+    }
+  }
+  ApplyCommands(state.time, switched);
 
   CostSnapshot snapshot;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    snapshot.cost_index = active_cost_;
+    snapshot.cost_index = cost_state_.cost;
     snapshot.weights = weights_[snapshot.cost_index];
-    snapshot.parameters = parameters_;
-    snapshot.cost_entered_time = cost_entered_time_;
+    snapshot.parameters = cost_state_.parameters;
+    snapshot.cost_entered_time = cost_state_.entered_time;
   }
   IterationRecord record;
   record.report = planner_->Iterate(state, snapshot);
@@ -162,21 +197,46 @@ std::vector<double> MpcAgent::PolicyLags() const {
 
 double MpcAgent::BareFiniteDifferenceMs() { return planner_->BareFiniteDifferenceMs(); }
 
+std::vector<CostSwitch> MpcAgent::Switches() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return switches_;
+}
+
+std::vector<double> MpcAgent::Parameters() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return cost_state_.parameters;
+}
+
+double MpcAgent::TimeInCost(double time) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return time - cost_state_.entered_time;
+}
+
 std::vector<double> MpcAgent::Weights(int cost_index) const {
   std::lock_guard<std::mutex> lock(mutex_);
   return weights_.at(cost_index);
 }
 
-void MpcAgent::ApplyCommands(double time) {
-  std::deque<AgentCommand> pending;
+void MpcAgent::ApplyCommands(double time, bool transition_fired) {
+  std::deque<AgentCommand> pending, deferred;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     pending.swap(commands_);
   }
   for (const AgentCommand& c : pending) {
+    // Algorithm II: the operator's weight and parameter changes apply in a cycle without a transition, so that
+    // they act on the cost the machine has settled on.
+    if (transition_fired && c.kind != AgentCommand::Kind::kSwitchCost) {
+      deferred.push_back(c);
+      continue;
+    }
     CommandResult result = Apply(c, time);
     std::lock_guard<std::mutex> lock(mutex_);
     results_.push_back(result);
+  }
+  if (!deferred.empty()) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    commands_.insert(commands_.begin(), deferred.begin(), deferred.end());
   }
 }
 
@@ -192,16 +252,18 @@ CommandResult MpcAgent::Apply(const AgentCommand& c, double time) {
         r.message = "unknown cost '" + c.cost + "'";
         return r;
       }
-      if (index != active_cost_) {
+      if (index != cost_state_.cost) {
+        switches_.push_back({time, cost_state_.cost, index, -1, "operator"});
+        cost_state_.cost = index;
+        cost_state_.entered_time = time;
         active_cost_ = index;
-        cost_entered_time_ = time;
       }
       r.accepted = true;
       r.message = "switched to cost '" + c.cost + "'";
       return r;
     }
     case AgentCommand::Kind::kSetWeight: {
-      const int cost_index = c.cost.empty() ? active_cost_.load() : library_.CostIndex(c.cost);
+      const int cost_index = c.cost.empty() ? cost_state_.cost : library_.CostIndex(c.cost);
       if (cost_index < 0) {
         r.message = "unknown cost '" + c.cost + "'";
         return r;
@@ -253,7 +315,7 @@ CommandResult MpcAgent::Apply(const AgentCommand& c, double time) {
           return r;
         }
       }
-      for (size_t i = 0; i < c.values.size(); i++) parameters_[p.offset + i] = c.values[i];
+      for (size_t i = 0; i < c.values.size(); i++) cost_state_.parameters[p.offset + i] = c.values[i];
       r.accepted = true;
       r.message = "parameter '" + p.name + "' set";
       return r;

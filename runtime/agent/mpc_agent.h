@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "runtime/agent/agent_command.h"
+#include "runtime/agent/cost_machine.h"
 #include "runtime/cost/behavior_library.h"
 #include "runtime/cost/cost_snapshot.h"
 #include "runtime/model/state.h"
@@ -47,8 +48,11 @@ class MpcAgent {
   void ComputeControl(const State& state, double* ctrl);
 
   // --- planning thread ---
-  /// Applies queued commands, then runs one iteration from the newest published state; the new policy
-  /// stays pending until PublishPolicy. Returns false when no state has been published yet.
+  /// One control cycle of Algorithm II on the newest published state: the cost machine tries the active cost's
+  /// transitions (the first that fires switches, with its alterations); then queued commands are applied (a
+  /// cost switch always; weight and parameter changes wait for the next cycle when a transition fired in this
+  /// one); then one planning iteration, warm-started from the last whatever the cost. The new policy stays
+  /// pending until PublishPolicy. Returns false when no state has been published yet.
   bool PlanIteration();
   /// Hands the pending policy to the policy thread.
   void PublishPolicy();
@@ -65,6 +69,12 @@ class MpcAgent {
   std::vector<double> PolicyLags() const;
   /// The newest iteration's record (zeros before the first).
   IterationRecord LastIteration() const;
+  /// Every cost switch so far, by transition or by the operator, in order.
+  std::vector<CostSwitch> Switches() const;
+  /// The current parameter vector (planning thread's view; a copy).
+  std::vector<double> Parameters() const;
+  /// Seconds the active cost has been active at state time `time`.
+  double TimeInCost(double time) const;
 
   const BehaviorLibrary& library() const { return library_; }
   const IlqgPlanner& planner() const { return *planner_; }
@@ -76,13 +86,15 @@ class MpcAgent {
   std::vector<double> Weights(int cost_index) const;
 
  private:
-  MpcAgent(const mjModel* planning_model, const BehaviorLibrary& library, std::unique_ptr<IlqgPlanner> planner);
-  void ApplyCommands(double time);
+  MpcAgent(const mjModel* planning_model, const BehaviorLibrary& library, std::unique_ptr<IlqgPlanner> planner,
+           std::unique_ptr<CostMachine> machine);
+  void ApplyCommands(double time, bool transition_fired);
   CommandResult Apply(const AgentCommand& command, double time);
 
   const mjModel* model_;
   const BehaviorLibrary& library_;
   std::unique_ptr<IlqgPlanner> planner_;
+  std::unique_ptr<CostMachine> machine_;
 
   TripleBuffer<State> states_;
   TripleBuffer<LinearFeedbackPolicy> policies_;
@@ -90,15 +102,20 @@ class MpcAgent {
   std::atomic<bool> have_state_{false};
   bool pending_ = false;
 
+  // The state a cycle plans from: the newest estimate, with the mocap targets the agent owns (the operator's and
+  // the alterations'), which the estimate does not carry.
+  State planning_state_;
+  std::vector<double> mocap_pos_, mocap_quat_;
+
   // Cost state, owned by the planning thread; guarded by mutex_ for readers on other threads.
   mutable std::mutex mutex_;
   std::vector<std::vector<double>> weights_;  // per cost, per term: weights are not shared across costs
-  std::vector<double> parameters_;
-  double cost_entered_time_ = 0;
+  CostState cost_state_;
   std::atomic<int> active_cost_{0};
   std::deque<AgentCommand> commands_;
   std::vector<CommandResult> results_;
   std::vector<IterationRecord> records_;
+  std::vector<CostSwitch> switches_;
 
   // Policy lags, written by the policy thread into preallocated slots.
   static constexpr size_t kLagCapacity = 1 << 16;

@@ -9,6 +9,7 @@
 #include "runtime/cli/usage_error.h"
 #include "runtime/sim/closed_loop.h"
 #include "runtime/sim/closed_loop_system.h"
+#include "runtime/sim/scenario.h"
 #include "runtime/util/json_writer.h"
 #include "runtime/util/statistics.h"
 
@@ -29,16 +30,21 @@ constexpr double kDefaultPushForce = 50;
 
 int RunCommand(const std::vector<std::string>& args) {
   ArgumentCursor cursor(args, "run");
-  if (cursor.done()) throw UsageError("run: name a scenario (valid: stand)");
+  std::string names;
+  for (const Scenario& s : Scenarios()) names += (names.empty() ? "" : ", ") + s.name;
+  if (cursor.done()) throw UsageError("run: name a scenario (valid: " + names + ")");
   const std::string scenario = cursor.Next();
-  if (scenario != "stand") throw UsageError("run: unknown scenario '" + scenario + "' (valid: stand)");
+  const Scenario* setup = FindScenario(scenario);
+  if (!setup) throw UsageError("run: unknown scenario '" + scenario + "' (valid: " + names + ")");
 
   ClosedLoopOptions loop;
+  loop.seconds = setup->seconds;
   ClosedLoopSystemOptions system_options;
   unsigned seed = 0;
   bool json = false;
   bool no_pushes = false;
   std::string behaviors_file, start_cost;
+  std::vector<AgentCommand> extra_commands;
   std::vector<Push> pushes;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
@@ -79,21 +85,57 @@ int RunCommand(const std::vector<std::string>& args) {
       behaviors_file = cursor.Value(a);
     } else if (a == "--cost") {
       start_cost = cursor.Value(a);
+    } else if (a == "--weight") {
+      // COST.TERM=VALUE (or TERM=VALUE for the starting cost), applied after the scenario's own commands.
+      const std::string v = cursor.Value(a);
+      const size_t eq = v.find('='), dot = v.find('.');
+      char* end = nullptr;
+      const double w = eq == std::string::npos ? 0 : std::strtod(v.c_str() + eq + 1, &end);
+      if (eq == std::string::npos || !end || *end != '\0' || eq + 1 == v.size()) {
+        throw UsageError("run: --weight expects COST.TERM=VALUE or TERM=VALUE, got '" + v + "'");
+      }
+      AgentCommand c;
+      c.kind = AgentCommand::Kind::kSetWeight;
+      if (dot != std::string::npos && dot < eq) c.cost = v.substr(0, dot);
+      c.term = v.substr(dot != std::string::npos && dot < eq ? dot + 1 : 0, eq - (dot != std::string::npos && dot < eq ? dot + 1 : 0));
+      c.values = {w};
+      extra_commands.push_back(c);
+    } else if (a == "--param") {
+      // NAME=V1[,V2...]
+      const std::string v = cursor.Value(a);
+      const size_t eq = v.find('=');
+      if (eq == std::string::npos || eq == 0) throw UsageError("run: --param expects NAME=V1[,V2,...], got '" + v + "'");
+      AgentCommand c;
+      c.kind = AgentCommand::Kind::kSetParameter;
+      c.parameter = v.substr(0, eq);
+      std::string rest = v.substr(eq + 1);
+      while (!rest.empty()) {
+        const size_t comma = rest.find(',');
+        const std::string item = rest.substr(0, comma);
+        char* end = nullptr;
+        const double x = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0') throw UsageError("run: --param: '" + item + "' is not a number");
+        c.values.push_back(x);
+        rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+      }
+      if (c.values.empty()) throw UsageError("run: --param expects NAME=V1[,V2,...], got '" + v + "'");
+      extra_commands.push_back(c);
     } else {
       cursor.Unknown(a, {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
-                         "--threads", "--plan-ms", "--model", "--behaviors", "--cost"});
+                         "--threads", "--plan-ms", "--model", "--behaviors", "--cost", "--weight", "--param"});
     }
   }
-  if (pushes.empty() && !no_pushes) pushes = DefaultPushSchedule(loop.seconds, kDefaultPushForce, seed);
+  if (pushes.empty() && !no_pushes && setup->pushes) pushes = DefaultPushSchedule(loop.seconds, kDefaultPushForce, seed);
   if (no_pushes) pushes.clear();
 
   std::string error;
-  const SelectedBehaviors behaviors = SelectBehaviors(scenario, behaviors_file, &error);
+  const SelectedBehaviors behaviors = SelectBehaviors(setup->library, behaviors_file, &error);
   if (!behaviors.library) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
   }
   const BehaviorLibrary& library = *behaviors.library;
+  if (start_cost.empty()) start_cost = setup->start_cost;
   if (!start_cost.empty() && library.CostIndex(start_cost) < 0) {
     std::string costs;
     for (const CostDefinition& c : library.costs) costs += (costs.empty() ? "" : ", ") + c.name;
@@ -104,14 +146,25 @@ int RunCommand(const std::vector<std::string>& args) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
   }
+  MpcAgent& agent = *system->agent;
   if (!start_cost.empty()) {
     AgentCommand command;
     command.kind = AgentCommand::Kind::kSwitchCost;
     command.cost = start_cost;
-    system->agent->Submit(command);
+    agent.Submit(command);
   }
-  system->robot->ResetStanding(seed);
+  // The operator's input of the scenario, applied before the first iteration (with --behaviors, only what the
+  // library has: the rest is rejected and reported).
+  for (const AgentCommand& c : setup->commands) agent.Submit(c);
+  for (const AgentCommand& c : extra_commands) agent.Submit(c);
+  if (setup->start == Scenario::Start::kStanding) {
+    system->robot->ResetStanding(seed);
+  } else {
+    system->robot->ResetLying(seed, setup->start == Scenario::Start::kLyingOnBack);
+  }
   system->robot->SetPushes(pushes);
+  ScenarioObserver observer(*setup, system->robot->model());
+  loop.observer = [&observer](const mjData* d) { observer.Observe(d); };
 
   FILE* out = json ? stderr : stdout;
   std::fprintf(out, "hmpc run %s: behaviors %s (%s, hash %s)\n", scenario.c_str(), library.name.c_str(),
@@ -126,7 +179,20 @@ int RunCommand(const std::vector<std::string>& args) {
                  p.time, p.dx / n, p.dy / n);
   }
   size_t next_push = 0;
-  const ClosedLoopResult result = RunClosedLoop(*system->agent, *system->robot, loop, [&](const ClosedLoopProgress& p) {
+  size_t printed_switches = 0;
+  auto print_events = [&]() {
+    for (const CommandResult& r : agent.TakeCommandResults()) {
+      std::fprintf(out, "  operator: %s%s\n", r.accepted ? "" : "REJECTED: ", r.message.c_str());
+    }
+    const std::vector<CostSwitch> switches = agent.Switches();
+    for (; printed_switches < switches.size(); printed_switches++) {
+      const CostSwitch& c = switches[printed_switches];
+      std::fprintf(out, "  t=%6.2f s  switch %s -> %s  (%s)\n", c.time, library.costs[c.from].name.c_str(),
+                   library.costs[c.to].name.c_str(), c.reason.c_str());
+    }
+  };
+  const ClosedLoopResult result = RunClosedLoop(agent, *system->robot, loop, [&](const ClosedLoopProgress& p) {
+    print_events();
     std::string events;
     while (next_push < pushes.size() && pushes[next_push].time <= p.sim_time + 5e-4) {  // half a physics step
       char buffer[96];
@@ -141,10 +207,14 @@ int RunCommand(const std::vector<std::string>& args) {
     std::fflush(out);
   });
 
-  std::fprintf(out, "%s after %.2f s sim (%.2f s wall): %d iterations, iteration median %.1f ms, lag median %.1f ms, "
-               "lowest torso %.3f m\n",
-               result.fell ? "FELL" : "stood", result.sim_seconds, result.wall_seconds, result.iterations,
-               Median(result.iteration_ms), Median(result.policy_lag_ms), result.min_torso_height);
+  print_events();
+  const std::string measure = observer.Summary();
+  std::fprintf(out, "%s after %.2f s sim (%.2f s wall, real-time factor %.2f): %d iterations, iteration median %.1f ms, "
+               "lag median %.1f ms, lowest torso %.3f m, final cost %s%s%s\n",
+               result.fell ? "FELL" : "did not fall", result.sim_seconds, result.wall_seconds,
+               result.wall_seconds > 0 ? result.sim_seconds / result.wall_seconds : 0.0, result.iterations,
+               Median(result.iteration_ms), Median(result.policy_lag_ms), result.min_torso_height,
+               library.costs[agent.active_cost()].name.c_str(), measure.empty() ? "" : "; ", measure.c_str());
   if (json) {
     std::vector<std::string> push_list;
     for (const Push& p : pushes) {
@@ -166,7 +236,16 @@ int RunCommand(const std::vector<std::string>& args) {
         .Add("iteration_ms", Summary(result.iteration_ms))
         .Add("policy_lag_ms", Summary(result.policy_lag_ms))
         .Add("min_torso_height", result.min_torso_height)
+        .Add("final_cost", library.costs[agent.active_cost()].name)
         .AddRaw("pushes", push_list);
+    std::vector<std::string> switch_list;
+    for (const CostSwitch& c : agent.Switches()) {
+      JsonObject sw;
+      sw.Add("time_s", c.time).Add("from", library.costs[c.from].name).Add("to", library.costs[c.to].name).Add("reason", c.reason);
+      switch_list.push_back(sw.str());
+    }
+    o.AddRaw("switches", switch_list);
+    o.Add("measure", observer.Report());
     std::printf("%s\n", o.str().c_str());
   }
   return result.fell || result.diverged ? 3 : 0;

@@ -28,8 +28,10 @@ class Ticker {
     robot_.Step(ctrl_.data());
     const double h = robot_.TorsoHeight();
     result_->min_torso_height = std::min(result_->min_torso_height, h);
-    if (h < options_.fall_height) result_->fell = true;
+    up_ = up_ || h >= options_.fall_height;
+    if (up_ && h < options_.fall_height) result_->fell = true;
     if (robot_.Diverged()) result_->diverged = true;
+    if (options_.observer) options_.observer(robot_.data());
   }
 
   void PublishOnly() {
@@ -44,6 +46,7 @@ class Ticker {
   ClosedLoopResult* result_;
   State state_;
   std::vector<double> ctrl_;
+  bool up_ = false;
 };
 
 void Report(MpcAgent& agent, double sim_time, double torso_height, int iterations,

@@ -20,7 +20,12 @@ struct ClosedLoopOptions {
   double lockstep_plan_time = 0.02;
   bool measured_plan_time = false;
   int warmup_iterations = 20;   ///< planning iterations from the initial state before the clock starts
-  double fall_height = 0.8;     ///< the robot has fallen when its torso goes below this (m)
+  /// The robot has fallen when its torso goes below this (m) after having been above it (so a get-up from the
+  /// floor counts a fall only once the robot has been up).
+  double fall_height = 0.8;
+  /// Called after every physics step with the robot's data (on the 1 kHz thread in realtime mode: it must not
+  /// block or allocate).
+  std::function<void(const mjData*)> observer;
   double progress_interval = 1.0;  ///< seconds of sim time between progress reports
 };
 

@@ -12,9 +12,32 @@ SimulatedRobot::SimulatedRobot(UniqueModel model, const std::string& push_body)
 }
 
 void SimulatedRobot::ResetStanding(unsigned seed, double joint_noise, double velocity_noise) {
+  mj_resetData(model_.get(), data_.get());
+  Perturb(seed, joint_noise, velocity_noise);
+  LowerToGround();
+}
+
+void SimulatedRobot::ResetLying(unsigned seed, bool on_back) {
   mjModel* m = model_.get();
   mjData* d = data_.get();
   mj_resetData(m, d);
+  Perturb(seed, 0.05, 0.1);
+  if (m->njnt > 0 && m->jnt_type[0] == mjJNT_FREE) {
+    // A quarter turn about the world y axis: -90 degrees puts the body's forward axis up (on the back).
+    const double angle = on_back ? -M_PI / 2 : M_PI / 2;
+    double* q = d->qpos + m->jnt_qposadr[0] + 3;
+    q[0] = std::cos(angle / 2);
+    q[1] = 0;
+    q[2] = std::sin(angle / 2);
+    q[3] = 0;
+    for (int k = 0; k < 6 && k < m->nv; k++) d->qvel[k] = 0;
+  }
+  LowerToGround();
+}
+
+void SimulatedRobot::Perturb(unsigned seed, double joint_noise, double velocity_noise) {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
   if (seed != 0) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> unit(-1, 1);
@@ -26,6 +49,11 @@ void SimulatedRobot::ResetStanding(unsigned seed, double joint_noise, double vel
     }
     for (int k = 0; k < 6 && k < m->nv; k++) d->qvel[k] = velocity_noise * unit(rng);
   }
+}
+
+void SimulatedRobot::LowerToGround() {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
   // Lower a free-floating root until the lowest geom just touches z = 0.
   if (m->njnt > 0 && m->jnt_type[0] == mjJNT_FREE) {
     mj_kinematics(m, d);

@@ -19,6 +19,9 @@ class SimulatedRobot {
   /// perturbed reproducibly by `seed` (joint angles by up to `joint_noise` rad, root velocities by up to
   /// `velocity_noise`). Seed 0 leaves the pose unperturbed.
   void ResetStanding(unsigned seed, double joint_noise = 0.05, double velocity_noise = 0.1);
+  /// Lying on the back (front facing up) or on the front, head toward -x / +x, joints perturbed by `seed` as
+  /// in ResetStanding, lowered into light contact with the floor.
+  void ResetLying(unsigned seed, bool on_back);
 
   void SetPushes(std::vector<Push> pushes) { pushes_ = std::move(pushes); }
   /// Applies ctrl (nu values) and advances one physics step.
@@ -36,6 +39,8 @@ class SimulatedRobot {
   bool Diverged() const;
 
  private:
+  void Perturb(unsigned seed, double joint_noise, double velocity_noise);
+  void LowerToGround();
   UniqueModel model_;
   UniqueData data_;
   int push_body_;

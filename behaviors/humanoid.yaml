@@ -1,0 +1,302 @@
+# The seed's behaviors (section V) for MuJoCo's humanoid, as the class hierarchy of section IV-B:
+#
+#   common (V-A regularizers, V-D subtasks at weight 0)
+#     standing (V-B.1) ........ stand
+#     single_support (V-B.2) .. l_stance <-> r_stance (the in-place shuffle, every 800 ms)
+#       walking (V-B.3) ....... right_step -> right_stance -> left_step -> left_stance -> right_step ..., walk -> stand
+#     getting_up (V-C.1) ...... all_fours -> kneel -> crouch -> stand
+#
+# Sizes: Atlas stood its pelvis at about 0.9 m and its torso at 1.2 m; this humanoid's torso stands at 1.28 m with
+# straight legs, its feet 0.2 m apart. The seed's numbers are kept where they are relative (the 10 cm swing-foot
+# clearance, the 800 ms shuffle) and scaled by about 1.05 where they are heights.
+robot: humanoid/humanoid.xml
+default_cost: stand
+description: Stand, shuffle, walk, turn, reach and get up.
+
+parameters:
+  stand_height: {value: 1.25, unit: m, min: 0.5, max: 1.6, description: torso height when standing}
+  look_target: {value: [5, 0, 1.4], type: position, unit: m, description: face look-at and orientation target}
+  head_target: {value: [1, 0, 1.4], type: position, unit: m, description: reach head-target}
+  right_hand_target: {value: [0.4, -0.2, 1.1], type: position, unit: m}
+  left_hand_target: {value: [0.4, 0.2, 1.1], type: position, unit: m}
+  # The forearm's direction for the hand-orientation terms (the hands are spheres: the forearm orients them).
+  right_hand_direction: {value: [1, 0, 0], type: vector}
+  left_hand_direction: {value: [1, 0, 0], type: vector}
+  goal: {value: [3, 0, 0], type: position, unit: m, description: where walking ends}
+  step_length: {value: 0.2, unit: m, min: 0, max: 0.5, description: how far ahead of the stance foot a step lands}
+  foot_target: {value: [0, 0, 0], type: position, unit: m, description: "swing foot target, set on each step"}
+  shuffle_clearance: {value: 0.1, unit: m, min: 0, max: 0.3, description: swing foot above the stance foot}
+
+residuals:
+  right_foot_centre: pos(right_foot) + 0.035 * axis_x(right_foot)
+  left_foot_centre: pos(left_foot) + 0.035 * axis_x(left_foot)
+  feet_midpoint: 0.5 * (right_foot_centre + left_foot_centre)
+  # The robot's left in the ground plane, from the torso's heading.
+  lateral: cross([0, 0, 1], heading(torso))
+  # Unit direction from the torso to the look-at target, in the ground plane.
+  to_look_target: normalize((look_target - pos(torso)).xy)
+
+classes:
+  common:
+    abstract: true
+    description: Regularizers every behavior has (V-A), and the subtasks the operator raises (V-D).
+    terms:
+      joint_torques: {residual: ctrl, norm: quadratic, weight: 0.1}
+      joint_velocities: {residual: "qvel[6:]", norm: quadratic, weight: 0.02}
+      pelvis_angular_velocity: {residual: angvel(pelvis), norm: quadratic, weight: 0.5}
+      head_acceleration: {residual: linacc(head), norm: quadratic, weight: 0.005}
+      # V-D: every cost has these at weight 0 until the operator raises them.
+      face_look_at:
+        residual: heading(torso).xy - to_look_target
+        norm: {type: smooth_abs, a: 0.1}
+        weight: {value: 0, max: 100}
+        dormant: true
+      right_hand_look_at:
+        residual: axis_x(head) - normalize(pos(right_hand) - pos(head))
+        norm: {type: smooth_abs, a: 0.1}
+        weight: {value: 0, max: 100}
+        dormant: true
+      left_hand_look_at:
+        residual: axis_x(head) - normalize(pos(left_hand) - pos(head))
+        norm: {type: smooth_abs, a: 0.1}
+        weight: {value: 0, max: 100}
+        dormant: true
+      head_reach:
+        residual: pos(head) - head_target
+        norm: {type: smooth_abs, a: 0.05}
+        weight: {value: 0, max: 200}
+        dormant: true
+      right_hand_reach:
+        residual: pos(right_hand) - right_hand_target
+        norm: {type: smooth_abs, a: 0.05}
+        weight: {value: 0, max: 200}
+        dormant: true
+      left_hand_reach:
+        residual: pos(left_hand) - left_hand_target
+        norm: {type: smooth_abs, a: 0.05}
+        weight: {value: 0, max: 200}
+        dormant: true
+      right_hand_orientation:
+        residual: normalize(pos(right_hand) - pos(right_lower_arm)) - right_hand_direction
+        norm: {type: smooth_abs, a: 0.1}
+        weight: {value: 0, max: 100}
+        dormant: true
+      left_hand_orientation:
+        residual: normalize(pos(left_hand) - pos(left_lower_arm)) - left_hand_direction
+        norm: {type: smooth_abs, a: 0.1}
+        weight: {value: 0, max: 100}
+        dormant: true
+
+  upright:
+    extends: common
+    abstract: true
+    description: What every cost on its feet shares (V-B).
+    terms:
+      stand_upright:
+        residual: "[axis_z(torso) - [0, 0, 1], axis_z(right_foot) - [0, 0, 1], axis_z(left_foot) - [0, 0, 1]]"
+        norm: {type: smooth_abs, a: 0.1}
+        weight: 10
+      stand_height:
+        residual: pos(torso).z - stand_height
+        norm: {type: smooth_abs, a: 0.2}
+        weight: 100
+      com_velocity: {residual: subtree_linvel(torso).xy, norm: quadratic, weight: 10}
+
+  standing:
+    extends: upright
+    abstract: true
+    description: Balance over both feet (V-B.1); see stand.yaml for why support_centre stands in for static stability.
+    terms:
+      static_stability:
+        residual: segment_offset_xy(subtree_com(torso), right_foot_centre, left_foot_centre)
+        norm: {type: smooth_abs, a: 0.1}
+        weight: 0
+        dormant: true
+      support_centre:
+        residual: (subtree_com(torso) - feet_midpoint).xy
+        norm: {type: smooth_abs, a: 0.1}
+        weight: 50
+      face_forward:
+        residual: "[axis_x(torso).xy - axis_x(pelvis).xy, axis_x(torso).xy - axis_x(right_foot).xy,
+                    axis_x(torso).xy - axis_x(left_foot).xy]"
+        norm: {type: smooth_abs, a: 0.1}
+        weight: 5
+
+  stand:
+    extends: standing
+    description: Stand still and recover from pushes.
+
+  single_support:
+    extends: upright
+    abstract: true
+    description: The in-place shuffle (V-B.2); the stance classes below say which foot carries the robot.
+    terms:
+      # Feet and pelvis turn with the torso, which turns toward the look-at target.
+      orientation_to_target:
+        residual: heading(torso).xy - to_look_target
+        norm: {type: smooth_abs, a: 0.1}
+        weight: 2
+      feet_forward:
+        residual: "[axis_x(torso).xy - axis_x(right_foot).xy, axis_x(torso).xy - axis_x(left_foot).xy]"
+        norm: {type: smooth_abs, a: 0.1}
+        weight: 5
+
+  l_stance:
+    extends: single_support
+    description: Stand on the left foot, right foot lifted 10 cm above it (the swing foot keeps its side).
+    terms:
+      single_leg_stability: {residual: (subtree_com(torso) - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
+      swing_height: {residual: right_foot_centre.z - left_foot_centre.z - shuffle_clearance, norm: {type: smooth_abs, a: 0.05}, weight: 40}
+      swing_side: {residual: "dot(right_foot_centre - left_foot_centre, lateral) + 0.2", norm: {type: smooth_abs, a: 0.05}, weight: 20}
+    transitions:
+      - {to: r_stance, after: 0.8}
+
+  r_stance:
+    extends: single_support
+    description: The mirror of l_stance.
+    terms:
+      single_leg_stability: {residual: (subtree_com(torso) - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
+      swing_height: {residual: left_foot_centre.z - right_foot_centre.z - shuffle_clearance, norm: {type: smooth_abs, a: 0.05}, weight: 40}
+      swing_side: {residual: "dot(left_foot_centre - right_foot_centre, lateral) - 0.2", norm: {type: smooth_abs, a: 0.05}, weight: 20}
+    transitions:
+      - {to: l_stance, after: 0.8}
+
+  walking:
+    extends: upright
+    abstract: true
+    description: Walking (V-B.3); every state heads for the goal and stops when it is near.
+    terms:
+      heading_to_goal:
+        residual: heading(torso).xy - normalize((goal - pos(torso)).xy)
+        norm: {type: smooth_abs, a: 0.1}
+        weight: 3
+      feet_forward:
+        residual: "[axis_x(torso).xy - axis_x(right_foot).xy, axis_x(torso).xy - axis_x(left_foot).xy]"
+        norm: {type: smooth_abs, a: 0.1}
+        weight: 5
+    transitions:
+      - to: stand
+        when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
+
+  right_step:
+    extends: walking
+    description: Left foot carries the robot; the right foot swings to foot_target.
+    terms:
+      stance_stability: {residual: (subtree_com(torso) - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 30}
+      swing_to_target: {residual: right_foot_centre - foot_target, norm: {type: smooth_abs, a: 0.05}, weight: 60}
+      swing_clearance: {residual: right_foot_centre.z - 0.06, norm: {type: smooth_abs, a: 0.05}, weight: 10}
+    transitions:
+      - to: right_stance
+        when: {residual: right_foot_centre - foot_target, norm: l2, below: 0.05}
+        after: 0.2
+
+  right_stance:
+    extends: walking
+    description: Both feet down; the centre of mass moves onto the right foot.
+    terms:
+      transfer: {residual: (subtree_com(torso) - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 40}
+    transitions:
+      - to: left_step
+        when: {residual: (subtree_com(torso) - right_foot_centre).xy, norm: l2, below: 0.06}
+        alter:
+          foot_target: right_foot_centre + step_length * heading(torso) + 0.2 * lateral
+      - to: left_step
+        after: 0.6
+        alter:
+          foot_target: right_foot_centre + step_length * heading(torso) + 0.2 * lateral
+
+  left_step:
+    extends: walking
+    description: The mirror of right_step.
+    terms:
+      stance_stability: {residual: (subtree_com(torso) - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 30}
+      swing_to_target: {residual: left_foot_centre - foot_target, norm: {type: smooth_abs, a: 0.05}, weight: 60}
+      swing_clearance: {residual: left_foot_centre.z - 0.06, norm: {type: smooth_abs, a: 0.05}, weight: 10}
+    transitions:
+      - to: left_stance
+        when: {residual: left_foot_centre - foot_target, norm: l2, below: 0.05}
+        after: 0.2
+
+  left_stance:
+    extends: walking
+    description: The mirror of right_stance.
+    terms:
+      transfer: {residual: (subtree_com(torso) - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 40}
+    transitions:
+      - to: right_step
+        when: {residual: (subtree_com(torso) - left_foot_centre).xy, norm: l2, below: 0.06}
+        alter:
+          foot_target: left_foot_centre + step_length * heading(torso) - 0.2 * lateral
+      - to: right_step
+        after: 0.6
+        alter:
+          foot_target: left_foot_centre + step_length * heading(torso) - 0.2 * lateral
+
+  # Walking starts here: the first step's target is set by the first transition.
+  walk:
+    extends: standing
+    entry: true
+    description: Stand, then start the walking cycle toward the goal with a right step.
+    transitions:
+      - to: right_step
+        after: 0.3
+        alter:
+          foot_target: left_foot_centre + step_length * heading(torso) - 0.2 * lateral
+
+  getting_up:
+    extends: common
+    abstract: true
+    description: Getting up (V-C.1), from lying on the back or the front.
+    terms:
+      com_velocity: {residual: subtree_linvel(torso).xy, norm: quadratic, weight: 2}
+
+  all_fours:
+    extends: getting_up
+    description: Hands and knees on the ground, torso level above them.
+    terms:
+      hands_down: {residual: "[pos(right_hand).z - 0.05, pos(left_hand).z - 0.05]", norm: {type: smooth_abs, a: 0.05}, weight: 20}
+      knees_down: {residual: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08]", norm: {type: smooth_abs, a: 0.05}, weight: 20}
+      torso_level: {residual: axis_z(torso).xy, norm: {type: smooth_abs, a: 0.1}, weight: 10}
+      face_down: {residual: axis_x(torso).z + 1, norm: {type: smooth_abs, a: 0.1}, weight: 0, dormant: true}
+      torso_height: {residual: pos(torso).z - 0.55, norm: {type: smooth_abs, a: 0.1}, weight: 30}
+    transitions:
+      - to: kneel
+        when: {residual: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08, pos(torso).z - 0.55]", norm: max_abs, below: 0.08}
+        after: 0.5
+
+  kneel:
+    extends: getting_up
+    description: Torso up over the knees.
+    terms:
+      knees_down: {residual: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08]", norm: {type: smooth_abs, a: 0.05}, weight: 20}
+      torso_upright: {residual: "axis_z(torso) - [0, 0, 1]", norm: {type: smooth_abs, a: 0.1}, weight: 20}
+      torso_height: {residual: pos(torso).z - 0.8, norm: {type: smooth_abs, a: 0.1}, weight: 40}
+      com_over_knees: {residual: (subtree_com(torso) - 0.5 * (pos(right_shin) + pos(left_shin))).xy, norm: {type: smooth_abs, a: 0.1}, weight: 20}
+    transitions:
+      - to: crouch
+        when: {residual: pos(torso).z - 0.8, norm: l2, below: 0.08}
+        after: 0.5
+
+  crouch:
+    extends: getting_up
+    description: Feet under the body, knees bent.
+    terms:
+      feet_down: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
+      com_over_feet: {residual: (subtree_com(torso) - feet_midpoint).xy, norm: {type: smooth_abs, a: 0.05}, weight: 40}
+      torso_upright: {residual: "axis_z(torso) - [0, 0, 1]", norm: {type: smooth_abs, a: 0.1}, weight: 20}
+      torso_height: {residual: pos(torso).z - 0.9, norm: {type: smooth_abs, a: 0.1}, weight: 30}
+    transitions:
+      - to: stand
+        when: {residual: "[(subtree_com(torso) - feet_midpoint).xy, pos(torso).z - 0.9]", norm: max_abs, below: 0.08}
+        after: 0.5
+
+  # Lying costs: where get-up starts, chosen by which side is down.
+  lying:
+    extends: getting_up
+    entry: true
+    description: The first cost of a get-up; it hands over to all_fours at once, turning a robot on its back.
+    terms:
+      roll_over: {residual: axis_x(torso).z + 1, norm: {type: smooth_abs, a: 0.1}, weight: 10}
+    transitions:
+      - to: all_fours
+        when: {residual: axis_x(torso).z + 1, norm: l2, below: 0.5}

@@ -1,0 +1,226 @@
+#include "runtime/sim/scenario.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace hmpc {
+namespace {
+
+AgentCommand SetWeight(const std::string& cost, const std::string& term, double weight) {
+  AgentCommand c;
+  c.kind = AgentCommand::Kind::kSetWeight;
+  c.cost = cost;
+  c.term = term;
+  c.values = {weight};
+  return c;
+}
+
+AgentCommand SetParameter(const std::string& parameter, std::vector<double> values) {
+  AgentCommand c;
+  c.kind = AgentCommand::Kind::kSetParameter;
+  c.parameter = parameter;
+  c.values = std::move(values);
+  return c;
+}
+
+std::vector<Scenario> MakeScenarios() {
+  std::vector<Scenario> all;
+  Scenario stand;
+  stand.name = "stand";
+  stand.description = "stand on both feet, pushed every 2 s";
+  stand.library = "stand";
+  stand.seconds = 10;
+  stand.pushes = true;
+  all.push_back(stand);
+
+  Scenario shuffle;
+  shuffle.name = "shuffle";
+  shuffle.description = "in-place shuffle: left and right stance every 800 ms";
+  shuffle.library = "humanoid";
+  shuffle.start_cost = "l_stance";
+  shuffle.seconds = 6;
+  shuffle.measure = Scenario::Measure::kShuffle;
+  all.push_back(shuffle);
+
+  Scenario walk;
+  walk.name = "walk";
+  walk.description = "walk to a goal 3 m ahead, then stand";
+  walk.library = "humanoid";
+  walk.start_cost = "walk";
+  walk.seconds = 15;
+  walk.measure = Scenario::Measure::kWalk;
+  walk.target = {3, 0, 0};
+  walk.commands = {SetParameter("goal", walk.target)};
+  all.push_back(walk);
+
+  Scenario turn;
+  turn.name = "turn";
+  turn.description = "standing with face look-at: turn to a target 90 degrees to the left";
+  turn.library = "humanoid";
+  turn.start_cost = "stand";
+  turn.seconds = 8;
+  turn.measure = Scenario::Measure::kTurn;
+  turn.target = {0, 5, 1.4};
+  // The torso turns toward the target, and face_forward is relaxed so that the pelvis and feet may lag it.
+  turn.commands = {SetParameter("look_target", turn.target), SetWeight("stand", "face_look_at", 2),
+                   SetWeight("stand", "face_forward", 0.5)};
+  all.push_back(turn);
+
+  Scenario reach;
+  reach.name = "reach";
+  reach.description = "standing with right-hand reach: the hand to a target in front at chest height";
+  reach.library = "humanoid";
+  reach.start_cost = "stand";
+  reach.seconds = 5;
+  reach.measure = Scenario::Measure::kReach;
+  reach.target = {0.45, -0.15, 1.2};
+  reach.commands = {SetParameter("right_hand_target", reach.target), SetWeight("stand", "right_hand_reach", 10)};
+  all.push_back(reach);
+
+  Scenario back;
+  back.name = "getup-back";
+  back.description = "get up from lying on the back: roll over, all fours, kneel, crouch, stand";
+  back.library = "humanoid";
+  back.start_cost = "lying";
+  back.seconds = 10;
+  back.start = Scenario::Start::kLyingOnBack;
+  back.measure = Scenario::Measure::kGetUp;
+  all.push_back(back);
+
+  Scenario front = back;
+  front.name = "getup-front";
+  front.description = "get up from lying on the front: all fours, kneel, crouch, stand";
+  front.start = Scenario::Start::kLyingOnFront;
+  all.push_back(front);
+  return all;
+}
+
+// Whether a geom of body `body` touches the floor (a geom of the world body).
+bool Touches(const mjModel* m, const mjData* d, int body) {
+  for (int i = 0; i < d->ncon; i++) {
+    const int b1 = m->geom_bodyid[d->contact[i].geom1], b2 = m->geom_bodyid[d->contact[i].geom2];
+    if ((b1 == body && b2 == 0) || (b2 == body && b1 == 0)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+const std::vector<Scenario>& Scenarios() {
+  static const std::vector<Scenario> all = MakeScenarios();
+  return all;
+}
+
+const Scenario* FindScenario(const std::string& name) {
+  for (const Scenario& s : Scenarios()) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+ScenarioObserver::ScenarioObserver(const Scenario& scenario, const mjModel* m) : scenario_(scenario), model_(m) {
+  torso_ = mj_name2id(m, mjOBJ_BODY, "torso");
+  right_foot_ = mj_name2id(m, mjOBJ_BODY, "right_foot");
+  left_foot_ = mj_name2id(m, mjOBJ_BODY, "left_foot");
+  right_hand_ = mj_name2id(m, mjOBJ_BODY, "right_hand");
+}
+
+void ScenarioObserver::Observe(const mjData* d) {
+  if (torso_ < 0) return;
+  const double* com = d->subtree_com + 3 * torso_;
+  if (start_time_ < 0) {
+    start_time_ = d->time;
+    start_xy_[0] = com[0];
+    start_xy_[1] = com[1];
+  }
+  last_xy_[0] = com[0];
+  last_xy_[1] = com[1];
+  last_time_ = d->time;
+  const double elapsed = d->time - start_time_;
+  const std::vector<double>& target = scenario_.target;
+  switch (scenario_.measure) {
+    case Scenario::Measure::kWalk:
+      if (goal_time_ < 0 && std::hypot(com[0] - target[0], com[1] - target[1]) < 0.3) goal_time_ = elapsed;
+      break;
+    case Scenario::Measure::kTurn: {
+      const double* R = d->xmat + 9 * torso_;
+      const double heading = std::atan2(R[3], R[0]);
+      const double wanted = std::atan2(target[1] - d->xpos[3 * torso_ + 1], target[0] - d->xpos[3 * torso_]);
+      heading_error_deg_ = std::fabs(std::remainder(heading - wanted, 2 * M_PI)) * 180 / M_PI;
+      break;
+    }
+    case Scenario::Measure::kReach:
+      if (right_hand_ >= 0) {
+        const double* h = d->xpos + 3 * right_hand_;
+        hand_error_ = std::sqrt(std::pow(h[0] - target[0], 2) + std::pow(h[1] - target[1], 2) + std::pow(h[2] - target[2], 2));
+      }
+      break;
+    case Scenario::Measure::kGetUp:
+      if (stand_time_ < 0 && d->xpos[3 * torso_ + 2] > 1.15) stand_time_ = elapsed;
+      break;
+    case Scenario::Measure::kShuffle: {
+      const bool right = Touches(model_, d, right_foot_), left = Touches(model_, d, left_foot_);
+      const int support = right && !left ? 1 : left && !right ? 2 : 0;
+      if (support != support_) {
+        support_ = support;
+        support_since_ = d->time;
+      }
+      // A phase counts when one foot alone has carried the robot for 100 ms, and it is not the foot that
+      // carried the last counted phase.
+      if (support_ != 0 && support_ != last_counted_ && d->time - support_since_ >= 0.1) {
+        last_counted_ = support_;
+        phases_++;
+      }
+      break;
+    }
+    case Scenario::Measure::kNone:
+      break;
+  }
+}
+
+JsonObject ScenarioObserver::Report() const {
+  JsonObject o;
+  switch (scenario_.measure) {
+    case Scenario::Measure::kWalk: {
+      const double distance = std::hypot(last_xy_[0] - start_xy_[0], last_xy_[1] - start_xy_[1]);
+      o.Add("distance_m", distance).Add("reached_goal", goal_time_ >= 0);
+      if (goal_time_ >= 0) o.Add("time_to_goal_s", goal_time_).Add("speed_m_s", std::hypot(scenario_.target[0] - start_xy_[0], scenario_.target[1] - start_xy_[1]) / goal_time_);
+      o.Add("goal_error_m", std::hypot(last_xy_[0] - scenario_.target[0], last_xy_[1] - scenario_.target[1]));
+      break;
+    }
+    case Scenario::Measure::kTurn: o.Add("final_heading_error_deg", heading_error_deg_); break;
+    case Scenario::Measure::kReach: o.Add("hand_error_m", hand_error_); break;
+    case Scenario::Measure::kGetUp:
+      o.Add("stood_up", stand_time_ >= 0);
+      if (stand_time_ >= 0) o.Add("time_to_stand_s", stand_time_);
+      break;
+    case Scenario::Measure::kShuffle: o.Add("single_support_phases", phases_); break;
+    case Scenario::Measure::kNone: break;
+  }
+  return o;
+}
+
+std::string ScenarioObserver::Summary() const {
+  char line[256] = "";
+  switch (scenario_.measure) {
+    case Scenario::Measure::kWalk:
+      std::snprintf(line, sizeof(line), "walked %.2f m, %s", std::hypot(last_xy_[0] - start_xy_[0], last_xy_[1] - start_xy_[1]),
+                    goal_time_ >= 0 ? ("reached the goal at t=" + std::to_string(goal_time_).substr(0, 5) + " s").c_str()
+                                    : "did not reach the goal");
+      break;
+    case Scenario::Measure::kTurn: std::snprintf(line, sizeof(line), "final heading error %.1f deg", heading_error_deg_); break;
+    case Scenario::Measure::kReach: std::snprintf(line, sizeof(line), "final hand error %.3f m", hand_error_); break;
+    case Scenario::Measure::kGetUp:
+      if (stand_time_ >= 0) {
+        std::snprintf(line, sizeof(line), "stood up after %.2f s", stand_time_);
+      } else {
+        std::snprintf(line, sizeof(line), "did not stand up");
+      }
+      break;
+    case Scenario::Measure::kShuffle: std::snprintf(line, sizeof(line), "%d alternating single-support phases", phases_); break;
+    case Scenario::Measure::kNone: break;
+  }
+  return line;
+}
+
+}  // namespace hmpc

@@ -1,0 +1,66 @@
+// The scenarios of `hmpc run` (section V of the seed): which behavior library and cost a run starts in, how the
+// robot starts, what the operator does at the start, and what is measured.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <string>
+#include <vector>
+
+#include "runtime/agent/agent_command.h"
+#include "runtime/util/json_writer.h"
+
+namespace hmpc {
+
+struct Scenario {
+  enum class Start { kStanding, kLyingOnBack, kLyingOnFront };
+  enum class Measure { kNone, kShuffle, kWalk, kTurn, kReach, kGetUp };
+
+  std::string name;
+  std::string description;
+  std::string library;      ///< the compiled-in behavior library
+  std::string start_cost;   ///< empty: the library's default cost
+  double seconds = 10;
+  Start start = Start::kStanding;
+  bool pushes = false;      ///< the default push schedule
+  Measure measure = Measure::kNone;
+  /// The operator's input at the start: weights raised, targets set. Applied before the first iteration.
+  std::vector<AgentCommand> commands;
+  std::vector<double> target;  ///< the target the measure refers to (goal, look-at point, hand target)
+};
+
+/// Every scenario, in the order `hmpc help` lists them.
+const std::vector<Scenario>& Scenarios();
+/// The scenario named `name`, or null.
+const Scenario* FindScenario(const std::string& name);
+
+/// Observes a run step by step (at 1 kHz; no allocation after construction) and reports the scenario's measure.
+class ScenarioObserver {
+ public:
+  ScenarioObserver(const Scenario& scenario, const mjModel* m);
+  void Observe(const mjData* d);
+  /// The measure's fields (distance_m, time_to_goal_s, final_heading_error_deg, hand_error_m, time_to_stand_s,
+  /// single_support_phases, ...), as JSON fields and as one line for people.
+  JsonObject Report() const;
+  std::string Summary() const;
+
+ private:
+  const Scenario& scenario_;
+  const mjModel* model_;
+  int torso_, right_foot_, left_foot_, right_hand_;
+  double start_time_ = -1;
+  double start_xy_[2] = {0, 0};
+  double last_xy_[2] = {0, 0};
+  double last_time_ = 0;
+  double goal_time_ = -1;
+  double heading_error_deg_ = 0;
+  double hand_error_ = 0;
+  double stand_time_ = -1;
+  // Single-support phases: the foot alone on the ground now and for how long, and the last one counted.
+  int support_ = 0;            // 0 none or both, 1 right only, 2 left only
+  double support_since_ = 0;
+  int last_counted_ = 0;
+  int phases_ = 0;
+};
+
+}  // namespace hmpc
