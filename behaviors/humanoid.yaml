@@ -143,11 +143,15 @@ classes:
 
   l_stance:
     extends: single_support
-    description: Stand on the left foot, right foot lifted 10 cm above it (the swing foot keeps its side).
+    description: Stand on the left foot, the right foot lifted 10 cm above it.
     terms:
-      single_leg_stability: {residual: (subtree_com(torso) - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
-      swing_height: {residual: right_foot_centre.z - left_foot_centre.z - shuffle_clearance, norm: {type: smooth_abs, a: 0.05}, weight: 40}
-      swing_side: {residual: "dot(right_foot_centre - left_foot_centre, lateral) + 0.2", norm: {type: smooth_abs, a: 0.05}, weight: 20}
+      single_leg_stability: {residual: (subtree_com(torso) - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 150}
+      stance_down: {residual: left_foot_centre.z - 0.027, norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      # The lift ramps in over 0.3 s, leaving the first part of the stance to move the centre of mass over.
+      swing_height:
+        residual: right_foot_centre.z - left_foot_centre.z - clamp(time_in_cost / 0.3, 0, 1) * shuffle_clearance
+        norm: {type: smooth_abs, a: 0.05}
+        weight: 10
     transitions:
       - {to: r_stance, after: 0.8}
 
@@ -155,9 +159,13 @@ classes:
     extends: single_support
     description: The mirror of l_stance.
     terms:
-      single_leg_stability: {residual: (subtree_com(torso) - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
-      swing_height: {residual: left_foot_centre.z - right_foot_centre.z - shuffle_clearance, norm: {type: smooth_abs, a: 0.05}, weight: 40}
-      swing_side: {residual: "dot(left_foot_centre - right_foot_centre, lateral) - 0.2", norm: {type: smooth_abs, a: 0.05}, weight: 20}
+      single_leg_stability: {residual: (subtree_com(torso) - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 150}
+      stance_down: {residual: right_foot_centre.z - 0.027, norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      # The lift ramps in over 0.3 s, leaving the first part of the stance to move the centre of mass over.
+      swing_height:
+        residual: left_foot_centre.z - right_foot_centre.z - clamp(time_in_cost / 0.3, 0, 1) * shuffle_clearance
+        norm: {type: smooth_abs, a: 0.05}
+        weight: 10
     transitions:
       - {to: l_stance, after: 0.8}
 

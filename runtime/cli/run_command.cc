@@ -79,6 +79,10 @@ int RunCommand(const std::vector<std::string>& args) {
         }
         loop.lockstep_plan_time = ms / 1000;
       }
+    } else if (a == "--knots") {
+      system_options.planner.schedule.knots = cursor.Integer(a, 3, 200);
+    } else if (a == "--horizon") {
+      system_options.planner.schedule.horizon = cursor.Number(a, 0.05, 5);
     } else if (a == "--model") {
       system_options.robot_model = cursor.Value(a);
     } else if (a == "--behaviors") {
@@ -122,7 +126,8 @@ int RunCommand(const std::vector<std::string>& args) {
       extra_commands.push_back(c);
     } else {
       cursor.Unknown(a, {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
-                         "--threads", "--plan-ms", "--model", "--behaviors", "--cost", "--weight", "--param"});
+                         "--threads", "--plan-ms", "--knots", "--horizon", "--model", "--behaviors", "--cost", "--weight",
+                         "--param"});
     }
   }
   if (pushes.empty() && !no_pushes && setup->pushes) pushes = DefaultPushSchedule(loop.seconds, kDefaultPushForce, seed);
@@ -147,21 +152,10 @@ int RunCommand(const std::vector<std::string>& args) {
     return 1;
   }
   MpcAgent& agent = *system->agent;
-  if (!start_cost.empty()) {
-    AgentCommand command;
-    command.kind = AgentCommand::Kind::kSwitchCost;
-    command.cost = start_cost;
-    agent.Submit(command);
-  }
-  // The operator's input of the scenario, applied before the first iteration (with --behaviors, only what the
-  // library has: the rest is rejected and reported).
-  for (const AgentCommand& c : setup->commands) agent.Submit(c);
+  // The scenario's operator input (with --behaviors, what the library lacks is rejected and reported), then
+  // the command line's.
+  PrepareScenario(*setup, start_cost, seed, system.get());
   for (const AgentCommand& c : extra_commands) agent.Submit(c);
-  if (setup->start == Scenario::Start::kStanding) {
-    system->robot->ResetStanding(seed);
-  } else {
-    system->robot->ResetLying(seed, setup->start == Scenario::Start::kLyingOnBack);
-  }
   system->robot->SetPushes(pushes);
   ScenarioObserver observer(*setup, system->robot->model());
   loop.observer = [&observer](const mjData* d) { observer.Observe(d); };

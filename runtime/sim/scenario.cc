@@ -61,9 +61,10 @@ std::vector<Scenario> MakeScenarios() {
   turn.seconds = 8;
   turn.measure = Scenario::Measure::kTurn;
   turn.target = {0, 5, 1.4};
-  // The torso turns toward the target, and face_forward is relaxed so that the pelvis and feet may lag it.
-  turn.commands = {SetParameter("look_target", turn.target), SetWeight("stand", "face_look_at", 2),
-                   SetWeight("stand", "face_forward", 0.5)};
+  // The torso turns toward the target; face_forward (torso, pelvis and feet aligned) is lifted so that the body
+  // may twist: with it at 0.5, one seed of three fell (BENCHMARKS.md).
+  turn.commands = {SetParameter("look_target", turn.target), SetWeight("stand", "face_look_at", 1),
+                   SetWeight("stand", "face_forward", 0)};
   all.push_back(turn);
 
   Scenario reach;
@@ -116,6 +117,23 @@ const Scenario* FindScenario(const std::string& name) {
     if (s.name == name) return &s;
   }
   return nullptr;
+}
+
+void PrepareScenario(const Scenario& scenario, const std::string& start_cost, unsigned seed, ClosedLoopSystem* system) {
+  MpcAgent& agent = *system->agent;
+  const std::string cost = start_cost.empty() ? scenario.start_cost : start_cost;
+  if (!cost.empty()) {
+    AgentCommand command;
+    command.kind = AgentCommand::Kind::kSwitchCost;
+    command.cost = cost;
+    agent.Submit(command);
+  }
+  for (const AgentCommand& c : scenario.commands) agent.Submit(c);
+  if (scenario.start == Scenario::Start::kStanding) {
+    system->robot->ResetStanding(seed);
+  } else {
+    system->robot->ResetLying(seed, scenario.start == Scenario::Start::kLyingOnBack);
+  }
 }
 
 ScenarioObserver::ScenarioObserver(const Scenario& scenario, const mjModel* m) : scenario_(scenario), model_(m) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "runtime/agent/agent_command.h"
+#include "runtime/sim/closed_loop_system.h"
 #include "runtime/util/json_writer.h"
 
 namespace hmpc {
@@ -33,6 +34,11 @@ struct Scenario {
 const std::vector<Scenario>& Scenarios();
 /// The scenario named `name`, or null.
 const Scenario* FindScenario(const std::string& name);
+
+/// Starts `scenario` on `system`: submits the switch to `start_cost` (the scenario's when empty) and the
+/// scenario's operator commands to the agent (applied before its first iteration), and places the robot
+/// (standing or lying, perturbed by `seed`).
+void PrepareScenario(const Scenario& scenario, const std::string& start_cost, unsigned seed, ClosedLoopSystem* system);
 
 /// Observes a run step by step (at 1 kHz; no allocation after construction) and reports the scenario's measure.
 class ScenarioObserver {

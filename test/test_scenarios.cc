@@ -1,0 +1,85 @@
+// The scenarios of hmpc run, in lockstep, judged by physical outcome: the robot does not fall and the
+// scenario's measure is within its bound (turn: heading error under 10 degrees; reach: hand within 5 cm), at two
+// seeds each; the shuffle's costs alternate every 800 ms through the cost machine.
+#include <catch2/catch.hpp>
+
+#include "runtime/sim/closed_loop.h"
+#include "runtime/sim/closed_loop_system.h"
+#include "runtime/sim/scenario.h"
+#include "test/test_models.h"
+
+namespace hmpc {
+namespace {
+
+struct ScenarioOutcome {
+  ClosedLoopResult result;
+  std::string measure;  // the observer's JSON fields
+  std::vector<CostSwitch> switches;
+  std::vector<CommandResult> commands;
+};
+
+ScenarioOutcome Run(const std::string& name, unsigned seed, double seconds) {
+  const Scenario* scenario = FindScenario(name);
+  REQUIRE(scenario);
+  std::string error;
+  ClosedLoopSystemOptions options;
+  options.planner.threads = 2;
+  std::unique_ptr<ClosedLoopSystem> system =
+      BuildClosedLoopSystem(test::CompiledLibrary(scenario->library), options, &error);
+  INFO(error);
+  REQUIRE(system);
+  PrepareScenario(*scenario, "", seed, system.get());
+  ScenarioObserver observer(*scenario, system->robot->model());
+  ClosedLoopOptions loop;
+  loop.seconds = seconds;
+  loop.observer = [&observer](const mjData* d) { observer.Observe(d); };
+  ScenarioOutcome outcome;
+  outcome.result = RunClosedLoop(*system->agent, *system->robot, loop, nullptr);
+  outcome.measure = observer.Report().str();
+  outcome.switches = system->agent->Switches();
+  outcome.commands = system->agent->TakeCommandResults();
+  return outcome;
+}
+
+double Field(const std::string& json, const std::string& key) {
+  const size_t at = json.find("\"" + key + "\":");
+  REQUIRE(at != std::string::npos);
+  return std::stod(json.substr(at + key.size() + 3));
+}
+
+}  // namespace
+
+TEST_CASE("turn: standing with face look-at faces a target 90 degrees to the side", "[closed_loop][scenario]") {
+  for (unsigned seed : {1u, 2u}) {
+    const ScenarioOutcome o = Run("turn", seed, 8);
+    INFO("seed " << seed << ": " << o.measure);
+    for (const CommandResult& c : o.commands) CHECK(c.accepted);
+    CHECK_FALSE(o.result.fell);
+    CHECK(Field(o.measure, "final_heading_error_deg") < 10);
+  }
+}
+
+TEST_CASE("reach: standing with right-hand reach puts the hand on a target in front at chest height",
+          "[closed_loop][scenario]") {
+  for (unsigned seed : {1u, 2u}) {
+    const ScenarioOutcome o = Run("reach", seed, 5);
+    INFO("seed " << seed << ": " << o.measure);
+    CHECK_FALSE(o.result.fell);
+    CHECK(Field(o.measure, "hand_error_m") < 0.05);
+  }
+}
+
+TEST_CASE("shuffle: the cost machine alternates the stances every 800 ms", "[closed_loop][scenario]") {
+  const ScenarioOutcome o = Run("shuffle", 1, 2.5);
+  // The operator's start in l_stance, then timed transitions, each at the first 20 ms cycle after 0.8 s.
+  REQUIRE(o.switches.size() >= 4);
+  CHECK(o.switches[0].reason == "operator");
+  for (size_t i = 1; i < o.switches.size(); i++) {
+    INFO("switch " << i << ": " << o.switches[i].reason);
+    CHECK(o.switches[i].to != o.switches[i].from);
+    CHECK(o.switches[i].from == o.switches[i - 1].to);
+    CHECK(o.switches[i].time - o.switches[i - 1].time == Approx(0.8).margin(0.021));
+  }
+}
+
+}  // namespace hmpc
