@@ -79,8 +79,12 @@ int RunCommand(const std::vector<std::string>& args) {
         }
         loop.lockstep_plan_time = ms / 1000;
       }
+    } else if (a == "--progress") {
+      loop.progress_interval = cursor.Number(a, 0.01, 1e6);
     } else if (a == "--knots") {
       system_options.planner.schedule.knots = cursor.Integer(a, 3, 200);
+    } else if (a == "--fd-stride") {
+      system_options.planner.fd_stride = cursor.Integer(a, 1, 100);
     } else if (a == "--horizon") {
       system_options.planner.schedule.horizon = cursor.Number(a, 0.05, 5);
     } else if (a == "--model") {
@@ -126,7 +130,7 @@ int RunCommand(const std::vector<std::string>& args) {
       extra_commands.push_back(c);
     } else {
       cursor.Unknown(a, {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
-                         "--threads", "--plan-ms", "--knots", "--horizon", "--model", "--behaviors", "--cost", "--weight",
+                         "--threads", "--plan-ms", "--progress", "--knots", "--fd-stride", "--horizon", "--model", "--behaviors", "--cost", "--weight",
                          "--param"});
     }
   }
@@ -195,9 +199,9 @@ int RunCommand(const std::vector<std::string>& args) {
       events += buffer;
       next_push++;
     }
-    std::fprintf(out, "t=%6.2f s  cost=%9.4f  lag=%5.1f ms  iteration=%5.1f ms  torso=%.3f m  [%s]%s\n",
-                 p.sim_time, p.cost, p.policy_lag_ms, p.iteration_ms, p.torso_height, p.active_cost.c_str(),
-                 events.c_str());
+    std::fprintf(out, "t=%6.2f s  cost=%9.4f  lag=%5.1f ms  iteration=%5.1f ms  mu=%7.2g  step=%4.2f  torso=%.3f m  [%s]%s\n",
+                 p.sim_time, p.cost, p.policy_lag_ms, p.iteration_ms, p.mu, p.alpha, p.torso_height,
+                 p.active_cost.c_str(), events.c_str());
     std::fflush(out);
   });
 

@@ -58,6 +58,8 @@ void Report(MpcAgent& agent, double sim_time, double torso_height, int iteration
   p.sim_time = sim_time;
   p.cost = last.report.cost_after;
   p.iteration_ms = last.report.total_ms;
+  p.mu = last.report.mu;
+  p.alpha = last.report.alpha;
   p.policy_lag_ms = lags.empty() ? 0 : 1000 * lags.back();
   p.torso_height = torso_height;
   p.iterations = iterations;

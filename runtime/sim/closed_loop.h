@@ -35,6 +35,8 @@ struct ClosedLoopProgress {
   double cost = 0;
   double policy_lag_ms = 0;
   double iteration_ms = 0;
+  double mu = 0;       ///< the last iteration's regularization
+  double alpha = 0;    ///< its accepted line-search step (0: none)
   double torso_height = 0;
   int iterations = 0;
   std::string active_cost;
