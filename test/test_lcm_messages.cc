@@ -1,0 +1,278 @@
+// LCM messages: every type survives encode and decode; state and policy convert both ways exactly; malformed
+// messages are refused with the reason. The controller takes only good, newer policies, falls back when none is
+// fresh, and recovers.
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "hmpc/lcmt_control.hpp"
+#include "hmpc/lcmt_heartbeat.hpp"
+#include "hmpc/lcmt_operator_command.hpp"
+#include "hmpc/lcmt_planner_status.hpp"
+#include "hmpc/lcmt_policy.hpp"
+#include "hmpc/lcmt_robot_state.hpp"
+#include "runtime/control/policy_controller.h"
+#include "runtime/lcm/policy_message.h"
+#include "runtime/lcm/state_message.h"
+#include "runtime/model/model_search_path.h"
+#include "runtime/model/robot_models.h"
+#include "test/allocation_counter.h"
+#include "test/test_models.h"
+
+namespace hmpc {
+namespace {
+
+template <typename T>
+T RoundTrip(const T& in) {
+  const int size = in.getEncodedSize();
+  std::vector<uint8_t> buffer(size);
+  REQUIRE(in.encode(buffer.data(), 0, size) == size);
+  T out;
+  REQUIRE(out.decode(buffer.data(), 0, size) == size);
+  // A truncated buffer never decodes.
+  T partial;
+  CHECK(partial.decode(buffer.data(), 0, size - 1) < 0);
+  return out;
+}
+
+UniqueModel Humanoid() {
+  std::string path, error;
+  REQUIRE(ResolveModelPath(kDefaultRobotModel, &path, &error));
+  UniqueModel m = LoadSimulationModel(path, SimulationModelOptions(), &error);
+  REQUIRE(m);
+  return m;
+}
+
+// A policy with distinct values everywhere, for model m.
+LinearFeedbackPolicy MakePolicy(const mjModel* m, int knots, uint64_t sequence) {
+  LinearFeedbackPolicy p;
+  p.Allocate(m, knots);
+  for (int k = 0; k < knots; k++) p.time[k] = 1.0 + 0.03 * k;
+  for (size_t i = 0; i < p.qpos.size(); i++) p.qpos[i] = 0.01 * std::sin(i);
+  for (int k = 0; k < knots; k++) {
+    p.qpos[k * m->nq + 2] = 1.2;
+    p.qpos[k * m->nq + 3] = 1;  // unit root quaternion
+    p.qpos[k * m->nq + 4] = p.qpos[k * m->nq + 5] = p.qpos[k * m->nq + 6] = 0;
+  }
+  for (size_t i = 0; i < p.qvel.size(); i++) p.qvel[i] = 0.02 * std::cos(i);
+  for (size_t i = 0; i < p.ctrl.size(); i++) p.ctrl[i] = 0.1 * std::sin(3.0 * i);
+  for (size_t i = 0; i < p.feedback.size(); i++) p.feedback[i] = 1e-3 * std::cos(0.7 * i);
+  p.plan_time = 1.0;
+  p.sequence = sequence;
+  p.Finalize(m);
+  return p;
+}
+
+lcmt_policy PolicyMessage(const mjModel* m, int knots, uint64_t sequence, double plan_time = 1.0) {
+  LinearFeedbackPolicy p = MakePolicy(m, knots, sequence);
+  p.plan_time = plan_time;
+  for (int k = 0; k < knots; k++) p.time[k] = plan_time + 0.03 * k;
+  State from;
+  from.Allocate(m);
+  lcmt_policy msg;
+  FillPolicyMessage(p, from, {"0123456789abcdef", 3, "stand"}, 42, &msg);
+  return msg;
+}
+
+}  // namespace
+
+TEST_CASE("every LCM type survives encode and decode", "[lcm]") {
+  lcmt_heartbeat h;
+  h.utime = 12;
+  h.process = "plan";
+  h.pid = 77;
+  h.sequence = 5;
+  h.status = "planning stand";
+  const lcmt_heartbeat h2 = RoundTrip(h);
+  CHECK(h2.process == "plan");
+  CHECK(h2.status == "planning stand");
+  CHECK(h2.pid == 77);
+
+  lcmt_control c;
+  c.utime = 1;
+  c.state_time = 2.5;
+  c.state_sequence = 9;
+  c.policy_sequence = -1;
+  c.mode = lcmt_control::MODE_FALLBACK;
+  c.nu = 3;
+  c.ctrl = {0.1, -0.2, 0.3};
+  const lcmt_control c2 = RoundTrip(c);
+  CHECK(c2.ctrl == c.ctrl);
+  CHECK(c2.mode == lcmt_control::MODE_FALLBACK);
+
+  lcmt_operator_command o;
+  o.id = 4;
+  o.kind = lcmt_operator_command::SET_PARAMETER;
+  o.parameter = "look_target";
+  o.nvalues = 3;
+  o.values = {1, 2, 3};
+  const lcmt_operator_command o2 = RoundTrip(o);
+  CHECK(o2.values == o.values);
+  CHECK(o2.parameter == "look_target");
+
+  lcmt_planner_status s;
+  s.active_cost = "stand";
+  s.nterms = 2;
+  s.term_name = {"a", "b"};
+  s.term_weight = {1, 2};
+  s.term_cost = {0.5, 0.25};
+  s.paused = true;
+  s.command_message = "weight set";
+  const lcmt_planner_status s2 = RoundTrip(s);
+  CHECK(s2.term_name == s.term_name);
+  CHECK(s2.term_cost == s.term_cost);
+  CHECK(s2.paused);
+
+  UniqueModel m = Humanoid();
+  UniqueData d(mj_makeData(m.get()));
+  d->qpos[2] = 1.3;
+  mj_forward(m.get(), d.get());
+  lcmt_robot_state r;
+  FillStateMessage(m.get(), d.get(), 8, 99, &r);
+  const lcmt_robot_state r2 = RoundTrip(r);
+  CHECK(r2.qpos == r.qpos);
+  CHECK(r2.imu_linear_acceleration == r.imu_linear_acceleration);
+
+  const lcmt_policy p = PolicyMessage(m.get(), 4, 7);
+  const lcmt_policy p2 = RoundTrip(p);
+  CHECK(p2.feedback == p.feedback);
+  CHECK(p2.spec_hash == "0123456789abcdef");
+}
+
+TEST_CASE("robot state message: raw sensors, exact round trip, refusals", "[lcm]") {
+  UniqueModel m = Humanoid();
+  UniqueData d(mj_makeData(m.get()));
+  d->qpos[2] = 1.3;
+  d->qpos[10] = 0.2;
+  d->qvel[12] = -0.4;
+  mj_forward(m.get(), d.get());
+  lcmt_robot_state msg;
+  FillStateMessage(m.get(), d.get(), 8, 99, &msg);
+  CHECK(msg.njoint == 21);
+  CHECK(msg.quat_size == 4);
+  CHECK(msg.vector_size == 3);
+  // In free fall (3 m up, nothing touching, nothing moving) an accelerometer reads nothing.
+  UniqueData still(mj_makeData(m.get()));
+  still->qpos[2] = 3;
+  mj_forward(m.get(), still.get());
+  lcmt_robot_state falling;
+  FillStateMessage(m.get(), still.get(), 9, 100, &falling);
+  for (double a : falling.imu_linear_acceleration) CHECK(std::fabs(a) < 1e-6);
+  State state;
+  state.Allocate(m.get());
+  std::string why;
+  REQUIRE(StateFromMessage(msg, m.get(), &state, &why));
+  CHECK(state.qpos == std::vector<double>(d->qpos, d->qpos + m->nq));
+  CHECK(state.qvel == std::vector<double>(d->qvel, d->qvel + m->nv));
+
+  lcmt_robot_state bad = msg;
+  bad.qvel[3] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(StateFromMessage(bad, m.get(), &state, &why));
+  CHECK(why.find("not finite") != std::string::npos);
+  bad = msg;
+  bad.nq = 7;
+  bad.qpos.resize(7);
+  CHECK_FALSE(StateFromMessage(bad, m.get(), &state, &why));
+  CHECK(why.find("nq=7") != std::string::npos);
+}
+
+TEST_CASE("policy message: exact round trip and refusals", "[lcm]") {
+  UniqueModel m = Humanoid();
+  const LinearFeedbackPolicy original = MakePolicy(m.get(), 5, 11);
+  State from;
+  from.Allocate(m.get());
+  lcmt_policy msg;
+  FillPolicyMessage(original, from, {"hash", 2, "stand"}, 1, &msg);
+  LinearFeedbackPolicy back;
+  std::string why;
+  REQUIRE(PolicyFromMessage(msg, m.get(), &back, &why));
+  CHECK(back.knots == 5);
+  CHECK(back.time == original.time);
+  CHECK(back.qpos == original.qpos);
+  CHECK(back.feedback == original.feedback);
+  CHECK(back.qpos_step == original.qpos_step);
+  CHECK(back.sequence == 11);
+
+  struct Bad {
+    const char* what;
+    void (*spoil)(lcmt_policy*);
+    const char* message;
+  };
+  const std::vector<Bad> cases = {
+      {"NaN gain", [](lcmt_policy* p) { p->feedback[17] = std::nan(""); }, "not finite"},
+      {"infinite control", [](lcmt_policy* p) { p->ctrl[0] = INFINITY; }, "not finite"},
+      {"knots out of order", [](lcmt_policy* p) { p->time[2] = p->time[1]; }, "do not increase"},
+      {"arrays too short", [](lcmt_policy* p) { p->qpos_size -= 1; p->qpos.pop_back(); }, "do not match"},
+      {"another model", [](lcmt_policy* p) { p->nu = 3; }, "nu=3"},
+      {"no knots", [](lcmt_policy* p) { p->knots = 0; }, "0 knots"},
+  };
+  for (const Bad& c : cases) {
+    lcmt_policy spoiled = msg;
+    c.spoil(&spoiled);
+    INFO(c.what);
+    CHECK_FALSE(PolicyFromMessage(spoiled, m.get(), &back, &why));
+    CHECK(why.find(c.message) != std::string::npos);
+  }
+}
+
+TEST_CASE("controller: newer good policies only, fallback when none is fresh, recovery", "[lcm][control]") {
+  UniqueModel m = Humanoid();
+  ControllerOptions options;
+  PolicyController controller(m.get(), options);
+  State state;
+  state.Allocate(m.get());
+  UniqueData d(mj_makeData(m.get()));
+  state.FromData(d.get());
+  state.time = 1.0;
+  std::vector<double> ctrl(m->nu);
+
+  ControlTick tick = controller.Compute(state, ctrl.data());
+  CHECK(tick.mode == ControlMode::kFallback);
+  CHECK(std::string(tick.reason) == "no policy yet");
+
+  std::string why;
+  REQUIRE(controller.OfferPolicy(PolicyMessage(m.get(), 4, 5, 1.0), &why));
+  tick = controller.Compute(state, ctrl.data());
+  CHECK(tick.mode == ControlMode::kPolicy);
+  CHECK(tick.policy_sequence == 5);
+
+  // Older or repeated sequences and malformed policies are refused, and the good one stays in use.
+  CHECK_FALSE(controller.OfferPolicy(PolicyMessage(m.get(), 4, 5, 1.0), &why));
+  CHECK(why.find("not newer") != std::string::npos);
+  CHECK_FALSE(controller.OfferPolicy(PolicyMessage(m.get(), 4, 3, 1.0), &why));
+  lcmt_policy nan = PolicyMessage(m.get(), 4, 6, 1.0);
+  nan.qvel[0] = std::nan("");
+  CHECK_FALSE(controller.OfferPolicy(nan, &why));
+  CHECK(controller.accepted() == 1);
+  CHECK(controller.rejected() == 3);
+  CHECK(controller.Compute(state, ctrl.data()).policy_sequence == 5);
+
+  // No new policy for longer than max_policy_age: hold the posture with damping, opposing motion.
+  state.time = 1.0 + options.max_policy_age + 0.01;
+  state.qvel[6] = 1.0;  // the first hinge moves
+  tick = controller.Compute(state, ctrl.data());
+  CHECK(tick.mode == ControlMode::kFallback);
+  CHECK(std::string(tick.reason) == "policy stale");
+  int actuator = -1;
+  for (int i = 0; i < m->nu; i++) {
+    if (m->jnt_dofadr[m->actuator_trnid[2 * i]] == 6) actuator = i;
+  }
+  REQUIRE(actuator >= 0);
+  CHECK(ctrl[actuator] < 0);
+  for (double u : ctrl) CHECK(std::isfinite(u));
+
+  // A fresh policy brings the controller back; the tick allocates nothing.
+  REQUIRE(controller.OfferPolicy(PolicyMessage(m.get(), 4, 9, state.time), &why));
+  const size_t before = test::AllocationCount();
+  tick = controller.Compute(state, ctrl.data());
+  CHECK(test::AllocationCount() == before);
+  CHECK(tick.mode == ControlMode::kPolicy);
+  CHECK(tick.policy_sequence == 9);
+}
+
+}  // namespace hmpc
