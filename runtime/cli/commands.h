@@ -16,5 +16,10 @@ int CheckCommand(const std::vector<std::string>& args);
 int ExplainCommand(const std::vector<std::string>& args);
 /// `hmpc compile FILE -o LIB`: a behavior compiled into a loadable shared library.
 int CompileCommand(const std::vector<std::string>& args);
+/// The processes of the LCM system: `hmpc sim`, `hmpc plan`, `hmpc control`, and `hmpc up` (all of them).
+int SimCommand(const std::vector<std::string>& args);
+int PlanCommand(const std::vector<std::string>& args);
+int ControlCommand(const std::vector<std::string>& args);
+int UpCommand(const std::vector<std::string>& args);
 
 }  // namespace hmpc

@@ -24,6 +24,10 @@ const char* kUsage =
     "      the flattened cost: terms with their origin class, residual, norm, weight; transitions\n"
     "  compile FILE -o LIB.so [--emit-cpp FILE.cc]\n"
     "      compile a behavior into a shared library for run --behaviors\n"
+    "  up [--scenario NAME] [--seconds S] [--seed N] [--url URL] [--pushes] [--mass-scale X] [--friction-scale X]\n"
+    "      the system as separate processes over LCM (sim, plan, control); run it in scripts/netns-run.sh\n"
+    "  sim | plan | control [--url URL] ...\n"
+    "      one process of the system: the robot (1 kHz physics), the MPC planner, the 1 kHz controller\n"
     "  bench plan [--threads N] [--knots K] [--horizon H] [--fd-stride N] [--passes N] [--json] [--model FILE]\n"
     "      planner timing on the standing humanoid\n"
     "  help\n"
@@ -54,7 +58,12 @@ int main(int argc, char** argv) {
     if (command == "check") return hmpc::CheckCommand(rest);
     if (command == "explain") return hmpc::ExplainCommand(rest);
     if (command == "compile") return hmpc::CompileCommand(rest);
-    throw hmpc::UsageError("unknown command '" + command + "' (valid: run, bench, check, explain, compile, help)");
+    if (command == "sim") return hmpc::SimCommand(rest);
+    if (command == "plan") return hmpc::PlanCommand(rest);
+    if (command == "control") return hmpc::ControlCommand(rest);
+    if (command == "up") return hmpc::UpCommand(rest);
+    throw hmpc::UsageError("unknown command '" + command +
+                           "' (valid: run, bench, check, explain, compile, sim, plan, control, up, help)");
   } catch (const hmpc::UsageError& e) {
     std::fprintf(stderr, "hmpc: error: %s\n", e.what());
     return 2;

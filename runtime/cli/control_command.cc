@@ -1,0 +1,171 @@
+// `hmpc control`: the 1 kHz controller. Answers every robot state with a control: the newest good policy
+// evaluated on it, or, without a fresh good policy, the fallback that holds the posture with damping.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "hmpc/lcmt_control.hpp"
+#include "hmpc/lcmt_heartbeat.hpp"
+#include "hmpc/lcmt_policy.hpp"
+#include "hmpc/lcmt_robot_state.hpp"
+#include "runtime/cli/commands.h"
+#include "runtime/cli/usage_error.h"
+#include "runtime/control/policy_controller.h"
+#include "runtime/lcm/state_message.h"
+#include "runtime/model/model_search_path.h"
+#include "runtime/model/robot_models.h"
+#include "runtime/system/lcm_transport.h"
+#include "runtime/util/statistics.h"
+
+namespace hmpc {
+namespace {
+
+class ControlProcess {
+ public:
+  ControlProcess(const mjModel* m, lcm::LCM* lcm, const ControllerOptions& options)
+      : model_(m), lcm_(lcm), controller_(m, options), ctrl_(m->nu, 0.0) {
+    state_.Allocate(m);
+    control_.nu = m->nu;
+    control_.ctrl.assign(m->nu, 0.0);
+    heartbeat_.process = "control";
+    heartbeat_.pid = static_cast<int32_t>(getpid());
+  }
+
+  void OnPolicy(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (!Decode(rbuf, &policy_)) {
+      Report("refused a malformed policy message (it does not decode)");
+      malformed_++;
+      return;
+    }
+    std::string why;
+    if (!controller_.OfferPolicy(policy_, &why)) Report("refused policy: " + why);
+  }
+
+  void OnState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (!Decode(rbuf, &state_msg_)) {
+      malformed_++;
+      Report("refused a malformed state message (it does not decode)");
+      return;
+    }
+    std::string why;
+    if (!StateFromMessage(state_msg_, model_, &state_, &why)) {
+      refused_states_++;
+      Report("refused state: " + why);
+      return;
+    }
+    const ControlTick tick = controller_.Compute(state_, ctrl_.data());
+    control_.utime = NowMicros();
+    control_.state_time = state_.time;
+    control_.state_sequence = state_msg_.sequence;
+    control_.policy_sequence = tick.mode == ControlMode::kPolicy ? static_cast<int64_t>(tick.policy_sequence) : -1;
+    control_.mode = tick.mode == ControlMode::kPolicy ? lcmt_control::MODE_POLICY : lcmt_control::MODE_FALLBACK;
+    std::copy(ctrl_.begin(), ctrl_.end(), control_.ctrl.begin());
+    lcm_->publish(kControlChannel, &control_);
+    ticks_++;
+    fallback_ticks_ += tick.mode == ControlMode::kFallback;
+    if (tick.mode != last_mode_ || (tick.mode == ControlMode::kFallback && tick.reason != last_reason_)) {
+      std::printf("hmpc control: t=%.3f s  %s%s%s\n", state_.time,
+                  tick.mode == ControlMode::kPolicy ? "following the policy" : "FALLBACK: holding the posture",
+                  tick.mode == ControlMode::kPolicy ? "" : " -- ", tick.mode == ControlMode::kPolicy ? "" : tick.reason);
+      std::fflush(stdout);
+      last_mode_ = tick.mode;
+      last_reason_ = tick.reason;
+    }
+    if (state_.time >= next_heartbeat_) {
+      next_heartbeat_ = state_.time + 1;
+      char status[160];
+      std::snprintf(status, sizeof(status), "%s, %lu policies accepted, %lu refused, %ld of %ld ticks in fallback",
+                    last_mode_ == ControlMode::kPolicy ? "policy" : "fallback",
+                    static_cast<unsigned long>(controller_.accepted()), static_cast<unsigned long>(controller_.rejected()),
+                    fallback_ticks_, ticks_);
+      heartbeat_.utime = NowMicros();
+      heartbeat_.sequence++;
+      heartbeat_.status = status;
+      lcm_->publish(kHeartbeatChannel, &heartbeat_);
+    }
+  }
+
+  void Summary() const {
+    std::printf("hmpc control: %ld controls, %ld in fallback; policies %lu accepted, %lu refused; %ld malformed "
+                "messages, %ld refused states\n",
+                ticks_, fallback_ticks_, static_cast<unsigned long>(controller_.accepted()),
+                static_cast<unsigned long>(controller_.rejected()), malformed_, refused_states_);
+  }
+
+ private:
+  // Rejections are reported, at most ten lines a second of robot time, and counted always.
+  void Report(const std::string& line) {
+    if (state_.time >= report_window_ + 1) {
+      report_window_ = state_.time;
+      reports_in_window_ = 0;
+    }
+    if (reports_in_window_++ < 10) {
+      std::printf("hmpc control: t=%.3f s  %s\n", state_.time, line.c_str());
+      std::fflush(stdout);
+    }
+  }
+
+  const mjModel* model_;
+  lcm::LCM* lcm_;
+  PolicyController controller_;
+  State state_;
+  lcmt_robot_state state_msg_;
+  lcmt_policy policy_;
+  lcmt_control control_;
+  lcmt_heartbeat heartbeat_;
+  std::vector<double> ctrl_;
+  ControlMode last_mode_ = ControlMode::kPolicy;
+  const char* last_reason_ = "";
+  long ticks_ = 0, fallback_ticks_ = 0, malformed_ = 0, refused_states_ = 0;
+  double next_heartbeat_ = 0, report_window_ = -1e9;
+  int reports_in_window_ = 0;
+};
+
+}  // namespace
+
+int ControlCommand(const std::vector<std::string>& args) {
+  ArgumentCursor cursor(args, "control");
+  std::string url, model_file = kDefaultRobotModel;
+  ControllerOptions options;
+  while (!cursor.done()) {
+    const std::string a = cursor.Next();
+    if (a == "--url") {
+      url = cursor.Value(a);
+    } else if (a == "--model") {
+      model_file = cursor.Value(a);
+    } else if (a == "--max-policy-age") {
+      options.max_policy_age = cursor.Number(a, 0.001, 10);
+    } else {
+      cursor.Unknown(a, {"--url", "--model", "--max-policy-age"});
+    }
+  }
+  std::string path, error;
+  if (!ResolveModelPath(model_file, &path, &error)) {
+    std::fprintf(stderr, "hmpc control: error: %s\n", error.c_str());
+    return 1;
+  }
+  UniqueModel model = LoadSimulationModel(path, SimulationModelOptions(), &error);
+  if (!model) {
+    std::fprintf(stderr, "hmpc control: error: %s\n", error.c_str());
+    return 1;
+  }
+  std::unique_ptr<lcm::LCM> lcm = OpenLcm(url, &error);
+  if (!lcm) {
+    std::fprintf(stderr, "hmpc control: error: %s\n", error.c_str());
+    return 1;
+  }
+  ControlProcess process(model.get(), lcm.get(), options);
+  lcm->subscribe(kPolicyChannel, &ControlProcess::OnPolicy, &process);
+  lcm->subscribe(kStateChannel, &ControlProcess::OnState, &process);
+  InstallStopSignals();
+  std::printf("hmpc control: %s; a policy older than %.0f ms falls back to holding the posture\n", path.c_str(),
+              1000 * options.max_policy_age);
+  std::fflush(stdout);
+  while (!g_stop_requested.load()) lcm->handleTimeout(50);
+  process.Summary();
+  return 0;
+}
+
+}  // namespace hmpc

@@ -1,0 +1,301 @@
+// `hmpc plan`: the MPC planner process. Plans from the newest robot state it receives, publishes a policy and a
+// status after every iteration, and applies the operator's commands (acknowledged or refused in the status).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <unistd.h>
+
+#include "hmpc/lcmt_heartbeat.hpp"
+#include "hmpc/lcmt_operator_command.hpp"
+#include "hmpc/lcmt_planner_status.hpp"
+#include "hmpc/lcmt_policy.hpp"
+#include "hmpc/lcmt_robot_state.hpp"
+#include "runtime/cli/behavior_selection.h"
+#include "runtime/cli/commands.h"
+#include "runtime/cli/usage_error.h"
+#include "runtime/cost/residual_sensor.h"
+#include "runtime/lcm/policy_message.h"
+#include "runtime/lcm/state_message.h"
+#include "runtime/sim/closed_loop_system.h"
+#include "runtime/sim/scenario.h"
+#include "runtime/system/lcm_transport.h"
+
+namespace hmpc {
+namespace {
+
+// Messages in, on the LCM thread.
+class PlannerInbox {
+ public:
+  PlannerInbox(const mjModel* m, MpcAgent* agent) : model_(m), agent_(agent) { state_.Allocate(m); }
+
+  void OnState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (!Decode(rbuf, &msg_)) {
+      malformed_++;
+      return;
+    }
+    std::string why;
+    if (!StateFromMessage(msg_, model_, &state_, &why)) {
+      refused_++;
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_refusal_ = why;
+      return;
+    }
+    agent_->PublishState(state_);
+    std::lock_guard<std::mutex> lock(mutex_);
+    latest_ = state_;
+    have_state_ = true;
+  }
+
+  void OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    lcmt_operator_command c;
+    if (!Decode(rbuf, &c)) {
+      malformed_++;
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (c.kind == lcmt_operator_command::PAUSE || c.kind == lcmt_operator_command::RESUME) {
+      paused_ = c.kind == lcmt_operator_command::PAUSE;
+      local_results_.push_back({static_cast<unsigned long>(c.id), true, paused_ ? "paused" : "resumed", 0});
+      return;
+    }
+    AgentCommand a;
+    a.id = static_cast<unsigned long>(c.id);
+    a.cost = c.cost;
+    a.term = c.term;
+    a.parameter = c.parameter;
+    a.values = c.values;
+    if (c.kind == lcmt_operator_command::SWITCH_COST) {
+      a.kind = AgentCommand::Kind::kSwitchCost;
+    } else if (c.kind == lcmt_operator_command::SET_WEIGHT) {
+      a.kind = AgentCommand::Kind::kSetWeight;
+    } else if (c.kind == lcmt_operator_command::SET_PARAMETER) {
+      a.kind = AgentCommand::Kind::kSetParameter;
+    } else {
+      local_results_.push_back({static_cast<unsigned long>(c.id), false,
+                                "unknown command kind " + std::to_string(c.kind) + " (valid: 1 to 5)", 0});
+      return;
+    }
+    agent_->Submit(a);
+  }
+
+  bool paused() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return paused_;
+  }
+  bool Latest(State* out) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (have_state_) *out = latest_;
+    return have_state_;
+  }
+  std::vector<CommandResult> TakeLocalResults() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<CommandResult> out;
+    out.swap(local_results_);
+    return out;
+  }
+  long malformed() const { return malformed_.load(); }
+  long refused() const { return refused_.load(); }
+
+ private:
+  const mjModel* model_;
+  MpcAgent* agent_;
+  lcmt_robot_state msg_;
+  State state_;
+  std::mutex mutex_;
+  State latest_;
+  bool have_state_ = false;
+  bool paused_ = false;
+  std::vector<CommandResult> local_results_;
+  std::string last_refusal_;
+  std::atomic<long> malformed_{0}, refused_{0};
+};
+
+}  // namespace
+
+int PlanCommand(const std::vector<std::string>& args) {
+  ArgumentCursor cursor(args, "plan");
+  std::string url, scenario_name = "stand", behaviors_file, start_cost;
+  ClosedLoopSystemOptions options;
+  while (!cursor.done()) {
+    const std::string a = cursor.Next();
+    if (a == "--url") {
+      url = cursor.Value(a);
+    } else if (a == "--scenario") {
+      scenario_name = cursor.Value(a);
+    } else if (a == "--behaviors") {
+      behaviors_file = cursor.Value(a);
+    } else if (a == "--cost") {
+      start_cost = cursor.Value(a);
+    } else if (a == "--threads") {
+      options.planner.threads = cursor.Integer(a, 1, 256);
+    } else if (a == "--knots") {
+      options.planner.schedule.knots = cursor.Integer(a, 3, 200);
+    } else if (a == "--model") {
+      options.robot_model = cursor.Value(a);
+    } else {
+      cursor.Unknown(a, {"--url", "--scenario", "--behaviors", "--cost", "--threads", "--knots", "--model"});
+    }
+  }
+  const Scenario* scenario = FindScenario(scenario_name);
+  if (!scenario) throw UsageError("plan: unknown scenario '" + scenario_name + "'");
+  std::string error;
+  const SelectedBehaviors behaviors = SelectBehaviors(scenario->library, behaviors_file, &error);
+  if (!behaviors.library) {
+    std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
+    return 1;
+  }
+  const BehaviorLibrary& library = *behaviors.library;
+  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(library, options, &error);
+  if (!system) {
+    std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
+    return 1;
+  }
+  MpcAgent& agent = *system->agent;
+  PrepareScenario(*scenario, start_cost, 0, system.get());
+  const mjModel* m = system->planning_model.get();
+
+  std::unique_ptr<lcm::LCM> lcm = OpenLcm(url, &error);
+  if (!lcm) {
+    std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
+    return 1;
+  }
+  PlannerInbox inbox(m, &agent);
+  lcm->subscribe(kStateChannel, &PlannerInbox::OnState, &inbox);
+  lcm->subscribe(kCommandChannel, &PlannerInbox::OnCommand, &inbox);
+  InstallStopSignals();
+  std::atomic<bool> running{true};
+  std::thread receiver([&] {
+    while (running.load()) lcm->handleTimeout(20);
+  });
+  std::printf("hmpc plan: behaviors %s (hash %s), scenario %s, %d threads, %d knots\n", library.name.c_str(),
+              library.content_hash.c_str(), scenario->name.c_str(), agent.planner().threads(),
+              options.planner.schedule.knots);
+  std::fflush(stdout);
+
+  // Per-term costs at the planned-from state: a data of the planning model, its residual bound.
+  std::vector<int> ids;
+  ResolveObjects(m, library, &ids, &error);
+  UniqueData scratch(mj_makeData(m));
+  const int residual_address = ResidualAddress(m);
+
+  lcmt_policy policy_msg;
+  lcmt_planner_status status;
+  lcmt_heartbeat heartbeat;
+  heartbeat.process = "plan";
+  heartbeat.pid = static_cast<int32_t>(getpid());
+  State from;
+  from.Allocate(m);
+  std::vector<double> last_parameters = agent.Parameters();
+  int64_t parameter_version = 0;
+  long iterations = 0;
+  auto next_heartbeat = std::chrono::steady_clock::now();
+  while (!g_stop_requested.load()) {
+    if (inbox.paused() || !inbox.Latest(&from)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      for (const CommandResult& r : inbox.TakeLocalResults()) {
+        status.command_id = static_cast<int64_t>(r.id);
+        status.command_accepted = r.accepted;
+        status.command_message = r.message;
+        status.paused = inbox.paused();
+        status.utime = NowMicros();
+        lcm->publish(kStatusChannel, &status);
+      }
+      continue;
+    }
+    if (!agent.PlanIteration()) continue;
+    iterations++;
+    const IterationRecord record = agent.LastIteration();
+    const std::vector<double> parameters = agent.Parameters();
+    if (parameters != last_parameters) {
+      parameter_version++;
+      last_parameters = parameters;
+    }
+    const CostDefinition& cost = library.costs[record.cost_index];
+    // `from` is the newest state when the iteration began, which is the one the agent planned from unless a newer
+    // one arrived in between (then it is a millisecond older).
+    FillPolicyMessage(agent.planner().policy(), from, {library.content_hash, parameter_version, cost.name},
+                      NowMicros(), &policy_msg);
+    policy_msg.plan_time = record.plan_time;
+    lcm->publish(kPolicyChannel, &policy_msg);
+
+    // The status: the iteration, the terms of the active cost at the planned-from state, the last switch and
+    // the operator's commands.
+    from.ToData(scratch.get());
+    scratch->userdata[kUserdataCostIndex] = record.cost_index;
+    scratch->userdata[kUserdataTimeInCost] = agent.TimeInCost(from.time);
+    std::copy(parameters.begin(), parameters.end(), scratch->userdata + kUserdataParameters);
+    mj_forward(m, scratch.get());
+    const std::vector<double> weights = agent.Weights(record.cost_index);
+    status.utime = NowMicros();
+    status.plan_time = record.plan_time;
+    status.policy_sequence = static_cast<int64_t>(record.sequence);
+    status.paused = false;
+    status.active_cost = cost.name;
+    status.cost = record.report.cost_after;
+    status.nterms = static_cast<int32_t>(cost.terms.size());
+    status.term_name.resize(cost.terms.size());
+    status.term_weight.resize(cost.terms.size());
+    status.term_cost.resize(cost.terms.size());
+    for (size_t k = 0; k < cost.terms.size(); k++) {
+      const TermDefinition& t = cost.terms[k];
+      status.term_name[k] = t.name;
+      status.term_weight[k] = weights[k];
+      status.term_cost[k] = residual_address < 0 ? 0
+                                                  : weights[k] * NormValue(t.norm, scratch->sensordata + residual_address + t.residual_offset, t.dim);
+    }
+    status.rollout_ms = record.report.rollout_ms;
+    status.derivatives_ms = record.report.derivatives_ms;
+    status.backward_ms = record.report.backward_ms;
+    status.line_search_ms = record.report.line_search_ms;
+    status.iteration_ms = record.report.total_ms;
+    // The policy's age when it leaves: the newest state's time minus the time it was planned from.
+    State newest = from;
+    inbox.Latest(&newest);
+    status.policy_lag_ms = 1000 * (newest.time - record.plan_time);
+    const std::vector<CostSwitch> switches = agent.Switches();
+    status.switch_count = static_cast<int32_t>(switches.size());
+    if (!switches.empty()) {
+      const CostSwitch& s = switches.back();
+      char line[600];
+      std::snprintf(line, sizeof(line), "t=%.2f %s -> %s (%s)", s.time, library.costs[s.from].name.c_str(),
+                    library.costs[s.to].name.c_str(), s.reason.c_str());
+      status.last_switch = line;
+    }
+    std::vector<CommandResult> results = agent.TakeCommandResults();
+    for (const CommandResult& r : inbox.TakeLocalResults()) results.push_back(r);
+    for (const CommandResult& r : results) {
+      std::printf("hmpc plan: command %lu %s: %s\n", r.id, r.accepted ? "accepted" : "REFUSED", r.message.c_str());
+      status.command_id = static_cast<int64_t>(r.id);
+      status.command_accepted = r.accepted;
+      status.command_message = r.message;
+      lcm->publish(kStatusChannel, &status);
+    }
+    if (results.empty()) lcm->publish(kStatusChannel, &status);
+
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= next_heartbeat) {
+      next_heartbeat = now + std::chrono::seconds(1);
+      char line[200];
+      std::snprintf(line, sizeof(line), "t=%.2f %s cost=%.3f iteration=%.1f ms, %ld iterations, %ld malformed, %ld refused states",
+                    record.plan_time, cost.name.c_str(), record.report.cost_after, record.report.total_ms, iterations,
+                    inbox.malformed(), inbox.refused());
+      heartbeat.utime = NowMicros();
+      heartbeat.sequence++;
+      heartbeat.status = line;
+      lcm->publish(kHeartbeatChannel, &heartbeat);
+      std::printf("hmpc plan: %s\n", line);
+      std::fflush(stdout);
+    }
+  }
+  running.store(false);
+  receiver.join();
+  std::printf("hmpc plan: stopped after %ld iterations\n", iterations);
+  return 0;
+}
+
+}  // namespace hmpc

@@ -1,0 +1,241 @@
+// `hmpc sim`: the robot. MuJoCo physics at 1 kHz on the wall clock; publishes the robot state every step and
+// applies the newest control it receives. Its model may differ from the planner's (--mass-scale,
+// --friction-scale, --contact-timeconst) and it can be pushed.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hmpc/lcmt_control.hpp"
+#include "hmpc/lcmt_heartbeat.hpp"
+#include "hmpc/lcmt_robot_state.hpp"
+#include "runtime/cli/commands.h"
+#include "runtime/cli/usage_error.h"
+#include "runtime/lcm/state_message.h"
+#include "runtime/model/model_search_path.h"
+#include "runtime/model/robot_models.h"
+#include "runtime/sim/push.h"
+#include "runtime/sim/scenario.h"
+#include "runtime/sim/simulated_robot.h"
+#include "runtime/system/lcm_transport.h"
+#include "runtime/util/statistics.h"
+
+#include <unistd.h>
+
+namespace hmpc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The newest control, written by the LCM thread, read by the physics loop.
+class ControlInbox {
+ public:
+  explicit ControlInbox(int nu) : ctrl_(nu, 0.0), latency_us_() {}
+
+  void OnControl(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    lcmt_control msg;
+    if (!Decode(rbuf, &msg)) {
+      malformed_++;
+      return;
+    }
+    bool finite = true;
+    for (double u : msg.ctrl) finite = finite && std::isfinite(u);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (msg.nu != static_cast<int>(ctrl_.size()) || !finite) {
+      refused_++;
+      return;
+    }
+    ctrl_ = msg.ctrl;
+    received_++;
+    last_arrival_ = Clock::now();
+    fallback_ = msg.mode == lcmt_control::MODE_FALLBACK;
+    // Latency from this state's publication to the control that answers it.
+    const auto sent = sent_.find(msg.state_sequence);
+    if (latency_us_.size() > 120000) latency_us_.erase(latency_us_.begin(), latency_us_.begin() + 60000);
+    if (sent != -1) latency_us_.push_back(std::chrono::duration<double, std::micro>(last_arrival_ - sent_times_[sent]).count());
+  }
+
+  // The control to apply now: the newest, or zeros when none came for `timeout`.
+  void Current(double* ctrl, std::chrono::duration<double> timeout) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const bool fresh = received_ > 0 && Clock::now() - last_arrival_ < timeout;
+    for (size_t i = 0; i < ctrl_.size(); i++) ctrl[i] = fresh ? ctrl_[i] : 0.0;
+    stale_ticks_ += fresh ? 0 : 1;
+  }
+
+  void Sent(int64_t sequence) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sent_.Put(sequence);
+    sent_times_[sent_.Index(sequence)] = Clock::now();
+  }
+
+  struct Counts {
+    long received, malformed, refused, stale_ticks;
+    bool fallback;
+    std::vector<double> latency_us;
+  };
+  Counts Take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Counts c{received_, malformed_, refused_, stale_ticks_, fallback_, latency_us_};
+    return c;
+  }
+
+ private:
+  // The send times of the last states, by sequence.
+  struct Ring {
+    static constexpr int kSize = 256;
+    int64_t sequence[kSize] = {};
+    void Put(int64_t s) { sequence[s % kSize] = s; }
+    int Index(int64_t s) const { return static_cast<int>(s % kSize); }
+    int find(int64_t s) const { return s > 0 && sequence[s % kSize] == s ? static_cast<int>(s % kSize) : -1; }
+  };
+  std::mutex mutex_;
+  std::vector<double> ctrl_;
+  Ring sent_;
+  Clock::time_point sent_times_[Ring::kSize];
+  std::vector<double> latency_us_;
+  Clock::time_point last_arrival_;
+  long received_ = 0, malformed_ = 0, refused_ = 0, stale_ticks_ = 0;
+  bool fallback_ = false;
+};
+
+}  // namespace
+
+int SimCommand(const std::vector<std::string>& args) {
+  ArgumentCursor cursor(args, "sim");
+  double seconds = 0;
+  unsigned seed = 0;
+  std::string url, model_file = kDefaultRobotModel, scenario_name = "stand";
+  SimulationModelOptions model_options;
+  double friction_scale = 1;
+  std::vector<Push> pushes;
+  bool default_pushes = false;
+  while (!cursor.done()) {
+    const std::string a = cursor.Next();
+    if (a == "--seconds") {
+      seconds = cursor.Number(a, 0, 1e7);
+    } else if (a == "--seed") {
+      seed = static_cast<unsigned>(cursor.Integer(a, 0, 1 << 30));
+    } else if (a == "--url") {
+      url = cursor.Value(a);
+    } else if (a == "--model") {
+      model_file = cursor.Value(a);
+    } else if (a == "--scenario") {
+      scenario_name = cursor.Value(a);
+    } else if (a == "--mass-scale") {
+      model_options.mass_scale = cursor.Number(a, 0.1, 10);
+    } else if (a == "--friction-scale") {
+      friction_scale = cursor.Number(a, 0.01, 10);
+    } else if (a == "--contact-timeconst") {
+      model_options.contact_timeconst = cursor.Number(a, 0.002, 1);
+    } else if (a == "--push") {
+      Push p;
+      std::string why;
+      if (!ParsePush(cursor.Value(a), &p, &why)) throw UsageError("sim: " + why);
+      pushes.push_back(p);
+    } else if (a == "--pushes") {
+      default_pushes = true;
+    } else {
+      cursor.Unknown(a, {"--seconds", "--seed", "--url", "--model", "--scenario", "--mass-scale", "--friction-scale",
+                         "--contact-timeconst", "--push", "--pushes"});
+    }
+  }
+  const Scenario* scenario = FindScenario(scenario_name);
+  if (!scenario) throw UsageError("sim: unknown scenario '" + scenario_name + "'");
+  if (default_pushes) pushes = DefaultPushSchedule(seconds > 0 ? seconds : 3600, 50, seed);
+
+  std::string path, error;
+  if (!ResolveModelPath(model_file, &path, &error)) {
+    std::fprintf(stderr, "hmpc sim: error: %s\n", error.c_str());
+    return 1;
+  }
+  UniqueModel model = LoadSimulationModel(path, model_options, &error);
+  if (!model) {
+    std::fprintf(stderr, "hmpc sim: error: %s\n", error.c_str());
+    return 1;
+  }
+  for (int i = 0; i < model->ngeom; i++) model->geom_friction[3 * i] *= friction_scale;
+  SimulatedRobot robot(std::move(model), "torso");
+  if (scenario->start == Scenario::Start::kStanding) {
+    robot.ResetStanding(seed);
+  } else {
+    robot.ResetLying(seed, scenario->start == Scenario::Start::kLyingOnBack);
+  }
+  robot.SetPushes(pushes);
+  const mjModel* m = robot.model();
+  mjData* d = const_cast<mjData*>(robot.data());
+
+  std::unique_ptr<lcm::LCM> lcm = OpenLcm(url, &error);
+  if (!lcm) {
+    std::fprintf(stderr, "hmpc sim: error: %s\n", error.c_str());
+    return 1;
+  }
+  ControlInbox inbox(m->nu);
+  lcm->subscribe(kControlChannel, &ControlInbox::OnControl, &inbox);
+  InstallStopSignals();
+  std::atomic<bool> running{true};
+  std::thread receiver([&] {
+    while (running.load()) lcm->handleTimeout(20);
+  });
+
+  std::printf("hmpc sim: %s, 1 kHz on the wall clock, %s, seed %u, mass x%g, friction x%g%s\n", path.c_str(),
+              scenario->start == Scenario::Start::kStanding ? "standing" : "lying", seed, model_options.mass_scale,
+              friction_scale, seconds > 0 ? "" : ", until stopped");
+  std::fflush(stdout);
+  lcmt_robot_state state_msg;
+  lcmt_heartbeat heartbeat;
+  heartbeat.process = "sim";
+  heartbeat.pid = static_cast<int32_t>(getpid());
+  std::vector<double> ctrl(m->nu, 0.0);
+  const double dt = m->opt.timestep;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
+  const double start = d->time;
+  auto next = Clock::now();
+  double next_report = start + 1;
+  int64_t sequence = 0;
+  bool up = false, fell = false;
+  double lowest = robot.TorsoHeight();
+  while (!g_stop_requested.load() && (seconds <= 0 || d->time - start < seconds - 0.5 * dt)) {
+    inbox.Current(ctrl.data(), std::chrono::milliseconds(50));
+    robot.Step(ctrl.data());
+    FillStateMessage(m, d, ++sequence, NowMicros(), &state_msg);
+    inbox.Sent(sequence);
+    lcm->publish(kStateChannel, &state_msg);
+    const double h = robot.TorsoHeight();
+    lowest = std::min(lowest, h);
+    up = up || h >= 0.8;
+    if (up && h < 0.8 && !fell) {
+      fell = true;
+      std::printf("hmpc sim: t=%.2f s  FELL (torso %.3f m)\n", d->time, h);
+    }
+    if (d->time >= next_report - 0.5 * dt) {
+      next_report += 1;
+      const ControlInbox::Counts c = inbox.Take();
+      char status[200];
+      std::snprintf(status, sizeof(status), "t=%.1f s torso=%.3f m controls=%ld%s latency median=%.0f us", d->time, h,
+                    c.received, c.fallback ? " (controller in fallback)" : "", Median(c.latency_us));
+      heartbeat.utime = NowMicros();
+      heartbeat.sequence++;
+      heartbeat.status = status;
+      lcm->publish(kHeartbeatChannel, &heartbeat);
+      std::printf("hmpc sim: %s; malformed %ld, refused %ld, ticks without control %ld\n", status, c.malformed,
+                  c.refused, c.stale_ticks);
+      std::fflush(stdout);
+    }
+    next += period;
+    std::this_thread::sleep_until(next);
+  }
+  running.store(false);
+  receiver.join();
+  const ControlInbox::Counts c = inbox.Take();
+  std::printf("hmpc sim: %s after %.2f s: lowest torso %.3f m, %ld controls (%ld malformed, %ld refused), "
+              "state-to-control latency median %.0f us p90 %.0f us\n",
+              fell ? "FELL" : "did not fall", d->time - start, lowest, c.received, c.malformed, c.refused,
+              Median(c.latency_us), Quantile(c.latency_us, 0.9));
+  return fell ? 3 : 0;
+}
+
+}  // namespace hmpc

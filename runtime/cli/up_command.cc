@@ -1,0 +1,203 @@
+// `hmpc up`: the whole system as separate processes on this machine: sim, plan and control, each this program
+// with its subcommand. Prints a combined status line every second, stops every child cleanly at the end or on
+// Ctrl-C, and exits non-zero if any child failed (3 when the robot fell).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hmpc/lcmt_heartbeat.hpp"
+#include "hmpc/lcmt_planner_status.hpp"
+#include "runtime/cli/commands.h"
+#include "runtime/cli/usage_error.h"
+#include "runtime/sim/scenario.h"
+#include "runtime/system/lcm_transport.h"
+
+namespace hmpc {
+namespace {
+
+struct Child {
+  std::string name;
+  std::vector<std::string> args;
+  pid_t pid = -1;
+  int status = 0;
+  bool exited = false;
+};
+
+pid_t Spawn(const std::string& self, const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  std::vector<char*> argv;
+  std::string program = self;
+  argv.push_back(&program[0]);
+  std::vector<std::string> copy = args;
+  for (std::string& a : copy) argv.push_back(&a[0]);
+  argv.push_back(nullptr);
+  execv(self.c_str(), argv.data());
+  std::perror("hmpc up: exec");
+  _exit(127);
+}
+
+// The newest status and heartbeats, for the combined line.
+class Monitor {
+ public:
+  void OnStatus(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    lcmt_planner_status s;
+    if (!Decode(rbuf, &s)) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_ = s;
+    have_status_ = true;
+  }
+  void OnHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    lcmt_heartbeat h;
+    if (!Decode(rbuf, &h)) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    heartbeats_[h.process] = h.status;
+  }
+  std::string Line() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    char plan[200] = "plan: no status yet";
+    if (have_status_) {
+      std::snprintf(plan, sizeof(plan), "plan: t=%.2f [%s] cost=%.3f iteration=%.1f ms lag=%.1f ms switches=%d",
+                    status_.plan_time, status_.active_cost.c_str(), status_.cost, status_.iteration_ms,
+                    status_.policy_lag_ms, status_.switch_count);
+    }
+    return std::string(plan) + " | sim: " + heartbeats_["sim"] + " | control: " + heartbeats_["control"];
+  }
+
+ private:
+  std::mutex mutex_;
+  lcmt_planner_status status_;
+  bool have_status_ = false;
+  std::map<std::string, std::string> heartbeats_;
+};
+
+std::string SelfPath() {
+  char buffer[4096];
+  const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  return n > 0 ? std::string(buffer, static_cast<size_t>(n)) : std::string("hmpc");
+}
+
+}  // namespace
+
+int UpCommand(const std::vector<std::string>& args) {
+  ArgumentCursor cursor(args, "up");
+  std::string scenario_name = "stand", url, seed = "0";
+  double seconds = 10;
+  std::vector<std::string> sim_extra;
+  while (!cursor.done()) {
+    const std::string a = cursor.Next();
+    if (a == "--scenario") {
+      scenario_name = cursor.Value(a);
+    } else if (a == "--seconds") {
+      seconds = cursor.Number(a, 0.1, 1e7);
+    } else if (a == "--seed") {
+      seed = std::to_string(cursor.Integer(a, 0, 1 << 30));
+    } else if (a == "--url") {
+      url = cursor.Value(a);
+    } else if (a == "--pushes" ) {
+      sim_extra.push_back(a);
+    } else if (a == "--mass-scale" || a == "--friction-scale" || a == "--contact-timeconst") {
+      sim_extra.push_back(a);
+      sim_extra.push_back(cursor.Value(a));
+    } else {
+      cursor.Unknown(a, {"--scenario", "--seconds", "--seed", "--url", "--pushes", "--mass-scale", "--friction-scale",
+                         "--contact-timeconst"});
+    }
+  }
+  if (!FindScenario(scenario_name)) throw UsageError("up: unknown scenario '" + scenario_name + "'");
+  if (url.rfind("memq", 0) == 0) throw UsageError("up: memq:// reaches one process only; hmpc up needs udpm");
+  std::string error;
+  std::unique_ptr<lcm::LCM> lcm = OpenLcm(url, &error);
+  if (!lcm) {
+    std::fprintf(stderr, "hmpc up: error: %s\n", error.c_str());
+    return 1;
+  }
+  Monitor monitor;
+  lcm->subscribe(kStatusChannel, &Monitor::OnStatus, &monitor);
+  lcm->subscribe(kHeartbeatChannel, &Monitor::OnHeartbeat, &monitor);
+  InstallStopSignals();
+  std::atomic<bool> running{true};
+  std::thread receiver([&] {
+    while (running.load()) lcm->handleTimeout(20);
+  });
+
+  std::vector<std::string> common;
+  if (!url.empty()) common = {"--url", url};
+  std::vector<Child> children = {
+      {"control", {"control"}, -1, 0, false},
+      {"plan", {"plan", "--scenario", scenario_name}, -1, 0, false},
+      {"sim", {"sim", "--scenario", scenario_name, "--seconds", std::to_string(seconds), "--seed", seed}, -1, 0, false},
+  };
+  for (const std::string& a : sim_extra) children[2].args.push_back(a);
+  const std::string self = SelfPath();
+  for (Child& c : children) {
+    c.args.insert(c.args.end(), common.begin(), common.end());
+    c.pid = Spawn(self, c.args);
+    std::printf("hmpc up: started %s (pid %d)\n", c.name.c_str(), c.pid);
+    // The planner warms up on the first state; the controller falls back until its first policy.
+    if (c.name == "plan") std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  std::fflush(stdout);
+
+  auto next_line = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  bool stopping = false;
+  for (;;) {
+    bool all_exited = true, sim_done = false;
+    for (Child& c : children) {
+      if (!c.exited) {
+        int status = 0;
+        if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+          c.exited = true;
+          c.status = status;
+          std::printf("hmpc up: %s exited (%s %d)\n", c.name.c_str(), WIFEXITED(status) ? "status" : "signal",
+                      WIFEXITED(status) ? WEXITSTATUS(status) : WTERMSIG(status));
+          std::fflush(stdout);
+        }
+      }
+      all_exited = all_exited && c.exited;
+      if (c.name == "sim") sim_done = c.exited;
+    }
+    if (all_exited) break;
+    // The run ends with the sim (its --seconds) or when any child fails or on Ctrl-C: then stop the rest.
+    bool failed = false;
+    for (const Child& c : children) failed = failed || (c.exited && c.name != "sim");
+    if (!stopping && (sim_done || failed || g_stop_requested.load())) {
+      stopping = true;
+      for (Child& c : children) {
+        if (!c.exited) kill(c.pid, SIGTERM);
+      }
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= next_line && !stopping) {
+      next_line += std::chrono::seconds(1);
+      std::printf("hmpc up: %s\n", monitor.Line().c_str());
+      std::fflush(stdout);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  running.store(false);
+  receiver.join();
+  int result = 0;
+  for (const Child& c : children) {
+    const bool ok = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;
+    if (ok) continue;
+    if (c.name == "sim" && WIFEXITED(c.status) && WEXITSTATUS(c.status) == 3) {
+      result = result == 0 ? 3 : result;
+    } else {
+      result = 1;
+    }
+  }
+  std::printf("hmpc up: %s\n", result == 0 ? "all processes finished cleanly; the robot did not fall"
+                                           : result == 3 ? "the robot fell" : "a process failed");
+  return result;
+}
+
+}  // namespace hmpc
