@@ -17,3 +17,16 @@ add_test(NAME "behavior JSON Schema accepts the project's behaviors and rejects 
 # hmpc check, explain, compile and run --behaviors end to end: their output and exit status.
 add_test(NAME "hmpc check, explain and compile report and exit as documented"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/behavior_commands.sh $<TARGET_FILE:hmpc> ${CMAKE_SOURCE_DIR})
+
+# The LCM system as separate processes, each test in a network namespace of its own holding only lo
+# (scripts/netns-run.sh), so multicast never leaves the machine.
+add_executable(hmpc_lcm_inject ${CMAKE_CURRENT_SOURCE_DIR}/system/lcm_inject.cc)
+target_link_libraries(hmpc_lcm_inject PRIVATE hmpc_runtime)
+target_include_directories(hmpc_lcm_inject PRIVATE ${CMAKE_SOURCE_DIR})
+# Lockstep (the robot waits for the controller's answer and for a plan at most 20 ms old), so the outcome does not
+# depend on the load of the machine.
+add_test(NAME "LCM system: sim, plan and control as separate processes keep the humanoid standing 10 s"
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh $<TARGET_FILE:hmpc> up --seconds 10 --lockstep)
+add_test(NAME "LCM system faults: malformed and NaN messages, bad commands, the planner killed and restarted"
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/faults.sh
+                 $<TARGET_FILE:hmpc> $<TARGET_FILE:hmpc_lcm_inject>)

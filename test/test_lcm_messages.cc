@@ -233,7 +233,7 @@ TEST_CASE("controller: newer good policies only, fallback when none is fresh, re
 
   ControlTick tick = controller.Compute(state, ctrl.data());
   CHECK(tick.mode == ControlMode::kFallback);
-  CHECK(std::string(tick.reason) == "no policy yet");
+  CHECK(std::string(tick.reason) == "no policy yet: holding the posture with damping");
 
   std::string why;
   REQUIRE(controller.OfferPolicy(PolicyMessage(m.get(), 4, 5, 1.0), &why));
@@ -252,19 +252,28 @@ TEST_CASE("controller: newer good policies only, fallback when none is fresh, re
   CHECK(controller.rejected() == 3);
   CHECK(controller.Compute(state, ctrl.data()).policy_sequence == 5);
 
-  // No new policy for longer than max_policy_age: hold the posture with damping, opposing motion.
+  // No new policy for longer than max_policy_age: the last policy's final-knot law, whatever the time.
+  std::vector<double> final_law(m->nu), later_law(m->nu);
   state.time = 1.0 + options.max_policy_age + 0.01;
-  state.qvel[6] = 1.0;  // the first hinge moves
-  tick = controller.Compute(state, ctrl.data());
+  tick = controller.Compute(state, final_law.data());
   CHECK(tick.mode == ControlMode::kFallback);
-  CHECK(std::string(tick.reason) == "policy stale");
+  CHECK(std::string(tick.reason) == "policy stale: holding the last policy's final knot");
+  state.time = 50;
+  controller.Compute(state, later_law.data());
+  CHECK(final_law == later_law);
+  for (double u : final_law) CHECK(std::isfinite(u));
+
+  // Before any policy, the fallback holds the posture with damping, opposing motion.
+  PolicyController fresh(m.get(), options);
+  state.qvel[6] = 1.0;  // the first hinge moves
+  tick = fresh.Compute(state, ctrl.data());
+  CHECK(tick.mode == ControlMode::kFallback);
   int actuator = -1;
   for (int i = 0; i < m->nu; i++) {
     if (m->jnt_dofadr[m->actuator_trnid[2 * i]] == 6) actuator = i;
   }
   REQUIRE(actuator >= 0);
   CHECK(ctrl[actuator] < 0);
-  for (double u : ctrl) CHECK(std::isfinite(u));
 
   // A fresh policy brings the controller back; the tick allocates nothing.
   REQUIRE(controller.OfferPolicy(PolicyMessage(m.get(), 4, 9, state.time), &why));

@@ -67,7 +67,7 @@ class ControlProcess {
     fallback_ticks_ += tick.mode == ControlMode::kFallback;
     if (tick.mode != last_mode_ || (tick.mode == ControlMode::kFallback && tick.reason != last_reason_)) {
       std::printf("hmpc control: t=%.3f s  %s%s%s\n", state_.time,
-                  tick.mode == ControlMode::kPolicy ? "following the policy" : "FALLBACK: holding the posture",
+                  tick.mode == ControlMode::kPolicy ? "following the policy" : "FALLBACK",
                   tick.mode == ControlMode::kPolicy ? "" : " -- ", tick.mode == ControlMode::kPolicy ? "" : tick.reason);
       std::fflush(stdout);
       last_mode_ = tick.mode;
@@ -95,13 +95,13 @@ class ControlProcess {
   }
 
  private:
-  // Rejections are reported, at most ten lines a second of robot time, and counted always.
+  // Rejections are reported, at most fifty lines a second of robot time, and counted always.
   void Report(const std::string& line) {
     if (state_.time >= report_window_ + 1) {
       report_window_ = state_.time;
       reports_in_window_ = 0;
     }
-    if (reports_in_window_++ < 10) {
+    if (reports_in_window_++ < 50) {
       std::printf("hmpc control: t=%.3f s  %s\n", state_.time, line.c_str());
       std::fflush(stdout);
     }
@@ -160,7 +160,7 @@ int ControlCommand(const std::vector<std::string>& args) {
   lcm->subscribe(kPolicyChannel, &ControlProcess::OnPolicy, &process);
   lcm->subscribe(kStateChannel, &ControlProcess::OnState, &process);
   InstallStopSignals();
-  std::printf("hmpc control: %s; a policy older than %.0f ms falls back to holding the posture\n", path.c_str(),
+  std::printf("hmpc control: %s; a policy older than %.0f ms falls back to its final knot's law\n", path.c_str(),
               1000 * options.max_policy_age);
   std::fflush(stdout);
   while (!g_stop_requested.load()) lcm->handleTimeout(50);

@@ -191,8 +191,12 @@ int PlanCommand(const std::vector<std::string>& args) {
   State from;
   from.Allocate(m);
   std::vector<double> last_parameters = agent.Parameters();
+  // Sequences start at the planner's start time in microseconds, so that a restarted planner's policies are newer
+  // than its predecessor's (a controller refuses older ones).
+  const int64_t sequence_base = NowMicros();
   int64_t parameter_version = 0;
   long iterations = 0;
+  const long warmup_iterations = 20;
   auto next_heartbeat = std::chrono::steady_clock::now();
   while (!g_stop_requested.load()) {
     if (inbox.paused() || !inbox.Latest(&from)) {
@@ -209,6 +213,9 @@ int PlanCommand(const std::vector<std::string>& args) {
     }
     if (!agent.PlanIteration()) continue;
     iterations++;
+    // The first iterations only warm the planner up (as the in-process loop does before its clock starts):
+    // their policies, planned from scratch, are not worth following; the controller holds meanwhile.
+    if (iterations <= warmup_iterations) continue;
     const IterationRecord record = agent.LastIteration();
     const std::vector<double> parameters = agent.Parameters();
     if (parameters != last_parameters) {
@@ -221,6 +228,7 @@ int PlanCommand(const std::vector<std::string>& args) {
     FillPolicyMessage(agent.planner().policy(), from, {library.content_hash, parameter_version, cost.name},
                       NowMicros(), &policy_msg);
     policy_msg.plan_time = record.plan_time;
+    policy_msg.sequence = sequence_base + static_cast<int64_t>(record.sequence);
     lcm->publish(kPolicyChannel, &policy_msg);
 
     // The status: the iteration, the terms of the active cost at the planned-from state, the last switch and
@@ -233,7 +241,7 @@ int PlanCommand(const std::vector<std::string>& args) {
     const std::vector<double> weights = agent.Weights(record.cost_index);
     status.utime = NowMicros();
     status.plan_time = record.plan_time;
-    status.policy_sequence = static_cast<int64_t>(record.sequence);
+    status.policy_sequence = sequence_base + static_cast<int64_t>(record.sequence);
     status.paused = false;
     status.active_cost = cost.name;
     status.cost = record.report.cost_after;

@@ -1,6 +1,7 @@
 // `hmpc sim`: the robot. MuJoCo physics at 1 kHz on the wall clock; publishes the robot state every step and
 // applies the newest control it receives. Its model may differ from the planner's (--mass-scale,
 // --friction-scale, --contact-timeconst) and it can be pushed.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 
 #include "hmpc/lcmt_control.hpp"
 #include "hmpc/lcmt_heartbeat.hpp"
+#include "hmpc/lcmt_planner_status.hpp"
 #include "hmpc/lcmt_robot_state.hpp"
 #include "runtime/cli/commands.h"
 #include "runtime/cli/usage_error.h"
@@ -49,9 +51,11 @@ class ControlInbox {
       return;
     }
     ctrl_ = msg.ctrl;
+    answered_ = std::max(answered_, msg.state_sequence);
     received_++;
     last_arrival_ = Clock::now();
     fallback_ = msg.mode == lcmt_control::MODE_FALLBACK;
+    policy_seen_ = policy_seen_ || !fallback_;
     // Latency from this state's publication to the control that answers it.
     const auto sent = sent_.find(msg.state_sequence);
     if (latency_us_.size() > 120000) latency_us_.erase(latency_us_.begin(), latency_us_.begin() + 60000);
@@ -70,6 +74,27 @@ class ControlInbox {
     std::lock_guard<std::mutex> lock(mutex_);
     sent_.Put(sequence);
     sent_times_[sent_.Index(sequence)] = Clock::now();
+  }
+
+  bool policy_seen() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return policy_seen_;
+  }
+  int64_t answered() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return answered_;
+  }
+
+  // The planner's status tells how far planning has got (lockstep).
+  void OnStatus(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    lcmt_planner_status status;
+    if (!Decode(rbuf, &status)) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    plan_time_ = std::max(plan_time_, status.plan_time);
+  }
+  double plan_time() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return plan_time_;
   }
 
   struct Counts {
@@ -100,6 +125,9 @@ class ControlInbox {
   Clock::time_point last_arrival_;
   long received_ = 0, malformed_ = 0, refused_ = 0, stale_ticks_ = 0;
   bool fallback_ = false;
+  bool policy_seen_ = false;
+  int64_t answered_ = 0;
+  double plan_time_ = -1e300;
 };
 
 }  // namespace
@@ -113,6 +141,8 @@ int SimCommand(const std::vector<std::string>& args) {
   double friction_scale = 1;
   std::vector<Push> pushes;
   bool default_pushes = false;
+  double harness = 10;
+  double lockstep = 0;  // seconds; 0: the wall clock
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (a == "--seconds") {
@@ -138,9 +168,13 @@ int SimCommand(const std::vector<std::string>& args) {
       pushes.push_back(p);
     } else if (a == "--pushes") {
       default_pushes = true;
+    } else if (a == "--harness") {
+      harness = cursor.Number(a, 0, 600);
+    } else if (a == "--lockstep-plan-ms") {
+      lockstep = cursor.Number(a, 1, 1000) / 1000;
     } else {
       cursor.Unknown(a, {"--seconds", "--seed", "--url", "--model", "--scenario", "--mass-scale", "--friction-scale",
-                         "--contact-timeconst", "--push", "--pushes"});
+                         "--contact-timeconst", "--push", "--pushes", "--harness", "--lockstep-plan-ms"});
     }
   }
   const Scenario* scenario = FindScenario(scenario_name);
@@ -174,18 +208,39 @@ int SimCommand(const std::vector<std::string>& args) {
     return 1;
   }
   ControlInbox inbox(m->nu);
+  int64_t sequence = 0;
   lcm->subscribe(kControlChannel, &ControlInbox::OnControl, &inbox);
+  lcm->subscribe(kStatusChannel, &ControlInbox::OnStatus, &inbox);
   InstallStopSignals();
   std::atomic<bool> running{true};
   std::thread receiver([&] {
     while (running.load()) lcm->handleTimeout(20);
   });
 
-  std::printf("hmpc sim: %s, 1 kHz on the wall clock, %s, seed %u, mass x%g, friction x%g%s\n", path.c_str(),
+  std::printf("hmpc sim: %s, 1 kHz %s, %s, seed %u, mass x%g, friction x%g%s\n", path.c_str(),
+              lockstep > 0 ? ("in lockstep (" + std::to_string(lockstep * 1000).substr(0, 4) + " ms planning time)").c_str()
+                           : "on the wall clock",
               scenario->start == Scenario::Start::kStanding ? "standing" : "lying", seed, model_options.mass_scale,
               friction_scale, seconds > 0 ? "" : ", until stopped");
   std::fflush(stdout);
   lcmt_robot_state state_msg;
+  // The harness: like a real robot hung on its crane until the controller is ready, the physics waits (the state is
+  // published, time stands still) until a control computed from a policy arrives, for at most --harness seconds.
+  {
+    int64_t waiting_sequence = 0;
+    const auto give_up = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(harness));
+    while (!g_stop_requested.load() && !inbox.policy_seen() && Clock::now() < give_up) {
+      mj_forward(m, d);
+      FillStateMessage(m, d, ++waiting_sequence, NowMicros(), &state_msg);
+      lcm->publish(kStateChannel, &state_msg);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    std::printf("hmpc sim: %s after %.2f s in the harness\n",
+                inbox.policy_seen() ? "released: the controller follows a policy" : "released without a policy",
+                harness - std::chrono::duration<double>(give_up - Clock::now()).count());
+    std::fflush(stdout);
+    sequence = waiting_sequence;
+  }
   lcmt_heartbeat heartbeat;
   heartbeat.process = "sim";
   heartbeat.pid = static_cast<int32_t>(getpid());
@@ -195,10 +250,27 @@ int SimCommand(const std::vector<std::string>& args) {
   const double start = d->time;
   auto next = Clock::now();
   double next_report = start + 1;
-  int64_t sequence = 0;
   bool up = false, fell = false;
   double lowest = robot.TorsoHeight();
+  bool stalled = false;
   while (!g_stop_requested.load() && (seconds <= 0 || d->time - start < seconds - 0.5 * dt)) {
+    if (lockstep > 0) {
+      // Lockstep: time advances only when the controller has answered the last state, and the planner has
+      // planned from a state at most `lockstep` old, whatever the load of the machine.
+      const auto give_up = Clock::now() + std::chrono::seconds(10);
+      while (!g_stop_requested.load() && (inbox.answered() < sequence || inbox.plan_time() < d->time - lockstep - 0.5 * dt)) {
+        if (Clock::now() > give_up) {
+          stalled = true;
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(100));
+      }
+      if (stalled) {
+        std::printf("hmpc sim: lockstep stalled at t=%.3f s: no %s for 10 s (are the planner and the controller running?)\n",
+                    d->time, inbox.answered() < sequence ? "control" : "new plan");
+        break;
+      }
+    }
     inbox.Current(ctrl.data(), std::chrono::milliseconds(50));
     robot.Step(ctrl.data());
     FillStateMessage(m, d, ++sequence, NowMicros(), &state_msg);
@@ -225,8 +297,10 @@ int SimCommand(const std::vector<std::string>& args) {
                   c.refused, c.stale_ticks);
       std::fflush(stdout);
     }
-    next += period;
-    std::this_thread::sleep_until(next);
+    if (lockstep <= 0) {
+      next += period;
+      std::this_thread::sleep_until(next);
+    }
   }
   running.store(false);
   receiver.join();
@@ -235,6 +309,7 @@ int SimCommand(const std::vector<std::string>& args) {
               "state-to-control latency median %.0f us p90 %.0f us\n",
               fell ? "FELL" : "did not fall", d->time - start, lowest, c.received, c.malformed, c.refused,
               Median(c.latency_us), Quantile(c.latency_us, 0.9));
+  if (stalled) return 1;
   return fell ? 3 : 0;
 }
 

@@ -5,7 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -31,9 +33,13 @@ struct Child {
   bool exited = false;
 };
 
-pid_t Spawn(const std::string& self, const std::vector<std::string>& args) {
+// The 1 kHz robot and controller must not wait for the planner, whose threads fill both cores of this machine:
+// the planner runs at a lower priority (nice 10). (SCHED_FIFO for the other two made things far worse in this
+// container, whose real-time budget throttles them.)
+pid_t Spawn(const std::string& self, const std::vector<std::string>& args, int niceness) {
   const pid_t pid = fork();
   if (pid != 0) return pid;
+  if (niceness != 0 && nice(niceness) == -1) std::perror("hmpc up: nice");
   std::vector<char*> argv;
   std::string program = self;
   argv.push_back(&program[0]);
@@ -91,7 +97,8 @@ int UpCommand(const std::vector<std::string>& args) {
   ArgumentCursor cursor(args, "up");
   std::string scenario_name = "stand", url, seed = "0";
   double seconds = 10;
-  std::vector<std::string> sim_extra;
+  std::vector<std::string> sim_extra, plan_extra;
+  bool lockstep = false;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (a == "--scenario") {
@@ -107,9 +114,16 @@ int UpCommand(const std::vector<std::string>& args) {
     } else if (a == "--mass-scale" || a == "--friction-scale" || a == "--contact-timeconst") {
       sim_extra.push_back(a);
       sim_extra.push_back(cursor.Value(a));
+    } else if (a == "--lockstep") {
+      sim_extra.push_back("--lockstep-plan-ms");
+      sim_extra.push_back("20");
+      lockstep = true;
+    } else if (a == "--knots" || a == "--threads") {
+      plan_extra.push_back(a);
+      plan_extra.push_back(cursor.Value(a));
     } else {
       cursor.Unknown(a, {"--scenario", "--seconds", "--seed", "--url", "--pushes", "--mass-scale", "--friction-scale",
-                         "--contact-timeconst"});
+                         "--contact-timeconst", "--knots", "--threads", "--lockstep"});
     }
   }
   if (!FindScenario(scenario_name)) throw UsageError("up: unknown scenario '" + scenario_name + "'");
@@ -137,10 +151,12 @@ int UpCommand(const std::vector<std::string>& args) {
       {"sim", {"sim", "--scenario", scenario_name, "--seconds", std::to_string(seconds), "--seed", seed}, -1, 0, false},
   };
   for (const std::string& a : sim_extra) children[2].args.push_back(a);
+  for (const std::string& a : plan_extra) children[1].args.push_back(a);
   const std::string self = SelfPath();
   for (Child& c : children) {
     c.args.insert(c.args.end(), common.begin(), common.end());
-    c.pid = Spawn(self, c.args);
+    // In lockstep the robot waits for the planner anyway: then the planner keeps its full priority.
+    c.pid = Spawn(self, c.args, c.name == "plan" && !lockstep ? 10 : 0);
     std::printf("hmpc up: started %s (pid %d)\n", c.name.c_str(), c.pid);
     // The planner warms up on the first state; the controller falls back until its first policy.
     if (c.name == "plan") std::this_thread::sleep_for(std::chrono::milliseconds(300));

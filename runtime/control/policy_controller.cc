@@ -40,14 +40,14 @@ ControlTick PolicyController::Compute(const State& state, double* ctrl) {
   ControlTick tick;
   const LinearFeedbackPolicy& policy = policies_.read_buffer();
   if (!have_policy_) {
-    tick.reason = "no policy yet";
+    tick.reason = "no policy yet: holding the posture with damping";
   } else {
     tick.policy_sequence = policy.sequence;
     tick.policy_age = state.time - policy.plan_time;
     if (tick.policy_age > options_.max_policy_age) {
-      tick.reason = "policy stale";
+      tick.reason = "policy stale: holding the last policy's final knot";
     } else if (tick.policy_age < -0.5) {
-      tick.reason = "policy from the future (clocks disagree)";
+      tick.reason = "policy from the future (clocks disagree): holding its final knot";
     } else {
       tick.mode = ControlMode::kPolicy;
     }
@@ -55,6 +55,11 @@ ControlTick PolicyController::Compute(const State& state, double* ctrl) {
   if (tick.mode == ControlMode::kPolicy) {
     holding_ = false;
     evaluator_.Evaluate(policy, state.time, state.qpos.data(), state.qvel.data(), state.act.data(), ctrl);
+  } else if (have_policy_) {
+    // The final knot's law, whatever the time: past its last knot a policy holds that knot's law.
+    holding_ = false;
+    evaluator_.Evaluate(policy, policy.time[policy.knots - 1] + 1, state.qpos.data(), state.qvel.data(),
+                        state.act.data(), ctrl);
   } else {
     Fallback(state, ctrl);
   }

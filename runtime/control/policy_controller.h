@@ -16,10 +16,12 @@
 
 namespace hmpc {
 
+/// The fallback, when no fresh good policy is there: the last good policy's law at its final knot (its
+/// reference state and feedback gains, frozen: a stabilizing law around where the plan ended), or, before any
+/// policy arrived, joint torques stiffness * (q_hold - q) - damping * qdot around the posture when it began.
 struct ControllerOptions {
   /// A policy older than this (robot time since the state it was planned from) is stale: fall back.
   double max_policy_age = 0.15;
-  /// The fallback: joint torques stiffness * (q_hold - q) - damping * qdot, q_hold the posture when it began.
   double stiffness = 20;  ///< N m / rad
   double damping = 4;     ///< N m s / rad
 };

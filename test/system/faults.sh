@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Faults of the LCM system, inside a network namespace holding only lo (run through scripts/netns-run.sh):
+# malformed messages on every channel, a NaN policy and a NaN state, the operator's bad commands, and the planner
+# killed mid-run and restarted. Nothing may crash, nothing may pass silently, and a restarted planner takes over.
+# Usage: faults.sh HMPC INJECT
+set -uo pipefail
+hmpc=$1
+inject=$2
+work=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
+failures=0
+check() {  # check FILE PATTERN WHAT
+  if grep -qE -- "$2" "$1"; then echo "ok: $3"; else echo "FAIL: $3 (no /$2/ in $(basename "$1")):"; tail -15 "$1"; failures=$((failures + 1)); fi
+}
+
+"$hmpc" control > "$work/control.log" 2>&1 &
+control=$!
+nice -n 10 "$hmpc" plan > "$work/plan1.log" 2>&1 &
+plan=$!
+sleep 0.5
+"$hmpc" sim --seconds 9 > "$work/sim.log" 2>&1 &
+sim=$!
+sleep 2.5
+"$inject" garbage
+"$inject" bad-policy
+"$inject" bad-state
+"$inject" commands
+sleep 1
+kill -9 "$plan"
+wait "$plan" 2>/dev/null
+sleep 0.3
+nice -n 10 "$hmpc" plan > "$work/plan2.log" 2>&1 &
+plan=$!
+wait "$sim"
+sim_status=$?
+kill -TERM "$control" "$plan"
+wait "$control"
+control_status=$?
+wait "$plan"
+plan_status=$?
+
+echo "sim exited $sim_status, control $control_status, restarted plan $plan_status"
+[ "$control_status" -eq 0 ] && echo "ok: the controller did not crash" || { echo "FAIL: controller exited $control_status"; failures=$((failures + 1)); }
+[ "$plan_status" -eq 0 ] && echo "ok: the restarted planner did not crash" || { echo "FAIL: planner exited $plan_status"; failures=$((failures + 1)); }
+# On the wall clock of a loaded 2-core machine the robot may fall (status 3; BENCHMARKS.md); it must not crash.
+[ "$sim_status" -eq 0 ] || [ "$sim_status" -eq 3 ] && echo "ok: the sim did not crash (status $sim_status)" || { echo "FAIL: sim exited $sim_status"; failures=$((failures + 1)); }
+check "$work/control.log" "refused a malformed policy message" "controller counts a malformed policy"
+check "$work/control.log" "refused a malformed state message" "controller counts a malformed state"
+check "$work/control.log" "refused policy: policy .* has a value that is not finite" "controller refuses a NaN policy"
+check "$work/control.log" "refused state: robot state has a value that is not finite" "controller refuses a NaN state"
+check "$work/control.log" "FALLBACK -- policy stale: holding the last policy's final knot" "controller falls back when the planner dies, and says why"
+awk '/policy stale/{f=1} f && /following the policy/{print; exit}' "$work/control.log" > "$work/recovered"
+check "$work/recovered" "following the policy" "the restarted planner's policies take over"
+check "$work/plan1.log" "command 101 REFUSED: unknown cost 'fly'" "planner refuses an unknown cost"
+check "$work/plan1.log" "command 102 REFUSED: cost 'stand' has no term 'jump_height'" "planner refuses an unknown term"
+check "$work/plan1.log" "command 103 REFUSED: weight .* is outside" "planner refuses a weight out of range"
+check "$work/plan1.log" "command 104 accepted" "planner accepts a good weight"
+check "$work/plan1.log" "command 105 REFUSED: unknown command kind 42" "planner refuses an unknown kind"
+check "$work/plan1.log" "[1-9][0-9]* malformed" "planner counts malformed messages"
+check "$work/sim.log" "did not fall|FELL" "the sim reports its outcome"
+check "$work/sim.log" "\([1-9][0-9]* malformed" "the sim counts malformed controls"
+grep -E "torso|FELL" "$work/sim.log"
+grep -E "FALLBACK|following" "$work/control.log"
+echo "$failures failures"
+exit $((failures > 0))

@@ -1,0 +1,99 @@
+// hmpc_lcm_inject: publishes bad input into a running LCM system, for the fault tests (test/system/faults.sh).
+//   hmpc_lcm_inject garbage       random bytes on every hmpc channel (seeded)
+//   hmpc_lcm_inject bad-policy    a policy with a NaN gain and the newest sequence
+//   hmpc_lcm_inject bad-state     a robot state with a NaN velocity
+//   hmpc_lcm_inject commands      operator commands: unknown cost, unknown term, weight out of range, a good one
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "hmpc/lcmt_operator_command.hpp"
+#include "hmpc/lcmt_policy.hpp"
+#include "hmpc/lcmt_robot_state.hpp"
+#include "runtime/system/lcm_transport.h"
+
+int main(int argc, char** argv) {
+  using namespace hmpc;
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: hmpc_lcm_inject garbage|bad-policy|bad-state|commands\n");
+    return 2;
+  }
+  std::string error;
+  std::unique_ptr<lcm::LCM> lcm = OpenLcm("", &error);
+  if (!lcm) {
+    std::fprintf(stderr, "hmpc_lcm_inject: %s\n", error.c_str());
+    return 1;
+  }
+  const std::string what = argv[1];
+  if (what == "garbage") {
+    std::mt19937 random(5);
+    for (const char* channel : {kStateChannel, kControlChannel, kPolicyChannel, kStatusChannel, kCommandChannel,
+                                kHeartbeatChannel}) {
+      for (int i = 0; i < 5; i++) {
+        std::vector<uint8_t> bytes(1 + random() % 300);
+        for (uint8_t& b : bytes) b = static_cast<uint8_t>(random());
+        lcm->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+      }
+    }
+  } else if (what == "bad-policy") {
+    lcmt_policy p;
+    p.sequence = int64_t{1} << 62;  // newer than any planner's, so only its NaN can be the reason to refuse it
+    p.knots = 2;
+    p.nq = 28;
+    p.nv = 27;
+    p.na = 0;
+    p.nu = 21;
+    p.ndx = 54;
+    p.time = {0, 0.1};
+    p.qpos_size = 56;
+    p.qpos.assign(56, 0.0);
+    p.qvel_size = 54;
+    p.qvel.assign(54, 0.0);
+    p.act_size = 0;
+    p.ctrl_size = 42;
+    p.ctrl.assign(42, 0.0);
+    p.feedback_size = 2 * 21 * 54;
+    p.feedback.assign(p.feedback_size, 0.0);
+    p.feedback[7] = std::nan("");
+    lcm->publish(kPolicyChannel, &p);
+  } else if (what == "bad-state") {
+    lcmt_robot_state s;
+    s.sequence = 1;
+    s.time = 1;
+    s.nq = 28;
+    s.nv = 27;
+    s.na = 0;
+    s.qpos.assign(28, 0.0);
+    s.qvel.assign(27, 0.0);
+    s.qvel[4] = INFINITY;
+    s.quat_size = 4;
+    s.imu_orientation = {1, 0, 0, 0};
+    s.vector_size = 3;
+    s.imu_angular_velocity.assign(3, 0.0);
+    s.imu_linear_acceleration.assign(3, 0.0);
+    lcm->publish(kStateChannel, &s);
+  } else if (what == "commands") {
+    auto send = [&](int64_t id, int8_t kind, const std::string& cost, const std::string& term, std::vector<double> v) {
+      lcmt_operator_command c;
+      c.utime = NowMicros();
+      c.id = id;
+      c.kind = kind;
+      c.cost = cost;
+      c.term = term;
+      c.nvalues = static_cast<int32_t>(v.size());
+      c.values = v;
+      lcm->publish(kCommandChannel, &c);
+    };
+    send(101, lcmt_operator_command::SWITCH_COST, "fly", "", {});
+    send(102, lcmt_operator_command::SET_WEIGHT, "", "jump_height", {1});
+    send(103, lcmt_operator_command::SET_WEIGHT, "", "stand_height", {1e9});
+    send(104, lcmt_operator_command::SET_WEIGHT, "", "stand_height", {90});
+    send(105, 42, "", "", {});
+  } else {
+    std::fprintf(stderr, "hmpc_lcm_inject: unknown '%s'\n", what.c_str());
+    return 2;
+  }
+  return 0;
+}
