@@ -30,3 +30,5 @@ add_test(NAME "LCM system: sim, plan and control as separate processes keep the 
 add_test(NAME "LCM system faults: malformed and NaN messages, bad commands, the planner killed and restarted"
          COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/faults.sh
                  $<TARGET_FILE:hmpc> $<TARGET_FILE:hmpc_lcm_inject>)
+add_test(NAME "LCM system: the operator console's commands are acknowledged or refused with the reason"
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/operator.sh $<TARGET_FILE:hmpc>)

@@ -21,5 +21,7 @@ int SimCommand(const std::vector<std::string>& args);
 int PlanCommand(const std::vector<std::string>& args);
 int ControlCommand(const std::vector<std::string>& args);
 int UpCommand(const std::vector<std::string>& args);
+/// `hmpc op ...`: the operator console.
+int OpCommand(const std::vector<std::string>& args);
 
 }  // namespace hmpc

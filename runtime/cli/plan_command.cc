@@ -198,6 +198,7 @@ int PlanCommand(const std::vector<std::string>& args) {
   long iterations = 0;
   const long warmup_iterations = 20;
   auto next_heartbeat = std::chrono::steady_clock::now();
+  auto next_paused_status = next_heartbeat;
   while (!g_stop_requested.load()) {
     if (inbox.paused() || !inbox.Latest(&from)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -206,6 +207,14 @@ int PlanCommand(const std::vector<std::string>& args) {
         status.command_accepted = r.accepted;
         status.command_message = r.message;
         status.paused = inbox.paused();
+        status.utime = NowMicros();
+        lcm->publish(kStatusChannel, &status);
+      }
+      // Paused, the planner still says so five times a second.
+      const auto now = std::chrono::steady_clock::now();
+      if (inbox.paused() && now >= next_paused_status) {
+        next_paused_status = now + std::chrono::milliseconds(200);
+        status.paused = true;
         status.utime = NowMicros();
         lcm->publish(kStatusChannel, &status);
       }

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The operator console against a running system (inside a network namespace, via scripts/netns-run.sh): every
+# command is acknowledged in the planner's status, or refused with the reason.
+# Usage: operator.sh HMPC
+set -uo pipefail
+hmpc=$1
+work=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
+failures=0
+expect() {  # expect STATUS PATTERN -- command...
+  local status=$1 pattern=$2
+  shift 3
+  local out
+  out=$("$@" 2>&1)
+  local got=$?
+  if [ "$got" -ne "$status" ] || ! grep -qE -- "$pattern" <<<"$out"; then
+    echo "FAIL: $* -> status $got (want $status): $out (wanted /$pattern/)"
+    failures=$((failures + 1))
+  else
+    echo "ok: $* -> $(head -1 <<<"$out")"
+  fi
+}
+expect 1 "no answer from the planner" -- "$hmpc" op --timeout 0.5 weight stand_height 90
+"$hmpc" up --seconds 12 --scenario turn > "$work/up.log" 2>&1 &
+up=$!
+sleep 3
+expect 0 "planner at t=.*cost 'stand'" -- "$hmpc" op status
+expect 0 "face_look_at +1 " -- "$hmpc" op status
+expect 0 "accepted: weight of 'stand.stand_height' set to 90" -- "$hmpc" op weight stand.stand_height 90
+expect 0 "stand_height +90 " -- "$hmpc" op status
+expect 1 "REFUSED: cost 'stand' has no term 'stand_hieght'" -- "$hmpc" op weight stand_hieght 90
+expect 1 "REFUSED: weight .* is outside \[0" -- "$hmpc" op weight stand_height -5
+expect 1 "REFUSED: unknown cost 'fly'" -- "$hmpc" op switch fly
+expect 0 "accepted: parameter 'look_target' set" -- "$hmpc" op set look_target 0 -5 1.4
+expect 1 "REFUSED: parameter 'look_target' has 3 values, got 2" -- "$hmpc" op set look_target 1 2
+expect 1 "REFUSED: unknown parameter 'look_targte'" -- "$hmpc" op set look_targte 1 2 3
+expect 0 "accepted: paused" -- "$hmpc" op pause
+expect 0 "PAUSED" -- "$hmpc" op status
+expect 0 "accepted: resumed" -- "$hmpc" op resume
+expect 2 "usage: hmpc op" -- "$hmpc" op weight
+expect 2 "is not a number" -- "$hmpc" op weight stand_height heavy
+wait "$up"
+echo "$failures failures"
+exit $((failures > 0))
