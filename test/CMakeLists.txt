@@ -32,3 +32,6 @@ add_test(NAME "LCM system faults: malformed and NaN messages, bad commands, the 
                  $<TARGET_FILE:hmpc> $<TARGET_FILE:hmpc_lcm_inject>)
 add_test(NAME "LCM system: the operator console's commands are acknowledged or refused with the reason"
          COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/operator.sh $<TARGET_FILE:hmpc>)
+add_test(NAME "LCM monitor: logs field for field, undecodable counted, live channels, exit statuses"
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/spy.sh
+                 $<TARGET_FILE:hmpc> $<TARGET_FILE:hmpc_lcm_inject>)

@@ -23,5 +23,7 @@ int ControlCommand(const std::vector<std::string>& args);
 int UpCommand(const std::vector<std::string>& args);
 /// `hmpc op ...`: the operator console.
 int OpCommand(const std::vector<std::string>& args);
+/// `hmpc spy ...`: the monitor.
+int SpyCommand(const std::vector<std::string>& args);
 
 }  // namespace hmpc

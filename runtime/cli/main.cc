@@ -28,6 +28,8 @@ const char* kUsage =
     "      the system as separate processes over LCM (sim, plan, control); run it in scripts/netns-run.sh\n"
     "  op [--url URL] status | switch COST | weight [COST.]TERM W | set PARAM V... | pause | resume\n"
     "      the operator console: each command acknowledged or refused with the reason\n"
+    "  spy [echo CHANNEL] [--log FILE] [--types PATH]... [--json] [--count N] [--timeout S] [--url URL]\n"
+    "      the monitor: a table per channel (type, count, rate, jitter, bandwidth, undecodable, last seen)\n"
     "  sim | plan | control [--url URL] ...\n"
     "      one process of the system: the robot (1 kHz physics), the MPC planner, the 1 kHz controller\n"
     "  bench plan [--threads N] [--knots K] [--horizon H] [--fd-stride N] [--passes N] [--json] [--model FILE]\n"
@@ -65,8 +67,9 @@ int main(int argc, char** argv) {
     if (command == "control") return hmpc::ControlCommand(rest);
     if (command == "up") return hmpc::UpCommand(rest);
     if (command == "op") return hmpc::OpCommand(rest);
+    if (command == "spy") return hmpc::SpyCommand(rest);
     throw hmpc::UsageError("unknown command '" + command +
-                           "' (valid: run, bench, check, explain, compile, sim, plan, control, up, op, help)");
+                           "' (valid: run, bench, check, explain, compile, sim, plan, control, up, op, spy, help)");
   } catch (const hmpc::UsageError& e) {
     std::fprintf(stderr, "hmpc: error: %s\n", e.what());
     return 2;

@@ -177,11 +177,11 @@ int PlanCommand(const std::vector<std::string>& args) {
               options.planner.schedule.knots);
   std::fflush(stdout);
 
-  // Per-term costs at the planned-from state: a data of the planning model, its residual bound.
+  // Per-term costs at the planned-from state, from the library's residual function on a data of our own.
   std::vector<int> ids;
   ResolveObjects(m, library, &ids, &error);
   UniqueData scratch(mj_makeData(m));
-  const int residual_address = ResidualAddress(m);
+  std::vector<double> residual(library.residual_dim);
 
   lcmt_policy policy_msg;
   lcmt_planner_status status;
@@ -243,10 +243,13 @@ int PlanCommand(const std::vector<std::string>& args) {
     // The status: the iteration, the terms of the active cost at the planned-from state, the last switch and
     // the operator's commands.
     from.ToData(scratch.get());
-    scratch->userdata[kUserdataCostIndex] = record.cost_index;
-    scratch->userdata[kUserdataTimeInCost] = agent.TimeInCost(from.time);
-    std::copy(parameters.begin(), parameters.end(), scratch->userdata + kUserdataParameters);
     mj_forward(m, scratch.get());
+    ResidualContext context;
+    context.cost_index = record.cost_index;
+    context.time_in_cost = agent.TimeInCost(from.time);
+    context.parameters = parameters.data();
+    context.ids = ids.data();
+    library.residual(m, scratch.get(), context, residual.data());
     const std::vector<double> weights = agent.Weights(record.cost_index);
     status.utime = NowMicros();
     status.plan_time = record.plan_time;
@@ -262,8 +265,7 @@ int PlanCommand(const std::vector<std::string>& args) {
       const TermDefinition& t = cost.terms[k];
       status.term_name[k] = t.name;
       status.term_weight[k] = weights[k];
-      status.term_cost[k] = residual_address < 0 ? 0
-                                                  : weights[k] * NormValue(t.norm, scratch->sensordata + residual_address + t.residual_offset, t.dim);
+      status.term_cost[k] = weights[k] * NormValue(t.norm, residual.data() + t.residual_offset, t.dim);
     }
     status.rollout_ms = record.report.rollout_ms;
     status.derivatives_ms = record.report.derivatives_ms;

@@ -3,12 +3,14 @@
 //   hmpc_lcm_inject bad-policy    a policy with a NaN gain and the newest sequence
 //   hmpc_lcm_inject bad-state     a robot state with a NaN velocity
 //   hmpc_lcm_inject commands      operator commands: unknown cost, unknown term, weight out of range, a good one
+//   hmpc_lcm_inject write-log F   an lcm-logger log: 3 states, 1 heartbeat, 1 undecodable control, 1 self-test
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "hmpc/lcmt_heartbeat.hpp"
 #include "hmpc/lcmt_operator_command.hpp"
 #include "hmpc/lcmt_policy.hpp"
 #include "hmpc/lcmt_robot_state.hpp"
@@ -16,8 +18,47 @@
 
 int main(int argc, char** argv) {
   using namespace hmpc;
+  if (argc == 3 && std::string(argv[1]) == "write-log") {
+    lcm::LogFile log(argv[2], "w");
+    if (!log.good()) return 1;
+    int64_t t = 1000000;
+    auto write = [&](const std::string& channel, const std::vector<uint8_t>& bytes) {
+      lcm::LogEvent e;
+      e.timestamp = (t += 1000);
+      e.channel = channel;
+      e.datalen = static_cast<int32_t>(bytes.size());
+      e.data = const_cast<uint8_t*>(bytes.data());
+      log.writeEvent(&e);
+    };
+    for (int i = 0; i < 3; i++) {
+      lcmt_robot_state s{};
+      s.sequence = i + 1;
+      s.time = 0.001 * (i + 1);
+      s.nq = 2;
+      s.qpos = {0.5, 1.5 + i};
+      s.nv = 1;
+      s.qvel = {-1};
+      s.quat_size = 4;
+      s.imu_orientation = {1, 0, 0, 0};
+      s.vector_size = 3;
+      s.imu_angular_velocity = {0, 0, 0};
+      s.imu_linear_acceleration = {0, 0, 9.81};
+      std::vector<uint8_t> bytes(s.getEncodedSize());
+      s.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+      write(kStateChannel, bytes);
+    }
+    lcmt_heartbeat h{};
+    h.process = "sim";
+    h.status = "ok";
+    std::vector<uint8_t> bytes(h.getEncodedSize());
+    h.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+    write(kHeartbeatChannel, bytes);
+    write(kControlChannel, {1, 2, 3, 4, 5});
+    write("LCM_SELF_TEST", {'l', 'c', 'm'});
+    return 0;
+  }
   if (argc != 2) {
-    std::fprintf(stderr, "usage: hmpc_lcm_inject garbage|bad-policy|bad-state|commands\n");
+    std::fprintf(stderr, "usage: hmpc_lcm_inject garbage|bad-policy|bad-state|commands | write-log FILE\n");
     return 2;
   }
   std::string error;

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The monitor, end to end (inside a network namespace, via scripts/netns-run.sh): a log file read field for
+# field, LCM's self-test hidden, undecodable messages counted, a live system's channels, and --count/--timeout
+# exit statuses. Usage: spy.sh HMPC INJECT
+set -uo pipefail
+hmpc=$1
+inject=$2
+work=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
+failures=0
+expect() {  # expect STATUS PATTERN -- command...
+  local status=$1 pattern=$2
+  shift 3
+  local out
+  out=$("$@" 2>&1)
+  local got=$?
+  if [ "$got" -ne "$status" ] || ! grep -qE -- "$pattern" <<<"$out"; then
+    echo "FAIL: $* -> status $got (want $status), wanted /$pattern/ in:"
+    echo "$out" | head -20
+    failures=$((failures + 1))
+  else
+    echo "ok: $*"
+  fi
+}
+"$inject" write-log "$work/test.lcmlog"
+expect 0 '"channel":"HMPC_STATE","type":"hmpc.lcmt_robot_state","count":3' -- "$hmpc" spy --log "$work/test.lcmlog" --json
+expect 0 '"channel":"HMPC_CONTROL","type":"\?","count":1,.*"undecodable":1' -- "$hmpc" spy --log "$work/test.lcmlog" --json
+if "$hmpc" spy --log "$work/test.lcmlog" --json | grep -q LCM_SELF_TEST; then
+  echo "FAIL: LCM_SELF_TEST shown"; failures=$((failures + 1))
+else
+  echo "ok: LCM's self-test is hidden"
+fi
+expect 0 '"fields":\{"utime":0,"sequence":3,"time":0.003,"nq":2,"nv":1,"na":0,"qpos":\[0.5,3.5\]' -- \
+  "$hmpc" spy echo HMPC_STATE --log "$work/test.lcmlog" --json
+expect 0 'HMPC_CONTROL: undecodable \(5 bytes\)' -- "$hmpc" spy echo HMPC_CONTROL --log "$work/test.lcmlog"
+expect 1 "5 of 100 messages in the log" -- "$hmpc" spy --log "$work/test.lcmlog" --count 100
+expect 1 "cannot read the log" -- "$hmpc" spy --log "$work/missing.lcmlog"
+expect 2 "spy: echo needs a CHANNEL" -- "$hmpc" spy echo
+
+# A live system, and its log recorded by Debian's lcm-logger, decoded whole.
+"$hmpc" up --seconds 4 --lockstep > "$work/up.log" 2>&1 &
+lcm-logger --quiet "$work/live.lcmlog" > /dev/null 2>&1 &
+logger=$!
+sleep 2
+expect 0 "HMPC_STATE +hmpc.lcmt_robot_state" -- "$hmpc" spy --count 200 --timeout 20
+expect 0 '"channel":"HMPC_POLICY","type":"hmpc.lcmt_policy"' -- "$hmpc" spy --count 100 --timeout 20 --json
+expect 1 "of 100000000 messages before the timeout" -- "$hmpc" spy --count 100000000 --timeout 0.5
+wait %1
+kill -INT "$logger"; wait "$logger" 2>/dev/null
+out=$("$hmpc" spy --log "$work/live.lcmlog" --json)
+if grep -q '"undecodable":[1-9]' <<<"$out" || ! grep -q '"HMPC_POLICY"' <<<"$out"; then
+  echo "FAIL: the recorded log does not decode whole: $out"; failures=$((failures + 1))
+else
+  echo "ok: lcm-logger's log of the live system decodes whole ($(grep -o '"messages":[0-9]*' <<<"$out"))"
+fi
+echo "$failures failures"
+exit $((failures > 0))

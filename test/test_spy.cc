@@ -1,0 +1,184 @@
+// The monitor's run-time decoding: fingerprints computed from the .lcm files equal lcm-gen's getHash() for every
+// type; the generic decoder reads every field of our messages as the generated code wrote them; malformed bytes
+// are undecodable with a reason, never a crash.
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "hmpc/lcmt_control.hpp"
+#include "hmpc/lcmt_heartbeat.hpp"
+#include "hmpc/lcmt_operator_command.hpp"
+#include "hmpc/lcmt_planner_status.hpp"
+#include "hmpc/lcmt_policy.hpp"
+#include "hmpc/lcmt_robot_state.hpp"
+#include "runtime/spy/generic_decoder.h"
+#include "runtime/spy/lcm_schema.h"
+
+namespace hmpc {
+namespace {
+
+LcmSchema OurTypes() {
+  LcmSchema schema;
+  std::string error;
+  INFO(error);
+  REQUIRE(schema.Load(HMPC_LCMTYPES_DIR, &error));
+  return schema;
+}
+
+template <typename T>
+std::vector<uint8_t> Encode(const T& msg) {
+  std::vector<uint8_t> bytes(msg.getEncodedSize());
+  REQUIRE(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
+  return bytes;
+}
+
+const DecodedField& Field(const DecodedMessage& m, const std::string& path) {
+  for (const DecodedField& f : m.fields) {
+    if (f.path == path) return f;
+  }
+  FAIL("no field " << path);
+  throw std::logic_error("unreachable");
+}
+
+}  // namespace
+
+TEST_CASE("spy: fingerprints from the .lcm files equal lcm-gen's getHash for every type", "[spy]") {
+  const LcmSchema schema = OurTypes();
+  CHECK(schema.structs().size() == 6);
+  CHECK(schema.Fingerprint("hmpc.lcmt_robot_state") == lcmt_robot_state::getHash());
+  CHECK(schema.Fingerprint("hmpc.lcmt_control") == lcmt_control::getHash());
+  CHECK(schema.Fingerprint("hmpc.lcmt_policy") == lcmt_policy::getHash());
+  CHECK(schema.Fingerprint("hmpc.lcmt_planner_status") == lcmt_planner_status::getHash());
+  CHECK(schema.Fingerprint("hmpc.lcmt_operator_command") == lcmt_operator_command::getHash());
+  CHECK(schema.Fingerprint("hmpc.lcmt_heartbeat") == lcmt_heartbeat::getHash());
+
+  // Nested types: a struct's fingerprint depends on its members' types (lcm-gen's _computeHash).
+  LcmSchema nested;
+  std::string error;
+  REQUIRE(nested.Parse("nested.lcm",
+                       "package demo;\nstruct point_t { double x; double y; }\n"
+                       "struct path_t { int32_t n; point_t points[n]; /* a comment */ string name; }\n",
+                       &error));
+  CHECK(nested.Fingerprint("demo.path_t") != 0);
+  CHECK(nested.Fingerprint("demo.path_t") != nested.Fingerprint("demo.point_t"));
+  CHECK_FALSE(nested.Parse("bad.lcm", "struct x { int32_t a }", &error));
+  CHECK(error.find("bad.lcm:1: expected ';' after member a") != std::string::npos);
+}
+
+TEST_CASE("spy: the generic decoder reads every field as the generated code wrote it", "[spy]") {
+  const LcmSchema schema = OurTypes();
+  lcmt_planner_status s{};
+  s.utime = 123456789;
+  s.plan_time = 1.25;
+  s.policy_sequence = -4;
+  s.paused = true;
+  s.active_cost = "stand \"upright\"";
+  s.cost = 0.1;
+  s.nterms = 2;
+  s.term_name = {"a", "b"};
+  s.term_weight = {50, 0.5};
+  s.term_cost = {1e-9, -2};
+  s.switch_count = 3;
+  s.command_accepted = false;
+  s.command_message = "unknown cost 'fly'";
+  const std::vector<uint8_t> bytes = Encode(s);
+  DecodedMessage m;
+  std::string why;
+  REQUIRE(DecodeMessage(schema, bytes.data(), bytes.size(), &m, &why));
+  CHECK(m.type->full_name() == "hmpc.lcmt_planner_status");
+  CHECK(Field(m, "utime").values[0] == "123456789");
+  CHECK(Field(m, "plan_time").values[0] == "1.25");
+  CHECK(Field(m, "policy_sequence").values[0] == "-4");
+  CHECK(Field(m, "paused").values[0] == "true");
+  CHECK(Field(m, "active_cost").values[0] == "\"stand \\\"upright\\\"\"");
+  CHECK(Field(m, "term_name").values == std::vector<std::string>{"\"a\"", "\"b\""});
+  CHECK(Field(m, "term_weight").values == std::vector<std::string>{"50", "0.5"});
+  CHECK(Field(m, "term_cost").values == std::vector<std::string>{"1e-09", "-2"});
+  CHECK(FormatMessageJson(m).find("\"term_weight\":[50,0.5]") != std::string::npos);
+  CHECK(FormatMessageText(m).find("  switch_count = 3\n") != std::string::npos);
+
+  lcmt_robot_state r{};
+  r.nq = 3;
+  r.qpos = {0.1, -0.2, 3};
+  r.nv = 2;
+  r.qvel = {NAN, 1};
+  r.na = 0;
+  r.njoint = 1;
+  r.joint_position = {0.5};
+  r.joint_velocity = {-0.5};
+  r.quat_size = 4;
+  r.imu_orientation = {1, 0, 0, 0};
+  r.vector_size = 3;
+  r.imu_angular_velocity = {1, 2, 3};
+  r.imu_linear_acceleration = {0, 0, 9.81};
+  const std::vector<uint8_t> state = Encode(r);
+  REQUIRE(DecodeMessage(schema, state.data(), state.size(), &m, &why));
+  CHECK(Field(m, "qpos").values == std::vector<std::string>{"0.1", "-0.2", "3"});
+  CHECK(Field(m, "qvel").values[0] == "nan");
+  CHECK(Field(m, "imu_linear_acceleration").values[2] == "9.81");
+  CHECK(FormatMessageJson(m).find("\"qvel\":[null,1]") != std::string::npos);
+}
+
+TEST_CASE("spy: malformed bytes are undecodable with a reason, never a crash", "[spy]") {
+  const LcmSchema schema = OurTypes();
+  lcmt_heartbeat h{};
+  h.process = "plan";
+  h.status = "ok";
+  const std::vector<uint8_t> good = Encode(h);
+  DecodedMessage m;
+  std::string why;
+  REQUIRE(DecodeMessage(schema, good.data(), good.size(), &m, &why));
+
+  std::vector<uint8_t> longer = good;
+  longer.push_back(0);
+  CHECK_FALSE(DecodeMessage(schema, longer.data(), longer.size(), &m, &why));
+  CHECK(why.find("1 bytes left over") != std::string::npos);
+  CHECK_FALSE(DecodeMessage(schema, good.data(), good.size() - 1, &m, &why));
+  CHECK(why.find("ends early") != std::string::npos);
+  CHECK_FALSE(DecodeMessage(schema, good.data(), 3, &m, &why));
+  std::vector<uint8_t> unknown = good;
+  unknown[0] ^= 0xff;
+  CHECK_FALSE(DecodeMessage(schema, unknown.data(), unknown.size(), &m, &why));
+  CHECK(why.find("unknown fingerprint") != std::string::npos);
+
+  // A huge array size is refused before anything is allocated.
+  lcmt_control c{};
+  c.nu = 2;
+  c.ctrl = {1, 2};
+  std::vector<uint8_t> control = Encode(c);
+  const size_t nu_at = 8 + 8 + 8 + 8 + 8 + 1;  // fingerprint, utime, state_time, state_sequence, policy_sequence, mode
+  control[nu_at] = 0x7f;
+  CHECK_FALSE(DecodeMessage(schema, control.data(), control.size(), &m, &why));
+  CHECK(why.find("larger than the message") != std::string::npos);
+
+  // Random mutations of valid messages of every type: each decodes or is refused.
+  std::mt19937 random(11);
+  lcmt_policy p{};  // value-initialized: generated LCM types leave their members uninitialized otherwise
+  p.knots = 2;
+  p.time = {0, 1};
+  p.qpos_size = 2;
+  p.qpos = {1, 2};
+  lcmt_planner_status status{};
+  status.nterms = 1;
+  status.term_name = {"t"};
+  status.term_weight = {1};
+  status.term_cost = {2};
+  lcmt_operator_command command{};
+  command.nvalues = 1;
+  command.values = {3};
+  const std::vector<std::vector<uint8_t>> seeds = {good, Encode(c), Encode(p), Encode(status), Encode(command)};
+  int refused = 0;
+  for (int i = 0; i < 5000; i++) {
+    std::vector<uint8_t> bytes = seeds[i % seeds.size()];
+    const int flips = 1 + static_cast<int>(random() % 4);
+    for (int k = 0; k < flips; k++) bytes[8 + random() % (bytes.size() - 8)] = static_cast<uint8_t>(random());
+    if (random() % 4 == 0) bytes.resize(random() % bytes.size());
+    refused += !DecodeMessage(schema, bytes.data(), bytes.size(), &m, &why);
+  }
+  CHECK(refused > 0);
+}
+
+}  // namespace hmpc
