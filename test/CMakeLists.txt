@@ -35,3 +35,5 @@ add_test(NAME "LCM system: the operator console's commands are acknowledged or r
 add_test(NAME "LCM monitor: logs field for field, undecodable counted, live channels, exit statuses"
          COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/spy.sh
                  $<TARGET_FILE:hmpc> $<TARGET_FILE:hmpc_lcm_inject>)
+add_test(NAME "LCM system: hmpc up --log records every channel and hmpc replay reproduces the logged policies"
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/replay.sh $<TARGET_FILE:hmpc>)

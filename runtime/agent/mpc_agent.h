@@ -75,6 +75,8 @@ class MpcAgent {
   std::vector<double> Parameters() const;
   /// Seconds the active cost has been active at state time `time`.
   double TimeInCost(double time) const;
+  /// The state the last iteration planned from (planning thread only).
+  const State& planning_state() const { return planning_state_; }
 
   const BehaviorLibrary& library() const { return library_; }
   const IlqgPlanner& planner() const { return *planner_; }

@@ -25,5 +25,7 @@ int UpCommand(const std::vector<std::string>& args);
 int OpCommand(const std::vector<std::string>& args);
 /// `hmpc spy ...`: the monitor.
 int SpyCommand(const std::vector<std::string>& args);
+/// `hmpc replay FILE`: the planner re-run on a logged run's states, compared with the logged policies.
+int ReplayCommand(const std::vector<std::string>& args);
 
 }  // namespace hmpc

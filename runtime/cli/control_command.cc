@@ -111,10 +111,10 @@ class ControlProcess {
   lcm::LCM* lcm_;
   PolicyController controller_;
   State state_;
-  lcmt_robot_state state_msg_;
-  lcmt_policy policy_;
-  lcmt_control control_;
-  lcmt_heartbeat heartbeat_;
+  lcmt_robot_state state_msg_{};  // generated LCM types leave members unset
+  lcmt_policy policy_{};  // generated LCM types leave members unset
+  lcmt_control control_{};  // generated LCM types leave members unset
+  lcmt_heartbeat heartbeat_{};  // generated LCM types leave members unset
   std::vector<double> ctrl_;
   ControlMode last_mode_ = ControlMode::kPolicy;
   const char* last_reason_ = "";

@@ -24,12 +24,15 @@ const char* kUsage =
     "      the flattened cost: terms with their origin class, residual, norm, weight; transitions\n"
     "  compile FILE -o LIB.so [--emit-cpp FILE.cc]\n"
     "      compile a behavior into a shared library for run --behaviors\n"
-    "  up [--scenario NAME] [--seconds S] [--seed N] [--url URL] [--pushes] [--mass-scale X] [--friction-scale X]\n"
+    "  up [--scenario NAME] [--seconds S] [--seed N] [--lockstep] [--log FILE] [--url URL] [--pushes]\n"
+    "     [--mass-scale X] [--friction-scale X] [--contact-timeconst T] [--knots K] [--threads N]\n"
     "      the system as separate processes over LCM (sim, plan, control); run it in scripts/netns-run.sh\n"
     "  op [--url URL] status | switch COST | weight [COST.]TERM W | set PARAM V... | pause | resume\n"
     "      the operator console: each command acknowledged or refused with the reason\n"
     "  spy [echo CHANNEL] [--log FILE] [--types PATH]... [--json] [--count N] [--timeout S] [--url URL]\n"
     "      the monitor: a table per channel (type, count, rate, jitter, bandwidth, undecodable, last seen)\n"
+    "  replay FILE [--scenario NAME] [--threshold U] [--json]\n"
+    "      re-run the planner on a log of hmpc up --log; report where its policies differ from the logged ones\n"
     "  sim | plan | control [--url URL] ...\n"
     "      one process of the system: the robot (1 kHz physics), the MPC planner, the 1 kHz controller\n"
     "  bench plan [--threads N] [--knots K] [--horizon H] [--fd-stride N] [--passes N] [--json] [--model FILE]\n"
@@ -68,8 +71,9 @@ int main(int argc, char** argv) {
     if (command == "up") return hmpc::UpCommand(rest);
     if (command == "op") return hmpc::OpCommand(rest);
     if (command == "spy") return hmpc::SpyCommand(rest);
+    if (command == "replay") return hmpc::ReplayCommand(rest);
     throw hmpc::UsageError("unknown command '" + command +
-                           "' (valid: run, bench, check, explain, compile, sim, plan, control, up, op, spy, help)");
+                           "' (valid: run, bench, check, explain, compile, sim, plan, control, up, op, spy, replay, help)");
   } catch (const hmpc::UsageError& e) {
     std::fprintf(stderr, "hmpc: error: %s\n", e.what());
     return 2;

@@ -19,7 +19,7 @@ namespace {
 class StatusWatch {
  public:
   void OnStatus(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    lcmt_planner_status s;
+    lcmt_planner_status s{};  // generated LCM types leave members unset
     if (!Decode(rbuf, &s)) return;
     std::lock_guard<std::mutex> lock(mutex_);
     latest_ = s;
@@ -79,7 +79,7 @@ int OpCommand(const std::vector<std::string>& args) {
   const char* usage = "op: usage: hmpc op [--url URL] [--timeout S] status | switch COST | weight [COST.]TERM VALUE | "
                       "set PARAMETER V1 [V2 ...] | pause | resume";
   if (words.empty()) throw UsageError(usage);
-  lcmt_operator_command command;
+  lcmt_operator_command command{};  // generated LCM types leave members unset
   const std::string verb = words[0];
   if (verb == "switch" && words.size() == 2) {
     command.kind = lcmt_operator_command::SWITCH_COST;
@@ -111,7 +111,7 @@ int OpCommand(const std::vector<std::string>& args) {
   lcm->subscribe(kStatusChannel, &StatusWatch::OnStatus, &watch);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                                 std::chrono::duration<double>(timeout));
-  lcmt_planner_status status;
+  lcmt_planner_status status{};  // generated LCM types leave members unset
   if (verb == "status") {
     while (!watch.Latest(&status) && std::chrono::steady_clock::now() < deadline) lcm->handleTimeout(50);
     if (!watch.Latest(&status)) {

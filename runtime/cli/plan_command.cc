@@ -52,7 +52,7 @@ class PlannerInbox {
   }
 
   void OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    lcmt_operator_command c;
+    lcmt_operator_command c{};  // generated LCM types leave members unset
     if (!Decode(rbuf, &c)) {
       malformed_++;
       return;
@@ -104,7 +104,7 @@ class PlannerInbox {
  private:
   const mjModel* model_;
   MpcAgent* agent_;
-  lcmt_robot_state msg_;
+  lcmt_robot_state msg_{};  // generated LCM types leave members unset
   State state_;
   std::mutex mutex_;
   State latest_;
@@ -183,9 +183,9 @@ int PlanCommand(const std::vector<std::string>& args) {
   UniqueData scratch(mj_makeData(m));
   std::vector<double> residual(library.residual_dim);
 
-  lcmt_policy policy_msg;
-  lcmt_planner_status status;
-  lcmt_heartbeat heartbeat;
+  lcmt_policy policy_msg{};  // generated LCM types leave members unset
+  lcmt_planner_status status{};  // generated LCM types leave members unset
+  lcmt_heartbeat heartbeat{};  // generated LCM types leave members unset
   heartbeat.process = "plan";
   heartbeat.pid = static_cast<int32_t>(getpid());
   State from;
@@ -232,8 +232,7 @@ int PlanCommand(const std::vector<std::string>& args) {
       last_parameters = parameters;
     }
     const CostDefinition& cost = library.costs[record.cost_index];
-    // `from` is the newest state when the iteration began, which is the one the agent planned from unless a newer
-    // one arrived in between (then it is a millisecond older).
+    from = agent.planning_state();  // exactly the state the iteration planned from
     FillPolicyMessage(agent.planner().policy(), from, {library.content_hash, parameter_version, cost.name},
                       NowMicros(), &policy_msg);
     policy_msg.plan_time = record.plan_time;

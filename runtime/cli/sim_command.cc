@@ -38,7 +38,7 @@ class ControlInbox {
   explicit ControlInbox(int nu) : ctrl_(nu, 0.0), latency_us_() {}
 
   void OnControl(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    lcmt_control msg;
+    lcmt_control msg{};  // generated LCM types leave members unset
     if (!Decode(rbuf, &msg)) {
       malformed_++;
       return;
@@ -87,7 +87,7 @@ class ControlInbox {
 
   // The planner's status tells how far planning has got (lockstep).
   void OnStatus(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    lcmt_planner_status status;
+    lcmt_planner_status status{};  // generated LCM types leave members unset
     if (!Decode(rbuf, &status)) return;
     std::lock_guard<std::mutex> lock(mutex_);
     plan_time_ = std::max(plan_time_, status.plan_time);
@@ -223,7 +223,7 @@ int SimCommand(const std::vector<std::string>& args) {
               scenario->start == Scenario::Start::kStanding ? "standing" : "lying", seed, model_options.mass_scale,
               friction_scale, seconds > 0 ? "" : ", until stopped");
   std::fflush(stdout);
-  lcmt_robot_state state_msg;
+  lcmt_robot_state state_msg{};  // generated LCM types leave members unset
   // The harness: like a real robot hung on its crane until the controller is ready, the physics waits (the state is
   // published, time stands still) until a control computed from a policy arrives, for at most --harness seconds.
   {
@@ -241,7 +241,7 @@ int SimCommand(const std::vector<std::string>& args) {
     std::fflush(stdout);
     sequence = waiting_sequence;
   }
-  lcmt_heartbeat heartbeat;
+  lcmt_heartbeat heartbeat{};  // generated LCM types leave members unset
   heartbeat.process = "sim";
   heartbeat.pid = static_cast<int32_t>(getpid());
   std::vector<double> ctrl(m->nu, 0.0);

@@ -2,11 +2,14 @@
 // with its subcommand. Prints a combined status line every second, stops every child cleanly at the end or on
 // Ctrl-C, and exits non-zero if any child failed (3 when the robot fell).
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cstring>
 #include <cstdio>
 #include <map>
@@ -31,6 +34,33 @@ struct Child {
   pid_t pid = -1;
   int status = 0;
   bool exited = false;
+  double cpu_seconds = 0;  // user + system, from wait4
+};
+
+// Records every message, lcm-logger's format (LCM's own LogFile), for hmpc spy --log and hmpc replay.
+class Recorder {
+ public:
+  explicit Recorder(const std::string& path) : file_(path, "w") {}
+  bool good() const { return file_.good(); }
+  void OnMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    lcm::LogEvent event;
+    event.timestamp = rbuf->recv_utime;
+    event.channel = channel;
+    event.datalen = static_cast<int32_t>(rbuf->data_size);
+    event.data = rbuf->data;
+    std::lock_guard<std::mutex> lock(mutex_);
+    file_.writeEvent(&event);
+    count_++;
+  }
+  long count() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return count_;
+  }
+
+ private:
+  std::mutex mutex_;
+  lcm::LogFile file_;
+  long count_ = 0;
 };
 
 // The 1 kHz robot and controller must not wait for the planner, whose threads fill both cores of this machine:
@@ -55,14 +85,14 @@ pid_t Spawn(const std::string& self, const std::vector<std::string>& args, int n
 class Monitor {
  public:
   void OnStatus(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    lcmt_planner_status s;
+    lcmt_planner_status s{};  // generated LCM types leave members unset
     if (!Decode(rbuf, &s)) return;
     std::lock_guard<std::mutex> lock(mutex_);
     status_ = s;
     have_status_ = true;
   }
   void OnHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    lcmt_heartbeat h;
+    lcmt_heartbeat h{};  // generated LCM types leave members unset
     if (!Decode(rbuf, &h)) return;
     std::lock_guard<std::mutex> lock(mutex_);
     heartbeats_[h.process] = h.status;
@@ -80,7 +110,7 @@ class Monitor {
 
  private:
   std::mutex mutex_;
-  lcmt_planner_status status_;
+  lcmt_planner_status status_{};  // generated LCM types leave members unset
   bool have_status_ = false;
   std::map<std::string, std::string> heartbeats_;
 };
@@ -99,6 +129,7 @@ int UpCommand(const std::vector<std::string>& args) {
   double seconds = 10;
   std::vector<std::string> sim_extra, plan_extra;
   bool lockstep = false;
+  std::string log_path;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (a == "--scenario") {
@@ -114,6 +145,8 @@ int UpCommand(const std::vector<std::string>& args) {
     } else if (a == "--mass-scale" || a == "--friction-scale" || a == "--contact-timeconst") {
       sim_extra.push_back(a);
       sim_extra.push_back(cursor.Value(a));
+    } else if (a == "--log") {
+      log_path = cursor.Value(a);
     } else if (a == "--lockstep") {
       sim_extra.push_back("--lockstep-plan-ms");
       sim_extra.push_back("20");
@@ -123,7 +156,7 @@ int UpCommand(const std::vector<std::string>& args) {
       plan_extra.push_back(cursor.Value(a));
     } else {
       cursor.Unknown(a, {"--scenario", "--seconds", "--seed", "--url", "--pushes", "--mass-scale", "--friction-scale",
-                         "--contact-timeconst", "--knots", "--threads", "--lockstep"});
+                         "--contact-timeconst", "--knots", "--threads", "--lockstep", "--log"});
     }
   }
   if (!FindScenario(scenario_name)) throw UsageError("up: unknown scenario '" + scenario_name + "'");
@@ -137,6 +170,15 @@ int UpCommand(const std::vector<std::string>& args) {
   Monitor monitor;
   lcm->subscribe(kStatusChannel, &Monitor::OnStatus, &monitor);
   lcm->subscribe(kHeartbeatChannel, &Monitor::OnHeartbeat, &monitor);
+  std::unique_ptr<Recorder> recorder;
+  if (!log_path.empty()) {
+    recorder = std::make_unique<Recorder>(log_path);
+    if (!recorder->good()) {
+      std::fprintf(stderr, "hmpc up: error: cannot write the log '%s'\n", log_path.c_str());
+      return 1;
+    }
+    lcm->subscribe(".*", &Recorder::OnMessage, recorder.get());
+  }
   InstallStopSignals();
   std::atomic<bool> running{true};
   std::thread receiver([&] {
@@ -153,6 +195,7 @@ int UpCommand(const std::vector<std::string>& args) {
   for (const std::string& a : sim_extra) children[2].args.push_back(a);
   for (const std::string& a : plan_extra) children[1].args.push_back(a);
   const std::string self = SelfPath();
+  const auto started = std::chrono::steady_clock::now();
   for (Child& c : children) {
     c.args.insert(c.args.end(), common.begin(), common.end());
     // In lockstep the robot waits for the planner anyway: then the planner keeps its full priority.
@@ -170,9 +213,12 @@ int UpCommand(const std::vector<std::string>& args) {
     for (Child& c : children) {
       if (!c.exited) {
         int status = 0;
-        if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+        rusage usage{};
+        if (wait4(c.pid, &status, WNOHANG, &usage) == c.pid) {
           c.exited = true;
           c.status = status;
+          c.cpu_seconds = usage.ru_utime.tv_sec + 1e-6 * usage.ru_utime.tv_usec + usage.ru_stime.tv_sec +
+                          1e-6 * usage.ru_stime.tv_usec;
           std::printf("hmpc up: %s exited (%s %d)\n", c.name.c_str(), WIFEXITED(status) ? "status" : "signal",
                       WIFEXITED(status) ? WEXITSTATUS(status) : WTERMSIG(status));
           std::fflush(stdout);
@@ -201,6 +247,18 @@ int UpCommand(const std::vector<std::string>& args) {
   }
   running.store(false);
   receiver.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::string cpu;
+  double total_cpu = 0;
+  for (const Child& c : children) {
+    char part[80];
+    std::snprintf(part, sizeof(part), "%s%s %.1f s", cpu.empty() ? "" : ", ", c.name.c_str(), c.cpu_seconds);
+    cpu += part;
+    total_cpu += c.cpu_seconds;
+  }
+  std::printf("hmpc up: CPU time %s of %.1f s wall: %.0f%% of the machine's %ld cores\n", cpu.c_str(), wall,
+              100 * total_cpu / (wall * std::max(1L, sysconf(_SC_NPROCESSORS_ONLN))), sysconf(_SC_NPROCESSORS_ONLN));
+  if (recorder) std::printf("hmpc up: recorded %ld messages to %s\n", recorder->count(), log_path.c_str());
   int result = 0;
   for (const Child& c : children) {
     const bool ok = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;

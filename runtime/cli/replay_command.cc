@@ -1,0 +1,191 @@
+// `hmpc replay FILE`: re-runs the planner offline on the states a run logged (hmpc up --log FILE), one iteration
+// per logged policy from the state that policy was planned from, and reports where the new policies differ
+// from the logged ones (the first knot's controls, and the reference state at the last knot).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "hmpc/lcmt_operator_command.hpp"
+#include "hmpc/lcmt_policy.hpp"
+#include "hmpc/lcmt_robot_state.hpp"
+#include "runtime/cli/behavior_selection.h"
+#include "runtime/cli/commands.h"
+#include "runtime/cli/usage_error.h"
+#include "runtime/lcm/state_message.h"
+#include "runtime/sim/closed_loop_system.h"
+#include "runtime/sim/scenario.h"
+#include "runtime/system/lcm_transport.h"
+#include "runtime/util/json_writer.h"
+#include "runtime/util/statistics.h"
+
+namespace hmpc {
+
+int ReplayCommand(const std::vector<std::string>& args) {
+  ArgumentCursor cursor(args, "replay");
+  std::string file, scenario_name = "stand", behaviors_file;
+  double threshold = 1e-6;
+  bool json = false;
+  ClosedLoopSystemOptions options;
+  while (!cursor.done()) {
+    const std::string a = cursor.Next();
+    if (a == "--scenario") {
+      scenario_name = cursor.Value(a);
+    } else if (a == "--behaviors") {
+      behaviors_file = cursor.Value(a);
+    } else if (a == "--threshold") {
+      threshold = cursor.Number(a, 0, 1e6);
+    } else if (a == "--threads") {
+      options.planner.threads = cursor.Integer(a, 1, 256);
+    } else if (a == "--json") {
+      json = true;
+    } else if (!a.empty() && a[0] == '-') {
+      cursor.Unknown(a, {"--scenario", "--behaviors", "--threshold", "--threads", "--json"});
+    } else if (file.empty()) {
+      file = a;
+    } else {
+      throw UsageError("replay: one log at a time");
+    }
+  }
+  if (file.empty()) throw UsageError("replay: usage: hmpc replay FILE [--scenario NAME] [--threshold U] [--json]");
+  const Scenario* scenario = FindScenario(scenario_name);
+  if (!scenario) throw UsageError("replay: unknown scenario '" + scenario_name + "'");
+
+  // The log: the first state (where the planner warmed up), the policies, the operator's commands.
+  lcm::LogFile log(file, "r");
+  if (!log.good()) {
+    std::fprintf(stderr, "hmpc replay: error: cannot read the log '%s'\n", file.c_str());
+    return 1;
+  }
+  struct Logged {
+    int64_t timestamp;
+    bool is_policy;
+    lcmt_policy policy{};  // generated LCM types leave members unset
+    lcmt_operator_command command{};  // generated LCM types leave members unset
+  };
+  std::vector<Logged> events;
+  lcmt_robot_state first_state{};  // generated LCM types leave members unset
+  bool have_first = false;
+  long undecodable = 0;
+  while (const lcm::LogEvent* e = log.readNextEvent()) {
+    const auto* data = static_cast<const uint8_t*>(e->data);
+    if (e->channel == kStateChannel && !have_first) {
+      have_first = first_state.decode(data, 0, e->datalen) == e->datalen;
+      undecodable += !have_first;
+    } else if (e->channel == kPolicyChannel) {
+      Logged l{e->timestamp, true, {}, {}};
+      if (l.policy.decode(data, 0, e->datalen) == e->datalen) {
+        events.push_back(l);
+      } else {
+        undecodable++;
+      }
+    } else if (e->channel == kCommandChannel) {
+      Logged l{e->timestamp, false, {}, {}};
+      if (l.command.decode(data, 0, e->datalen) == e->datalen) {
+        events.push_back(l);
+      } else {
+        undecodable++;
+      }
+    }
+  }
+  if (!have_first || events.empty()) {
+    std::fprintf(stderr, "hmpc replay: error: the log has no robot state or no policy (record one with hmpc up --log)\n");
+    return 1;
+  }
+
+  std::string error;
+  const SelectedBehaviors behaviors = SelectBehaviors(scenario->library, behaviors_file, &error);
+  if (!behaviors.library) {
+    std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());
+    return 1;
+  }
+  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(*behaviors.library, options, &error);
+  if (!system) {
+    std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());
+    return 1;
+  }
+  MpcAgent& agent = *system->agent;
+  const mjModel* m = system->planning_model.get();
+  PrepareScenario(*scenario, "", 0, system.get());
+  State state;
+  state.Allocate(m);
+  if (!StateFromMessage(first_state, m, &state, &error)) {
+    std::fprintf(stderr, "hmpc replay: error: the first state: %s\n", error.c_str());
+    return 1;
+  }
+  // As hmpc plan does: 20 iterations from the first state before the first published policy.
+  agent.PublishState(state);
+  for (int i = 0; i < 20; i++) agent.PlanIteration();
+
+  std::vector<double> control_diff, reference_diff;
+  std::vector<std::string> differing;
+  long compared = 0, over = 0;
+  for (const Logged& e : events) {
+    if (!e.is_policy) {
+      AgentCommand c;
+      c.id = static_cast<unsigned long>(e.command.id);
+      c.cost = e.command.cost;
+      c.term = e.command.term;
+      c.parameter = e.command.parameter;
+      c.values = e.command.values;
+      if (e.command.kind == lcmt_operator_command::SWITCH_COST) c.kind = AgentCommand::Kind::kSwitchCost;
+      if (e.command.kind == lcmt_operator_command::SET_WEIGHT) c.kind = AgentCommand::Kind::kSetWeight;
+      if (e.command.kind == lcmt_operator_command::SET_PARAMETER) c.kind = AgentCommand::Kind::kSetParameter;
+      if (e.command.kind >= 1 && e.command.kind <= 3) agent.Submit(c);
+      continue;
+    }
+    const lcmt_policy& logged = e.policy;
+    if (logged.plan_nq != m->nq || logged.plan_nv != m->nv || logged.nu != m->nu) {
+      std::fprintf(stderr, "hmpc replay: error: the log's policies are for another model\n");
+      return 1;
+    }
+    state.time = logged.plan_time;
+    std::copy(logged.plan_qpos.begin(), logged.plan_qpos.end(), state.qpos.begin());
+    std::copy(logged.plan_qvel.begin(), logged.plan_qvel.end(), state.qvel.begin());
+    agent.PublishState(state);
+    agent.PlanIteration();
+    const LinearFeedbackPolicy& replayed = agent.planner().policy();
+    double du = 0, dq = 0;
+    for (int i = 0; i < m->nu; i++) du = std::max(du, std::fabs(replayed.ctrl[i] - logged.ctrl[i]));
+    const int last = std::min(replayed.knots, logged.knots) - 1;
+    for (int i = 0; i < m->nq; i++) {
+      dq = std::max(dq, std::fabs(replayed.qpos[last * m->nq + i] - logged.qpos[last * m->nq + i]));
+    }
+    control_diff.push_back(du);
+    reference_diff.push_back(dq);
+    compared++;
+    if (du > threshold) {
+      over++;
+      if (differing.size() < 10) {
+        char line[160];
+        std::snprintf(line, sizeof(line), "t=%.3f s (policy %lld, cost %s): first-knot controls differ by %.3g", logged.plan_time,
+                      static_cast<long long>(logged.sequence), logged.cost.c_str(), du);
+        differing.push_back(line);
+      }
+    }
+  }
+  if (json) {
+    JsonObject o;
+    o.Add("log", file)
+        .Add("policies", static_cast<int>(compared))
+        .Add("differing", static_cast<int>(over))
+        .Add("threshold", threshold)
+        .Add("control_difference_median", Median(control_diff))
+        .Add("control_difference_max", control_diff.empty() ? 0.0 : *std::max_element(control_diff.begin(), control_diff.end()))
+        .Add("reference_difference_median", Median(reference_diff))
+        .Add("undecodable", static_cast<int>(undecodable));
+    std::printf("%s\n", o.str().c_str());
+  } else {
+    std::printf("hmpc replay: %ld policies re-planned from their logged states; %ld differ by more than %g in the "
+                "first knot's controls (median %.3g, max %.3g; reference at the last knot: median %.3g); %ld "
+                "undecodable messages\n",
+                compared, over, threshold, Median(control_diff),
+                control_diff.empty() ? 0.0 : *std::max_element(control_diff.begin(), control_diff.end()),
+                Median(reference_diff), undecodable);
+    for (const std::string& d : differing) std::printf("  %s\n", d.c_str());
+  }
+  return 0;
+}
+
+}  // namespace hmpc

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Logging and replay (inside a network namespace, via scripts/netns-run.sh): hmpc up --log records every channel
+# in lcm-logger's format; hmpc replay re-plans from the logged states and finds the policies the planner logged.
+# Usage: replay.sh HMPC
+set -uo pipefail
+hmpc=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+"$hmpc" up --seconds 3 --lockstep --log "$work/run.lcmlog" > "$work/up.log" 2>&1 || { echo "FAIL: hmpc up"; cat "$work/up.log"; exit 1; }
+grep -E "recorded [0-9]+ messages|CPU time" "$work/up.log"
+out=$("$hmpc" spy --log "$work/run.lcmlog" --json)
+for channel in HMPC_STATE HMPC_CONTROL HMPC_POLICY HMPC_STATUS HMPC_HEARTBEAT; do
+  if grep -q "\"channel\":\"$channel\",\"type\":\"hmpc.lcmt_" <<<"$out"; then echo "ok: the log has $channel"; else echo "FAIL: no $channel in the log"; failures=$((failures + 1)); fi
+done
+grep -q '"undecodable":[1-9]' <<<"$out" && { echo "FAIL: undecodable messages in the log"; failures=$((failures + 1)); }
+replay=$("$hmpc" replay "$work/run.lcmlog" --json)
+echo "$replay"
+policies=$(grep -o '"policies":[0-9]*' <<<"$replay" | cut -d: -f2)
+if [ "${policies:-0}" -ge 50 ] && grep -q '"differing":0' <<<"$replay"; then
+  echo "ok: $policies logged policies re-planned, none differs"
+else
+  echo "FAIL: replay"; failures=$((failures + 1))
+fi
+echo "$failures failures"
+exit $((failures > 0))
