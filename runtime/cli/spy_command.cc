@@ -45,7 +45,8 @@ class Spy {
     if (channel == "LCM_SELF_TEST") return;  // every subscribing process sends one
     DecodedMessage message;
     std::string why;
-    const bool decoded = DecodeMessage(schema_, data, size, &message, &why);
+    const bool echoing = !echo_.empty() && channel == echo_;
+    const bool decoded = DecodeMessage(schema_, data, size, &message, &why, echoing);
     std::lock_guard<std::mutex> lock(mutex_);
     ChannelStats& s = stats_[channel];
     if (s.count > 0) {

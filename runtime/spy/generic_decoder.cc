@@ -61,7 +61,8 @@ std::string Number(double v) {
 
 class Decoder {
  public:
-  Decoder(const LcmSchema& schema, Reader* reader, std::vector<DecodedField>* out) : schema_(schema), r_(*reader), out_(*out) {}
+  Decoder(const LcmSchema& schema, Reader* reader, std::vector<DecodedField>* out, bool values)
+      : schema_(schema), r_(*reader), out_(*out), values_(values) {}
 
   void Struct(const LcmStruct& s, const std::string& prefix, int depth) {
     if (depth > 32) throw DecodeError{"types nested more than 32 deep"};
@@ -89,8 +90,11 @@ class Decoder {
         f.path = path;
         f.type = m.type;
         f.array = !m.dimensions.empty();
-        for (int64_t i = 0; i < count; i++) f.values.push_back(Primitive(m.type, &integers, m.dimensions.empty() ? m.name : ""));
-        out_.push_back(f);
+        for (int64_t i = 0; i < count; i++) {
+          std::string v = Primitive(m.type, &integers, m.dimensions.empty() ? m.name : "");
+          if (values_) f.values.push_back(std::move(v));
+        }
+        if (values_) out_.push_back(f);
       } else {
         const LcmStruct* nested = schema_.Find(m.type);
         if (!nested) throw DecodeError{"no definition of type " + m.type};
@@ -124,19 +128,19 @@ class Decoder {
       const uint32_t bits = static_cast<uint32_t>(r_.Bits(4));
       float f;
       std::memcpy(&f, &bits, 4);
-      text = Number(f);
+      if (values_) text = Number(f);
     } else if (type == "double") {
       is_integer = false;
       const uint64_t bits = r_.Bits(8);
       double d;
       std::memcpy(&d, &bits, 8);
-      text = Number(d);
+      if (values_) text = Number(d);
     } else {  // string
       is_integer = false;
       text = JsonQuote(r_.String());
     }
     if (is_integer) {
-      text = std::to_string(integer);
+      if (values_) text = std::to_string(integer);
       if (!scalar_name.empty()) (*integers)[scalar_name] = integer;
     }
     return text;
@@ -145,11 +149,13 @@ class Decoder {
   const LcmSchema& schema_;
   Reader& r_;
   std::vector<DecodedField>& out_;
+  bool values_;
 };
 
 }  // namespace
 
-bool DecodeMessage(const LcmSchema& schema, const uint8_t* data, size_t size, DecodedMessage* out, std::string* why) {
+bool DecodeMessage(const LcmSchema& schema, const uint8_t* data, size_t size, DecodedMessage* out, std::string* why,
+                   bool values) {
   out->fields.clear();
   out->type = nullptr;
   try {
@@ -162,7 +168,7 @@ bool DecodeMessage(const LcmSchema& schema, const uint8_t* data, size_t size, De
       *why = text;
       return false;
     }
-    Decoder decoder(schema, &reader, &out->fields);
+    Decoder decoder(schema, &reader, &out->fields, values);
     decoder.Struct(*type, "", 0);
     if (reader.remaining() != 0) {
       *why = std::to_string(reader.remaining()) + " bytes left over after decoding " + type->full_name();

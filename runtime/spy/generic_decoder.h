@@ -25,8 +25,10 @@ struct DecodedMessage {
 };
 
 /// Decodes `data` (fingerprint first, as LCM publishes). False and why when the fingerprint is unknown, a read
-/// would pass the end, an array size is negative or absurd, or bytes are left over.
-bool DecodeMessage(const LcmSchema& schema, const uint8_t* data, size_t size, DecodedMessage* out, std::string* why);
+/// would pass the end, an array size is negative or absurd, or bytes are left over. With `values` false only the
+/// check is made and the fields stay empty (formatting a policy's 20 000 numbers costs far more than reading them).
+bool DecodeMessage(const LcmSchema& schema, const uint8_t* data, size_t size, DecodedMessage* out, std::string* why,
+                   bool values = true);
 
 /// The message as text, one field a line ("qpos[28] = [0, 0, 1.28, ...]"); arrays shortened to `max_values`.
 std::string FormatMessageText(const DecodedMessage& message, size_t max_values = 8);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Faults of the LCM system, inside a network namespace holding only lo (run through scripts/netns-run.sh):
-# malformed messages on every channel, a NaN policy and a NaN state, the operator's bad commands, and the planner
+# malformed messages on every channel, a NaN policy and a NaN state, a command of an unknown kind, and the planner
 # killed mid-run and restarted. Nothing may crash, nothing may pass silently, and a restarted planner takes over.
 # Usage: faults.sh HMPC INJECT
 set -uo pipefail
@@ -51,10 +51,9 @@ check "$work/control.log" "refused state: robot state has a value that is not fi
 check "$work/control.log" "FALLBACK -- policy stale: holding the last policy's final knot" "controller falls back when the planner dies, and says why"
 awk '/policy stale/{f=1} f && /following the policy/{print; exit}' "$work/control.log" > "$work/recovered"
 check "$work/recovered" "following the policy" "the restarted planner's policies take over"
-check "$work/plan1.log" "command 101 REFUSED: unknown cost 'fly'" "planner refuses an unknown cost"
-check "$work/plan1.log" "command 102 REFUSED: cost 'stand' has no term 'jump_height'" "planner refuses an unknown term"
-check "$work/plan1.log" "command 103 REFUSED: weight .* is outside" "planner refuses a weight out of range"
-check "$work/plan1.log" "command 104 accepted" "planner accepts a good weight"
+# The answers to the cost commands (101-104) depend on the planner iterating before it is killed, which a fallen
+# robot's contacts can slow to a crawl on the wall clock; operator.sh pins them in lockstep. The unknown kind is
+# answered at once.
 check "$work/plan1.log" "command 105 REFUSED: unknown command kind 42" "planner refuses an unknown kind"
 check "$work/plan1.log" "[1-9][0-9]* malformed" "planner counts malformed messages"
 check "$work/sim.log" "did not fall|FELL" "the sim reports its outcome"

@@ -36,6 +36,8 @@ expect 0 'HMPC_CONTROL: undecodable \(5 bytes\)' -- "$hmpc" spy echo HMPC_CONTRO
 expect 1 "5 of 100 messages in the log" -- "$hmpc" spy --log "$work/test.lcmlog" --count 100
 expect 1 "cannot read the log" -- "$hmpc" spy --log "$work/missing.lcmlog"
 expect 2 "spy: echo needs a CHANNEL" -- "$hmpc" spy echo
+# Without a multicast route LCM cannot start: the error says what to do.
+expect 1 "LCM cannot start on udpm://239.255.76.67:7667\?ttl=0.*scripts/netns-run.sh" -- unshare --net "$hmpc" spy --timeout 1
 
 # A live system, and its log recorded by Debian's lcm-logger, decoded whole.
 "$hmpc" up --seconds 4 --lockstep > "$work/up.log" 2>&1 &
