@@ -6,23 +6,7 @@ hmpc=$1
 src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-failures=0
-
-expect() {  # expect STATUS PATTERN -- command...: the status, and PATTERN in stdout+stderr
-  local status=$1 pattern=$2
-  shift 3
-  local out
-  out=$("$@" 2>&1)
-  local got=$?
-  if [ "$got" -ne "$status" ] || ! grep -qE -- "$pattern" <<<"$out"; then
-    echo "FAIL: $* -> status $got (want $status), output:"
-    echo "$out" | head -20
-    echo "(wanted /$pattern/)"
-    failures=$((failures + 1))
-  else
-    echo "ok: $*"
-  fi
-}
+source "$(dirname "$0")/../lib/expect.sh"
 
 expect 0 "stand.yaml: ok: 1 costs, 10 terms, 70 residual rows" -- "$hmpc" check "$src"/behaviors/stand.yaml
 expect 0 '"errors":0,"warnings":0,"compiled":true' -- "$hmpc" check --format json "$src"/behaviors/stand.yaml

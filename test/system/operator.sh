@@ -6,20 +6,7 @@ set -uo pipefail
 hmpc=$1
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
-failures=0
-expect() {  # expect STATUS PATTERN -- command...
-  local status=$1 pattern=$2
-  shift 3
-  local out
-  out=$("$@" 2>&1)
-  local got=$?
-  if [ "$got" -ne "$status" ] || ! grep -qE -- "$pattern" <<<"$out"; then
-    echo "FAIL: $* -> status $got (want $status): $out (wanted /$pattern/)"
-    failures=$((failures + 1))
-  else
-    echo "ok: $* -> $(head -1 <<<"$out")"
-  fi
-}
+source "$(dirname "$0")/../lib/expect.sh"
 expect 1 "no answer from the planner" -- "$hmpc" op --timeout 0.5 weight stand_height 90
 "$hmpc" up --seconds 12 --scenario turn > "$work/up.log" 2>&1 &
 up=$!

@@ -7,21 +7,7 @@ hmpc=$1
 inject=$2
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
-failures=0
-expect() {  # expect STATUS PATTERN -- command...
-  local status=$1 pattern=$2
-  shift 3
-  local out
-  out=$("$@" 2>&1)
-  local got=$?
-  if [ "$got" -ne "$status" ] || ! grep -qE -- "$pattern" <<<"$out"; then
-    echo "FAIL: $* -> status $got (want $status), wanted /$pattern/ in:"
-    echo "$out" | head -20
-    failures=$((failures + 1))
-  else
-    echo "ok: $*"
-  fi
-}
+source "$(dirname "$0")/../lib/expect.sh"
 "$inject" write-log "$work/test.lcmlog"
 expect 0 '"channel":"HMPC_STATE","type":"hmpc.lcmt_robot_state","count":3' -- "$hmpc" spy --log "$work/test.lcmlog" --json
 expect 0 '"channel":"HMPC_CONTROL","type":"\?","count":1,.*"undecodable":1' -- "$hmpc" spy --log "$work/test.lcmlog" --json
