@@ -37,3 +37,6 @@ add_test(NAME "LCM monitor: logs field for field, undecodable counted, live chan
                  $<TARGET_FILE:hmpc> $<TARGET_FILE:hmpc_lcm_inject>)
 add_test(NAME "LCM system: hmpc up --log records every channel and hmpc replay reproduces the logged policies"
          COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/replay.sh $<TARGET_FILE:hmpc>)
+# The same system as threads on one memq:// instance: no network at all.
+add_test(NAME "LCM system in one process over memq://: sim, plan and control keep the humanoid standing 10 s"
+         COMMAND $<TARGET_FILE:hmpc> up --in-process --seconds 10 --lockstep)

@@ -21,6 +21,18 @@ int SimCommand(const std::vector<std::string>& args);
 int PlanCommand(const std::vector<std::string>& args);
 int ControlCommand(const std::vector<std::string>& args);
 int UpCommand(const std::vector<std::string>& args);
+}  // namespace hmpc
+
+namespace lcm {
+class LCM;
+}  // namespace lcm
+
+namespace hmpc {
+/// The same three processes on an LCM instance shared within one process (hmpc up --in-process, memq://): its
+/// owner runs the one thread that handles messages; they stop when g_stop_requested is set (sim: at its end).
+int RunSim(const std::vector<std::string>& args, lcm::LCM* shared);
+int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared);
+int RunControl(const std::vector<std::string>& args, lcm::LCM* shared);
 /// `hmpc op ...`: the operator console.
 int OpCommand(const std::vector<std::string>& args);
 /// `hmpc spy ...`: the monitor.

@@ -1,6 +1,8 @@
 // `hmpc control`: the 1 kHz controller. Answers every robot state with a control: the newest good policy
 // evaluated on it, or, without a fresh good policy, the fallback that holds the posture with damping.
+#include <chrono>
 #include <cstdio>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -125,7 +127,7 @@ class ControlProcess {
 
 }  // namespace
 
-int ControlCommand(const std::vector<std::string>& args) {
+int RunControl(const std::vector<std::string>& args, lcm::LCM* shared) {
   ArgumentCursor cursor(args, "control");
   std::string url, model_file = kDefaultRobotModel;
   ControllerOptions options;
@@ -151,21 +153,36 @@ int ControlCommand(const std::vector<std::string>& args) {
     std::fprintf(stderr, "hmpc control: error: %s\n", error.c_str());
     return 1;
   }
-  std::unique_ptr<lcm::LCM> lcm = OpenLcm(url, &error);
+  std::unique_ptr<lcm::LCM> owned;
+  lcm::LCM* lcm = shared;
   if (!lcm) {
-    std::fprintf(stderr, "hmpc control: error: %s\n", error.c_str());
-    return 1;
+    owned = OpenLcm(url, &error);
+    if (!owned) {
+      std::fprintf(stderr, "hmpc control: error: %s\n", error.c_str());
+      return 1;
+    }
+    lcm = owned.get();
+    InstallStopSignals();
   }
-  ControlProcess process(model.get(), lcm.get(), options);
-  lcm->subscribe(kPolicyChannel, &ControlProcess::OnPolicy, &process);
-  lcm->subscribe(kStateChannel, &ControlProcess::OnState, &process);
-  InstallStopSignals();
+  ControlProcess process(model.get(), lcm, options);
+  lcm::Subscription* policies = lcm->subscribe(kPolicyChannel, &ControlProcess::OnPolicy, &process);
+  lcm::Subscription* states = lcm->subscribe(kStateChannel, &ControlProcess::OnState, &process);
   std::printf("hmpc control: %s; a policy older than %.0f ms falls back to its final knot's law\n", path.c_str(),
               1000 * options.max_policy_age);
   std::fflush(stdout);
-  while (!g_stop_requested.load()) lcm->handleTimeout(50);
+  while (!g_stop_requested.load()) {
+    if (shared) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the instance's owner handles the messages
+    } else {
+      lcm->handleTimeout(50);
+    }
+  }
+  lcm->unsubscribe(policies);
+  lcm->unsubscribe(states);
   process.Summary();
   return 0;
 }
+
+int ControlCommand(const std::vector<std::string>& args) { return RunControl(args, nullptr); }
 
 }  // namespace hmpc

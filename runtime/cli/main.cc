@@ -24,7 +24,7 @@ const char* kUsage =
     "      the flattened cost: terms with their origin class, residual, norm, weight; transitions\n"
     "  compile FILE -o LIB.so [--emit-cpp FILE.cc]\n"
     "      compile a behavior into a shared library for run --behaviors\n"
-    "  up [--scenario NAME] [--seconds S] [--seed N] [--lockstep] [--log FILE] [--url URL] [--pushes]\n"
+    "  up [--in-process] [--scenario NAME] [--seconds S] [--seed N] [--lockstep] [--log FILE] [--url URL] [--pushes]\n"
     "     [--mass-scale X] [--friction-scale X] [--contact-timeconst T] [--knots K] [--threads N]\n"
     "      the system as separate processes over LCM (sim, plan, control); run it in scripts/netns-run.sh\n"
     "  op [--url URL] status | switch COST | weight [COST.]TERM W | set PARAM V... | pause | resume\n"

@@ -117,7 +117,7 @@ class PlannerInbox {
 
 }  // namespace
 
-int PlanCommand(const std::vector<std::string>& args) {
+int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
   ArgumentCursor cursor(args, "plan");
   std::string url, scenario_name = "stand", behaviors_file, start_cost;
   ClosedLoopSystemOptions options;
@@ -159,19 +159,27 @@ int PlanCommand(const std::vector<std::string>& args) {
   PrepareScenario(*scenario, start_cost, 0, system.get());
   const mjModel* m = system->planning_model.get();
 
-  std::unique_ptr<lcm::LCM> lcm = OpenLcm(url, &error);
+  std::unique_ptr<lcm::LCM> owned;
+  lcm::LCM* lcm = shared;
   if (!lcm) {
-    std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
-    return 1;
+    owned = OpenLcm(url, &error);
+    if (!owned) {
+      std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
+      return 1;
+    }
+    lcm = owned.get();
+    InstallStopSignals();
   }
   PlannerInbox inbox(m, &agent);
-  lcm->subscribe(kStateChannel, &PlannerInbox::OnState, &inbox);
-  lcm->subscribe(kCommandChannel, &PlannerInbox::OnCommand, &inbox);
-  InstallStopSignals();
+  lcm::Subscription* states = lcm->subscribe(kStateChannel, &PlannerInbox::OnState, &inbox);
+  lcm::Subscription* commands = lcm->subscribe(kCommandChannel, &PlannerInbox::OnCommand, &inbox);
   std::atomic<bool> running{true};
-  std::thread receiver([&] {
-    while (running.load()) lcm->handleTimeout(20);
-  });
+  std::thread receiver;
+  if (!shared) {
+    receiver = std::thread([&] {
+      while (running.load()) lcm->handleTimeout(20);
+    });
+  }
   std::printf("hmpc plan: behaviors %s (hash %s), scenario %s, %d threads, %d knots\n", library.name.c_str(),
               library.content_hash.c_str(), scenario->name.c_str(), agent.planner().threads(),
               options.planner.schedule.knots);
@@ -311,9 +319,13 @@ int PlanCommand(const std::vector<std::string>& args) {
     }
   }
   running.store(false);
-  receiver.join();
+  if (receiver.joinable()) receiver.join();
+  lcm->unsubscribe(states);
+  lcm->unsubscribe(commands);
   std::printf("hmpc plan: stopped after %ld iterations\n", iterations);
   return 0;
 }
+
+int PlanCommand(const std::vector<std::string>& args) { return RunPlan(args, nullptr); }
 
 }  // namespace hmpc

@@ -132,7 +132,7 @@ class ControlInbox {
 
 }  // namespace
 
-int SimCommand(const std::vector<std::string>& args) {
+int RunSim(const std::vector<std::string>& args, lcm::LCM* shared) {
   ArgumentCursor cursor(args, "sim");
   double seconds = 0;
   unsigned seed = 0;
@@ -202,20 +202,29 @@ int SimCommand(const std::vector<std::string>& args) {
   const mjModel* m = robot.model();
   mjData* d = const_cast<mjData*>(robot.data());
 
-  std::unique_ptr<lcm::LCM> lcm = OpenLcm(url, &error);
+  std::unique_ptr<lcm::LCM> owned;
+  lcm::LCM* lcm = shared;
   if (!lcm) {
-    std::fprintf(stderr, "hmpc sim: error: %s\n", error.c_str());
-    return 1;
+    owned = OpenLcm(url, &error);
+    if (!owned) {
+      std::fprintf(stderr, "hmpc sim: error: %s\n", error.c_str());
+      return 1;
+    }
+    lcm = owned.get();
+    InstallStopSignals();
   }
   ControlInbox inbox(m->nu);
   int64_t sequence = 0;
-  lcm->subscribe(kControlChannel, &ControlInbox::OnControl, &inbox);
-  lcm->subscribe(kStatusChannel, &ControlInbox::OnStatus, &inbox);
-  InstallStopSignals();
+  lcm::Subscription* controls = lcm->subscribe(kControlChannel, &ControlInbox::OnControl, &inbox);
+  lcm::Subscription* statuses = lcm->subscribe(kStatusChannel, &ControlInbox::OnStatus, &inbox);
+  // With a shared instance (hmpc up --in-process) its owner handles the messages; alone, a thread of ours does.
   std::atomic<bool> running{true};
-  std::thread receiver([&] {
-    while (running.load()) lcm->handleTimeout(20);
-  });
+  std::thread receiver;
+  if (!shared) {
+    receiver = std::thread([&] {
+      while (running.load()) lcm->handleTimeout(20);
+    });
+  }
 
   std::printf("hmpc sim: %s, 1 kHz %s, %s, seed %u, mass x%g, friction x%g%s\n", path.c_str(),
               lockstep > 0 ? ("in lockstep (" + std::to_string(lockstep * 1000).substr(0, 4) + " ms planning time)").c_str()
@@ -303,7 +312,9 @@ int SimCommand(const std::vector<std::string>& args) {
     }
   }
   running.store(false);
-  receiver.join();
+  if (receiver.joinable()) receiver.join();
+  lcm->unsubscribe(controls);
+  lcm->unsubscribe(statuses);
   const ControlInbox::Counts c = inbox.Take();
   std::printf("hmpc sim: %s after %.2f s: lowest torso %.3f m, %ld controls (%ld malformed, %ld refused), "
               "state-to-control latency median %.0f us p90 %.0f us\n",
@@ -312,5 +323,7 @@ int SimCommand(const std::vector<std::string>& args) {
   if (stalled) return 1;
   return fell ? 3 : 0;
 }
+
+int SimCommand(const std::vector<std::string>& args) { return RunSim(args, nullptr); }
 
 }  // namespace hmpc

@@ -128,7 +128,7 @@ int UpCommand(const std::vector<std::string>& args) {
   std::string scenario_name = "stand", url, seed = "0";
   double seconds = 10;
   std::vector<std::string> sim_extra, plan_extra;
-  bool lockstep = false;
+  bool lockstep = false, in_process = false;
   std::string log_path;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
@@ -147,6 +147,8 @@ int UpCommand(const std::vector<std::string>& args) {
       sim_extra.push_back(cursor.Value(a));
     } else if (a == "--log") {
       log_path = cursor.Value(a);
+    } else if (a == "--in-process") {
+      in_process = true;
     } else if (a == "--lockstep") {
       sim_extra.push_back("--lockstep-plan-ms");
       sim_extra.push_back("20");
@@ -156,11 +158,46 @@ int UpCommand(const std::vector<std::string>& args) {
       plan_extra.push_back(cursor.Value(a));
     } else {
       cursor.Unknown(a, {"--scenario", "--seconds", "--seed", "--url", "--pushes", "--mass-scale", "--friction-scale",
-                         "--contact-timeconst", "--knots", "--threads", "--lockstep", "--log"});
+                         "--contact-timeconst", "--knots", "--threads", "--lockstep", "--log", "--in-process"});
     }
   }
   if (!FindScenario(scenario_name)) throw UsageError("up: unknown scenario '" + scenario_name + "'");
-  if (url.rfind("memq", 0) == 0) throw UsageError("up: memq:// reaches one process only; hmpc up needs udpm");
+  if (url.rfind("memq", 0) == 0 && !in_process) {
+    throw UsageError("up: memq:// reaches one process only: give --in-process, or a udpm URL");
+  }
+  if (in_process) {
+    if (!url.empty() || !log_path.empty()) throw UsageError("up: --in-process runs on memq:// (no --url, no --log)");
+    // The same three components, as threads on one memq:// instance: no network at all. One thread handles the
+    // messages for all of them.
+    lcm::LCM shared("memq://");
+    if (!shared.good()) {
+      std::fprintf(stderr, "hmpc up: error: LCM cannot start on memq://\n");
+      return 1;
+    }
+    InstallStopSignals();
+    std::vector<std::string> sim_args = {"--scenario", scenario_name, "--seconds", std::to_string(seconds), "--seed", seed};
+    sim_args.insert(sim_args.end(), sim_extra.begin(), sim_extra.end());
+    std::vector<std::string> plan_args = {"--scenario", scenario_name};
+    plan_args.insert(plan_args.end(), plan_extra.begin(), plan_extra.end());
+    std::atomic<bool> handling{true};
+    std::thread handler([&] {
+      while (handling.load()) shared.handleTimeout(10);
+    });
+    int control_status = 0, plan_status = 0;
+    std::thread control([&] { control_status = RunControl({}, &shared); });
+    std::thread plan([&] { plan_status = RunPlan(plan_args, &shared); });
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    const int sim_status = RunSim(sim_args, &shared);
+    g_stop_requested.store(true);
+    plan.join();
+    control.join();
+    handling.store(false);
+    handler.join();
+    const int result = control_status != 0 || plan_status != 0 || (sim_status != 0 && sim_status != 3) ? 1 : sim_status;
+    std::printf("hmpc up: %s\n", result == 0 ? "all components finished cleanly; the robot did not fall"
+                                             : result == 3 ? "the robot fell" : "a component failed");
+    return result;
+  }
   std::string error;
   std::unique_ptr<lcm::LCM> lcm = OpenLcm(url, &error);
   if (!lcm) {
