@@ -27,7 +27,7 @@ target_include_directories(hmpc_lcm_inject PRIVATE ${CMAKE_SOURCE_DIR})
 # depend on the load of the machine.
 add_test(NAME "LCM system: sim, plan and control as separate processes keep the humanoid standing 10 s"
          COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh $<TARGET_FILE:hmpc> up --seconds 10 --lockstep)
-add_test(NAME "LCM system faults: malformed and NaN messages, unknown commands, the planner killed and restarted"
+add_test(NAME "LCM system faults: malformed and NaN messages, unknown commands, a delayed policy, the planner killed and restarted"
          COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/faults.sh
                  $<TARGET_FILE:hmpc> $<TARGET_FILE:hmpc_lcm_inject>)
 add_test(NAME "LCM system: the operator console's commands are acknowledged or refused with the reason"

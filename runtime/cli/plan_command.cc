@@ -1,5 +1,6 @@
 // `hmpc plan`: the MPC planner process. Plans from the newest robot state it receives, publishes a policy and a
 // status after every iteration, and applies the operator's commands (acknowledged or refused in the status).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -199,9 +200,10 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
   State from;
   from.Allocate(m);
   std::vector<double> last_parameters = agent.Parameters();
-  // Sequences start at the planner's start time in microseconds, so that a restarted planner's policies are newer
-  // than its predecessor's (a controller refuses older ones).
-  const int64_t sequence_base = NowMicros();
+  // A policy's sequence is the wall clock when it is published, in microseconds (and at least one more than the
+  // last): a restarted planner's policies are newer than its predecessor's, and a delayed policy is older than
+  // the ones that follow it (a controller refuses older ones).
+  int64_t last_sequence = 0;
   int64_t parameter_version = 0;
   long iterations = 0;
   const long warmup_iterations = 20;
@@ -244,7 +246,8 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
     FillPolicyMessage(agent.planner().policy(), from, {library.content_hash, parameter_version, cost.name},
                       NowMicros(), &policy_msg);
     policy_msg.plan_time = record.plan_time;
-    policy_msg.sequence = sequence_base + static_cast<int64_t>(record.sequence);
+    last_sequence = std::max(last_sequence + 1, NowMicros());
+    policy_msg.sequence = last_sequence;
     lcm->publish(kPolicyChannel, &policy_msg);
 
     // The status: the iteration, the terms of the active cost at the planned-from state, the last switch and
@@ -260,7 +263,7 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
     const std::vector<double> weights = agent.Weights(record.cost_index);
     status.utime = NowMicros();
     status.plan_time = record.plan_time;
-    status.policy_sequence = sequence_base + static_cast<int64_t>(record.sequence);
+    status.policy_sequence = last_sequence;
     status.paused = false;
     status.active_cost = cost.name;
     status.cost = record.report.cost_after;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Faults of the LCM system, inside a network namespace holding only lo (run through scripts/netns-run.sh):
-# malformed messages on every channel, a NaN policy and a NaN state, a command of an unknown kind, and the planner
-# killed mid-run and restarted. Nothing may crash, nothing may pass silently, and a restarted planner takes over.
+# malformed messages on every channel, a NaN policy and a NaN state, a command of an unknown kind, a delayed
+# policy, and the planner killed mid-run and restarted. Nothing may crash, nothing may pass silently, and a restarted planner takes over.
 # Usage: faults.sh HMPC INJECT
 set -uo pipefail
 hmpc=$1
@@ -25,7 +25,9 @@ sleep 2.5
 "$inject" bad-policy
 "$inject" bad-state
 "$inject" commands
-sleep 1
+sleep 0.3
+"$inject" delayed-policy
+sleep 0.7
 kill -9 "$plan"
 wait "$plan" 2>/dev/null
 sleep 0.3
@@ -49,6 +51,10 @@ check "$work/control.log" "refused a malformed state message" "controller counts
 check "$work/control.log" "refused policy: policy .* has a value that is not finite" "controller refuses a NaN policy"
 check "$work/control.log" "refused state: robot state has a value that is not finite" "controller refuses a NaN state"
 check "$work/control.log" "FALLBACK -- policy stale: holding the last policy's final knot" "controller falls back when the planner dies, and says why"
+# The delayed policy (planned at time 0, newest sequence) is taken and found stale; the planner's next policy
+# is newer, so the controller follows it again; later the planner's death gives the second fallback.
+stale=$(grep -c "FALLBACK -- policy stale" "$work/control.log")
+[ "$stale" -ge 2 ] && echo "ok: a delayed policy and the planner's death each give a fallback ($stale)" || { echo "FAIL: $stale stale fallbacks (want 2)"; failures=$((failures + 1)); }
 awk '/policy stale/{f=1} f && /following the policy/{print; exit}' "$work/control.log" > "$work/recovered"
 check "$work/recovered" "following the policy" "the restarted planner's policies take over"
 # The answers to the cost commands (101-104) depend on the planner iterating before it is killed, which a fallen

@@ -2,6 +2,7 @@
 //   hmpc_lcm_inject garbage       random bytes on every hmpc channel (seeded)
 //   hmpc_lcm_inject bad-policy    a policy with a NaN gain and the newest sequence
 //   hmpc_lcm_inject bad-state     a robot state with a NaN velocity
+//   hmpc_lcm_inject delayed-policy  a good policy that arrives late: planned at time 0, with the newest sequence
 //   hmpc_lcm_inject commands      operator commands: unknown cost, unknown term, weight out of range, a good one
 //   hmpc_lcm_inject write-log F   an lcm-logger log: 3 states, 1 heartbeat, 1 undecodable control, 1 self-test
 #include <cmath>
@@ -98,6 +99,33 @@ int main(int argc, char** argv) {
     p.feedback_size = 2 * 21 * 54;
     p.feedback.assign(p.feedback_size, 0.0);
     p.feedback[7] = std::nan("");
+    lcm->publish(kPolicyChannel, &p);
+  } else if (what == "delayed-policy") {
+    lcmt_policy p{};
+    p.sequence = NowMicros();
+    p.plan_time = 0;
+    p.knots = 2;
+    p.nq = 28;
+    p.nv = 27;
+    p.na = 0;
+    p.nu = 21;
+    p.ndx = 54;
+    p.plan_nq = 28;
+    p.plan_qpos.assign(28, 0.0);
+    p.plan_nv = 27;
+    p.plan_qvel.assign(27, 0.0);
+    p.time = {0, 0.1};
+    p.qpos_size = 56;
+    p.qpos.assign(56, 0.0);
+    p.qpos[3] = p.qpos[28 + 3] = 1;  // unit root quaternions
+    p.qpos[2] = p.qpos[28 + 2] = 1.25;
+    p.qvel_size = 54;
+    p.qvel.assign(54, 0.0);
+    p.act_size = 0;
+    p.ctrl_size = 42;
+    p.ctrl.assign(42, 0.0);
+    p.feedback_size = 2 * 21 * 54;
+    p.feedback.assign(p.feedback_size, 0.0);
     lcm->publish(kPolicyChannel, &p);
   } else if (what == "bad-state") {
     lcmt_robot_state s;
