@@ -115,7 +115,9 @@ TEST_CASE("every LCM type survives encode and decode", "[lcm]") {
   CHECK(o2.values == o.values);
   CHECK(o2.parameter == "look_target");
 
-  lcmt_planner_status s;
+  lcmt_planner_status s{};
+  s.ncosts = 2;
+  s.cost_names = {"stand", "walk"};
   s.active_cost = "stand";
   s.nterms = 2;
   s.term_name = {"a", "b"};

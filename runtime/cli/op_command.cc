@@ -122,7 +122,11 @@ int OpCommand(const std::vector<std::string>& args) {
                 status.plan_time, status.paused ? " (PAUSED)" : "", status.active_cost.c_str(), status.cost,
                 status.iteration_ms, status.policy_lag_ms, status.switch_count,
                 status.last_switch.empty() ? "" : ", last: ", status.last_switch.c_str());
-    std::printf("%-28s %12s %12s\n", "term", "weight", "cost now");
+    std::printf("costs:");
+    for (int k = 0; k < status.ncosts; k++) {
+      std::printf(" %s%s", status.cost_names[k].c_str(), status.cost_names[k] == status.active_cost ? " (active)" : "");
+    }
+    std::printf("\n%-28s %12s %12s\n", "term", "weight", "cost now");
     for (int k = 0; k < status.nterms; k++) {
       std::printf("%-28s %12g %12.5g\n", status.term_name[k].c_str(), status.term_weight[k], status.term_cost[k]);
     }

@@ -266,6 +266,9 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
     status.policy_sequence = last_sequence;
     status.paused = false;
     status.active_cost = cost.name;
+    status.ncosts = static_cast<int32_t>(library.costs.size());
+    status.cost_names.resize(library.costs.size());
+    for (size_t k = 0; k < library.costs.size(); k++) status.cost_names[k] = library.costs[k].name;
     status.cost = record.report.cost_after;
     status.nterms = static_cast<int32_t>(cost.terms.size());
     status.term_name.resize(cost.terms.size());

@@ -13,6 +13,7 @@ up=$!
 sleep 3
 expect 0 "planner at t=.*cost 'stand'" -- "$hmpc" op status
 expect 0 "face_look_at +1 " -- "$hmpc" op status
+expect 0 "costs: stand \(active\) l_stance r_stance right_step right_stance" -- "$hmpc" op status
 expect 0 "accepted: weight of 'stand.stand_height' set to 90" -- "$hmpc" op weight stand.stand_height 90
 expect 0 "stand_height +90 " -- "$hmpc" op status
 expect 1 "REFUSED: cost 'stand' has no term 'stand_hieght'" -- "$hmpc" op weight stand_hieght 90
