@@ -2,15 +2,10 @@
 
 #include <cmath>
 
+#include "runtime/lcm/finite.h"
+
 namespace hmpc {
 namespace {
-
-bool AllFinite(const std::vector<double>& v) {
-  for (double x : v) {
-    if (!std::isfinite(x)) return false;
-  }
-  return true;
-}
 
 std::string Int(long v) { return std::to_string(v); }
 

@@ -79,40 +79,16 @@ int main(int argc, char** argv) {
         lcm->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
       }
     }
-  } else if (what == "bad-policy") {
-    lcmt_policy p;
-    p.sequence = int64_t{1} << 62;  // newer than any planner's, so only its NaN can be the reason to refuse it
-    p.knots = 2;
-    p.nq = 28;
-    p.nv = 27;
-    p.na = 0;
-    p.nu = 21;
-    p.ndx = 54;
-    p.time = {0, 0.1};
-    p.qpos_size = 56;
-    p.qpos.assign(56, 0.0);
-    p.qvel_size = 54;
-    p.qvel.assign(54, 0.0);
-    p.act_size = 0;
-    p.ctrl_size = 42;
-    p.ctrl.assign(42, 0.0);
-    p.feedback_size = 2 * 21 * 54;
-    p.feedback.assign(p.feedback_size, 0.0);
-    p.feedback[7] = std::nan("");
-    lcm->publish(kPolicyChannel, &p);
-  } else if (what == "delayed-policy") {
+  } else if (what == "bad-policy" || what == "delayed-policy") {
+    // A well-formed policy for the humanoid (2 knots, standing reference, zero gains).
     lcmt_policy p{};
-    p.sequence = NowMicros();
-    p.plan_time = 0;
     p.knots = 2;
-    p.nq = 28;
-    p.nv = 27;
+    p.nq = p.plan_nq = 28;
+    p.nv = p.plan_nv = 27;
     p.na = 0;
     p.nu = 21;
     p.ndx = 54;
-    p.plan_nq = 28;
     p.plan_qpos.assign(28, 0.0);
-    p.plan_nv = 27;
     p.plan_qvel.assign(27, 0.0);
     p.time = {0, 0.1};
     p.qpos_size = 56;
@@ -126,6 +102,13 @@ int main(int argc, char** argv) {
     p.ctrl.assign(42, 0.0);
     p.feedback_size = 2 * 21 * 54;
     p.feedback.assign(p.feedback_size, 0.0);
+    if (what == "bad-policy") {
+      p.sequence = int64_t{1} << 62;  // newer than any planner's, so only its NaN can be the reason to refuse it
+      p.feedback[7] = std::nan("");
+    } else {
+      p.sequence = NowMicros();  // the newest, but planned at time 0: it arrives stale
+      p.plan_time = 0;
+    }
     lcm->publish(kPolicyChannel, &p);
   } else if (what == "bad-state") {
     lcmt_robot_state s;
