@@ -8,22 +8,17 @@
 
 #include "compiler/model_catalog.h"
 #include "compiler/version.h"
+#include "runtime/util/json_writer.h"
 
 namespace hmpc {
 namespace compiler {
 namespace {
 
-// The shortest decimal form that reads back as exactly `v`.
+// A C++ double literal that reads back as exactly `v`.
 std::string Number(double v) {
-  char text[40];
-  for (int digits = 1; digits <= 17; digits++) {
-    std::snprintf(text, sizeof(text), "%.*g", digits, v);
-    if (std::strtod(text, nullptr) == v) break;
-  }
-  std::string s = text;
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  if (s == "inf") return "HUGE_VAL";
-  if (s == "-inf") return "-HUGE_VAL";
+  if (std::isinf(v)) return v > 0 ? "HUGE_VAL" : "-HUGE_VAL";
+  std::string s = JsonNumber(v);
+  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
   return s;
 }
 

@@ -3,17 +3,13 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "compiler/diagnostics.h"
 #include "runtime/util/json_writer.h"
 
 namespace hmpc {
 namespace compiler {
 namespace {
 
-std::string Short(double v) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%g", v);
-  return text;
-}
 
 std::string Pad(const std::string& s, size_t width) { return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' '); }
 
@@ -40,7 +36,7 @@ std::string DescribeNorm(const Norm& norm) {
   std::string s = NormName(norm.type);
   if (names.empty()) return s;
   s += "(";
-  for (size_t i = 0; i < names.size(); i++) s += (i ? ", " : "") + names[i] + "=" + Short(norm.parameter[i]);
+  for (size_t i = 0; i < names.size(); i++) s += (i ? ", " : "") + names[i] + "=" + FormatNumber(norm.parameter[i]);
   return s + ")";
 }
 
@@ -48,9 +44,9 @@ std::string DescribeCondition(const TransitionDefinition& t) {
   std::string s;
   if (t.condition_dim > 0) {
     const std::string measure = t.measure == ConditionMeasure::kNorm ? DescribeNorm(t.norm) : MeasureWord(t.measure);
-    s = measure + "(" + t.condition + ") " + (t.below ? "below " : "above ") + Short(t.threshold);
+    s = measure + "(" + t.condition + ") " + (t.below ? "below " : "above ") + FormatNumber(t.threshold);
   }
-  if (t.dwell > 0) s += (s.empty() ? "" : ", ") + std::string("after ") + Short(t.dwell) + " s in the cost";
+  if (t.dwell > 0) s += (s.empty() ? "" : ", ") + std::string("after ") + FormatNumber(t.dwell) + " s in the cost";
   return s;
 }
 
@@ -59,8 +55,8 @@ std::string ExplainCostText(const CompiledBehavior& b, int index) {
   std::string out = "cost '" + cost.name + "' of " + b.source + " (robot " + b.robot + ", hash " + b.content_hash + ")\n";
   int rows = 0;
   for (const CompiledTerm& t : cost.terms) rows += t.definition.dim;
-  out += Short(static_cast<double>(cost.terms.size())) + " terms, " + Short(rows) + " residual rows (of " +
-         Short(b.residual_dim) + " in the library)\n\n";
+  out += FormatNumber(static_cast<double>(cost.terms.size())) + " terms, " + FormatNumber(rows) + " residual rows (of " +
+         FormatNumber(b.residual_dim) + " in the library)\n\n";
   size_t name_width = 4, origin_width = 4, norm_width = 4;
   for (const CompiledTerm& t : cost.terms) {
     name_width = std::max(name_width, t.definition.name.size());
@@ -71,9 +67,9 @@ std::string ExplainCostText(const CompiledBehavior& b, int index) {
          "weight [min, max]   residual\n";
   for (const CompiledTerm& t : cost.terms) {
     const TermDefinition& d = t.definition;
-    std::string weight = Short(d.weight) + " [" + Short(d.weight_min) + ", " + Short(d.weight_max) + "]";
+    std::string weight = FormatNumber(d.weight) + " [" + FormatNumber(d.weight_min) + ", " + FormatNumber(d.weight_max) + "]";
     if (t.dormant) weight += " dormant";
-    out += Pad(d.name, name_width + 1) + Pad(Origin(t), origin_width + 1) + Pad(Short(d.dim), 4) +
+    out += Pad(d.name, name_width + 1) + Pad(Origin(t), origin_width + 1) + Pad(FormatNumber(d.dim), 4) +
            Pad(DescribeNorm(d.norm), norm_width + 1) + Pad(weight, 20) + b.slots[t.slot].text + "\n";
   }
   out += "\ntransitions, tried in this order (the first that fires wins):\n";
@@ -81,7 +77,7 @@ std::string ExplainCostText(const CompiledBehavior& b, int index) {
   int number = 1;
   for (const CompiledTransition& ct : cost.transitions) {
     const TransitionDefinition& t = ct.definition;
-    out += "  " + Short(number++) + ". to '" + b.costs[t.to_cost].name + "' when " + DescribeCondition(t) +
+    out += "  " + FormatNumber(number++) + ". to '" + b.costs[t.to_cost].name + "' when " + DescribeCondition(t) +
            "  (from " + t.origin + ")\n";
     for (const AlterationDefinition& a : t.alterations) out += "       then " + a.target + " = " + a.expression + "\n";
   }

@@ -5,7 +5,7 @@
 namespace hmpc {
 namespace compiler {
 
-constexpr const char* kCompilerVersion = "hmpc-compiler 1";
+constexpr const char* kCompilerVersion = "hmpc-compiler 2";
 
 }  // namespace compiler
 }  // namespace hmpc

@@ -57,7 +57,7 @@ class ControlInbox {
     fallback_ = msg.mode == lcmt_control::MODE_FALLBACK;
     policy_seen_ = policy_seen_ || !fallback_;
     // Latency from this state's publication to the control that answers it.
-    const auto sent = sent_.find(msg.state_sequence);
+    const auto sent = sent_.Find(msg.state_sequence);
     if (latency_us_.size() > 120000) latency_us_.erase(latency_us_.begin(), latency_us_.begin() + 60000);
     if (sent != -1) latency_us_.push_back(std::chrono::duration<double, std::micro>(last_arrival_ - sent_times_[sent]).count());
   }
@@ -115,7 +115,7 @@ class ControlInbox {
     int64_t sequence[kSize] = {};
     void Put(int64_t s) { sequence[s % kSize] = s; }
     int Index(int64_t s) const { return static_cast<int>(s % kSize); }
-    int find(int64_t s) const { return s > 0 && sequence[s % kSize] == s ? static_cast<int>(s % kSize) : -1; }
+    int Find(int64_t s) const { return s > 0 && sequence[s % kSize] == s ? static_cast<int>(s % kSize) : -1; }
   };
   std::mutex mutex_;
   std::vector<double> ctrl_;

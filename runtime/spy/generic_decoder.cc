@@ -47,16 +47,7 @@ class Reader {
 
 std::string Number(double v) {
   if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-  char text[40];
-  if (v == std::floor(v) && std::fabs(v) < 1e15) {  // whole numbers as such: 50, not 5e+01
-    std::snprintf(text, sizeof(text), "%.0f", v);
-    return text;
-  }
-  for (int digits = 1; digits <= 17; digits++) {
-    std::snprintf(text, sizeof(text), "%.*g", digits, v);
-    if (std::strtod(text, nullptr) == v) break;
-  }
-  return text;
+  return JsonNumber(v);
 }
 
 class Decoder {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace hmpc {
 
@@ -28,8 +29,15 @@ std::string JsonQuote(const std::string& s) {
 
 std::string JsonNumber(double v) {
   if (!std::isfinite(v)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", v);
+  char buffer[40];
+  if (v == std::floor(v) && std::fabs(v) < 1e15) {  // whole numbers as such: 50, not 5e+01
+    std::snprintf(buffer, sizeof(buffer), "%.0f", v);
+    return buffer;
+  }
+  for (int digits = 1; digits <= 17; digits++) {
+    std::snprintf(buffer, sizeof(buffer), "%.*g", digits, v);
+    if (std::strtod(buffer, nullptr) == v) break;
+  }
   return buffer;
 }
 

@@ -28,7 +28,8 @@ class JsonObject {
 /// JSON string literal for `s`, quotes included.
 std::string JsonQuote(const std::string& s);
 
-/// JSON number for `v`: shortest round-tripping form; null for NaN and infinities.
+/// JSON number for `v`: whole numbers below 1e15 as integers, others in the shortest form that reads back exactly;
+/// null for NaN and infinities.
 std::string JsonNumber(double v);
 
 }  // namespace hmpc
