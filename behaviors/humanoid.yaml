@@ -26,11 +26,18 @@ parameters:
   step_length: {value: 0.2, unit: m, min: 0, max: 0.5, description: how far ahead of the stance foot a step lands}
   foot_target: {value: [0, 0, 0], type: position, unit: m, description: "swing foot target, set on each step"}
   shuffle_clearance: {value: 0.1, unit: m, min: 0, max: 0.3, description: swing foot above the stance foot}
+  shuffle_width: {value: 0.15, unit: m, min: 0.05, max: 0.4, description: swing foot beside the stance foot}
 
 residuals:
   right_foot_centre: pos(right_foot) + 0.035 * axis_x(right_foot)
   left_foot_centre: pos(left_foot) + 0.035 * axis_x(left_foot)
   feet_midpoint: 0.5 * (right_foot_centre + left_foot_centre)
+  # Where the centre of mass would come to rest as a linear inverted pendulum of the standing height (0.85 m):
+  # com + v sqrt(h / g). Balance measured here sees a fall coming before the centre of mass has moved.
+  capture_point: subtree_com(torso) + 0.29 * subtree_linvel(torso)
+  # The swing foot's lift in a shuffle stance, 0 to 1 over the stance's 0.8 s: down, up from 0.1 s to 0.3 s,
+  # down again from 0.6 s to 0.75 s.
+  swing_lift: clamp(min((time_in_cost - 0.1) / 0.2, (0.75 - time_in_cost) / 0.15), 0, 1)
   # The robot's left in the ground plane, from the torso's heading.
   lateral: cross([0, 0, 1], heading(torso))
   # Unit direction from the torso to the look-at target, in the ground plane.
@@ -145,13 +152,18 @@ classes:
     extends: single_support
     description: Stand on the left foot, the right foot lifted 10 cm above it.
     terms:
-      single_leg_stability: {residual: (subtree_com(torso) - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 150}
+      single_leg_stability: {residual: (capture_point - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
       stance_down: {residual: left_foot_centre.z - 0.027, norm: {type: smooth_abs, a: 0.02}, weight: 50}
-      # The lift ramps in over 0.3 s, leaving the first part of the stance to move the centre of mass over.
+      # The centre of mass goes over the stance foot, not the foot under the centre of mass.
+      stance_still: {residual: linvel(left_foot), norm: {type: smooth_abs, a: 0.05}, weight: 50}
+      # Both feet stay down for the first 0.1 s (the centre of mass moves over), the foot rises by 0.3 s, and it
+      # is down again by 0.75 s, ready to carry the next stance.
       swing_height:
-        residual: right_foot_centre.z - left_foot_centre.z - clamp(time_in_cost / 0.3, 0, 1) * shuffle_clearance
+        residual: right_foot_centre.z - left_foot_centre.z - swing_lift * shuffle_clearance
         norm: {type: smooth_abs, a: 0.05}
         weight: 10
+      # The swing foot stays beside the stance foot (the hips' width to its right), ready to land.
+      swing_beside: {residual: (right_foot_centre - left_foot_centre + shuffle_width * lateral).xy, norm: {type: smooth_abs, a: 0.05}, weight: 20}
     transitions:
       - {to: r_stance, after: 0.8}
 
@@ -159,13 +171,17 @@ classes:
     extends: single_support
     description: The mirror of l_stance.
     terms:
-      single_leg_stability: {residual: (subtree_com(torso) - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 150}
+      single_leg_stability: {residual: (capture_point - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
       stance_down: {residual: right_foot_centre.z - 0.027, norm: {type: smooth_abs, a: 0.02}, weight: 50}
-      # The lift ramps in over 0.3 s, leaving the first part of the stance to move the centre of mass over.
+      # The centre of mass goes over the stance foot, not the foot under the centre of mass.
+      stance_still: {residual: linvel(right_foot), norm: {type: smooth_abs, a: 0.05}, weight: 50}
+      # The lift profile of l_stance.
       swing_height:
-        residual: left_foot_centre.z - right_foot_centre.z - clamp(time_in_cost / 0.3, 0, 1) * shuffle_clearance
+        residual: left_foot_centre.z - right_foot_centre.z - swing_lift * shuffle_clearance
         norm: {type: smooth_abs, a: 0.05}
         weight: 10
+      # The swing foot stays beside the stance foot (the hips' width to its left), ready to land.
+      swing_beside: {residual: (left_foot_centre - right_foot_centre - shuffle_width * lateral).xy, norm: {type: smooth_abs, a: 0.05}, weight: 20}
     transitions:
       - {to: l_stance, after: 0.8}
 

@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -14,6 +15,8 @@
 #include "compiler/shared_library_builder.h"
 #include "runtime/agent/cost_machine.h"
 #include "runtime/agent/mpc_agent.h"
+#include "runtime/cost/residual_sensor.h"
+#include "runtime/planner/ilqg/ilqg_planner.h"
 #include "runtime/cost/behavior_loader.h"
 #include "runtime/model/robot_models.h"
 #include "test/test_models.h"
@@ -54,12 +57,35 @@ classes:
         after: 0.1
 )";
 
+// Two costs that pull the pendulum to different angles; x hands over to y after 0.1 s and records where the
+// hinge was then in `target`, which y's term pulls toward; y hands back after 0.2 s.
+const char* const kHorizonSpec = R"(robot: pendulum.xml
+default_cost: x
+parameters:
+  target: 0
+classes:
+  x:
+    terms:
+      effort: {residual: ctrl, norm: quadratic, weight: 0.01}
+      down: {residual: qpos(hinge), norm: quadratic, weight: 1}
+    transitions:
+      - to: y
+        after: 0.1
+        alter: {target: qpos(hinge) + 1}
+  y:
+    terms:
+      effort: {residual: ctrl, norm: quadratic, weight: 0.01}
+      held: {residual: qpos(hinge) - target, norm: quadratic, weight: 1}
+    transitions:
+      - {to: x, after: 0.2}
+)";
+
 struct MachineFixture {
-  MachineFixture() {
+  explicit MachineFixture(const char* spec = kMachineSpec, const std::string& name = "machine") {
     const std::string model_path = test::WriteTemporaryModel("pendulum.xml", test::kPendulumXml);
     const std::string dir = model_path.substr(0, model_path.find_last_of('/'));
-    const std::string spec_path = dir + "/machine.yaml";
-    std::ofstream(spec_path) << kMachineSpec;
+    const std::string spec_path = dir + "/" + name + ".yaml";
+    std::ofstream(spec_path) << spec;
     compiler::Diagnostics diagnostics;
     compiler::CompiledBehavior behavior;
     const bool ok = compiler::CompileBehaviorFile(spec_path, &diagnostics, &behavior);
@@ -67,8 +93,8 @@ struct MachineFixture {
     REQUIRE(ok);
     std::string error;
     REQUIRE(compiler::BuildSharedLibrary(compiler::DefaultToolchain(), compiler::GenerateBehaviorSource(behavior),
-                                         dir + "/machine.so", &error));
-    loaded = LoadedBehaviorLibrary::Open(dir + "/machine.so", &error);
+                                         dir + "/" + name + ".so", &error));
+    loaded = LoadedBehaviorLibrary::Open(dir + "/" + name + ".so", &error);
     INFO(error);
     REQUIRE(loaded);
     model = LoadPlanningModel(model_path, loaded->library(), PlanningModelOptions(), &error);
@@ -206,6 +232,86 @@ TEST_CASE("agent: switches are recorded, weight changes wait a cycle after a tra
   CHECK(switches[1].transition == -1);
   CHECK(switches[1].reason == "operator");
   CHECK(agent->TimeInCost(0.2) == Approx(0.06));
+}
+
+}  // namespace hmpc
+
+namespace hmpc {
+namespace {
+
+CostSnapshot DefaultSnapshot(const BehaviorLibrary& library, int cost, double entered) {
+  CostSnapshot snapshot;
+  snapshot.cost_index = cost;
+  snapshot.cost_entered_time = entered;
+  snapshot.parameters = library.DefaultParameters();
+  for (const CostDefinition& c : library.costs) {
+    snapshot.weights.emplace_back();
+    for (const TermDefinition& t : c.terms) snapshot.weights.back().push_back(t.weight);
+  }
+  return snapshot;
+}
+
+}  // namespace
+
+TEST_CASE("planner: the horizon crosses the transitions the cost machine would take, with their alterations",
+          "[machine][ilqg]") {
+  MachineFixture f(kHorizonSpec, "horizon");
+  IlqgOptions options;
+  options.schedule.knots = 21;
+  options.schedule.horizon = 0.4;
+  options.threads = 1;
+  std::string error;
+  std::unique_ptr<IlqgPlanner> planner = IlqgPlanner::Create(f.model.get(), f.library(), options, &error);
+  INFO(error);
+  REQUIRE(planner);
+  f.state.qpos[0] = 0.3;
+  // Entered x at -0.02: x's 0.1 s run out at 0.08 s of the horizon, y's 0.2 s at 0.28 s.
+  const CostSnapshot snapshot = DefaultSnapshot(f.library(), f.Cost("x"), -0.02);
+  const IterationReport report = planner->Iterate(f.state, snapshot);
+  const Trajectory& tr = planner->nominal();
+  int first_y = -1, back_to_x = -1;
+  for (int i = 0; i < tr.knots; i++) {
+    INFO("knot " << i << " at " << tr.time[i] << " s");
+    const double in_x = tr.time[i] - (-0.02);
+    if (first_y < 0) {
+      // The first knot 0.1 s into x switches; none before it does.
+      CHECK(tr.cost_index[i] == (in_x >= 0.1 - 1e-12 ? f.Cost("y") : f.Cost("x")));
+      if (tr.cost_index[i] == f.Cost("y")) first_y = i;
+      continue;
+    }
+    const double in_y = tr.time[i] - tr.time[first_y];
+    if (back_to_x < 0 && in_y >= 0.2 - 1e-12) back_to_x = i;
+    CHECK(tr.cost_index[i] == (back_to_x >= 0 ? f.Cost("x") : f.Cost("y")));
+    // The alteration ran on the state of the switching knot and stays until the next switch.
+    CHECK(tr.parameters[i * tr.np] == Approx(tr.qpos[first_y * tr.nq] + 1).margin(1e-12));
+  }
+  REQUIRE(first_y > 0);
+  REQUIRE(back_to_x > first_y);
+  CHECK(tr.entered_time[first_y] == tr.time[first_y]);
+  CHECK(tr.entered_time[back_to_x] == tr.time[back_to_x]);
+  CHECK(report.predicted_switch_knot == first_y);
+  CHECK(report.predicted_cost == f.Cost("x"));
+  // Each knot's residual is its own cost's: y's held term reads the altered target.
+  const CostDefinition& y = f.library().costs[f.Cost("y")];
+  const int held = y.terms[1].residual_offset;
+  CHECK(tr.residual[(first_y + 1) * tr.nr + held] ==
+        Approx(tr.qpos[(first_y + 1) * tr.nq] - tr.parameters[(first_y + 1) * tr.np]).margin(1e-12));
+
+  // Without prediction the whole horizon stays in x.
+  options.predict_transitions = false;
+  std::unique_ptr<IlqgPlanner> blind = IlqgPlanner::Create(f.model.get(), f.library(), options, &error);
+  REQUIRE(blind);
+  const IterationReport blind_report = blind->Iterate(f.state, snapshot);
+  for (int i = 0; i < blind->nominal().knots; i++) CHECK(blind->nominal().cost_index[i] == f.Cost("x"));
+  CHECK(blind_report.predicted_switch_knot == 0);
+
+  // A snapshot that does not fit the library is refused, not read past its end.
+  CostSnapshot short_weights = snapshot;
+  short_weights.weights.pop_back();
+  CHECK_THROWS_AS(blind->Iterate(f.state, short_weights), std::invalid_argument);
+  CostSnapshot no_parameters = snapshot;
+  no_parameters.parameters.clear();
+  CHECK_THROWS_AS(blind->Iterate(f.state, no_parameters), std::invalid_argument);
 }
 
 }  // namespace hmpc

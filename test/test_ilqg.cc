@@ -20,7 +20,7 @@ struct OfflineResult {
 // Iterates from (qpos0, qvel0) until `iterations`; a small initial velocity breaks the symmetry of hanging still.
 OfflineResult Optimize(const char* xml, const BehaviorLibrary& library, const std::vector<double>& qpos0,
                        const std::vector<double>& qvel0, int knots, double horizon, int iterations,
-                       double terminal_scale = 1) {
+                       double terminal_scale = 1, double max_substep = 0, int sweeps = 1) {
   const std::string path = test::WriteTemporaryModel("model.xml", xml);
   std::string error;
   PlanningModelOptions planning;
@@ -34,6 +34,8 @@ OfflineResult Optimize(const char* xml, const BehaviorLibrary& library, const st
   options.schedule.first_step = 0;  // uniform steps
   options.threads = 2;
   options.terminal_scale = terminal_scale;
+  options.max_substep = max_substep;
+  options.sweeps = sweeps;
   // The regularization floor is scaled for the humanoid's costs; these small problems want a smaller one.
   options.mu_min = 1e-6;
   options.mu_initial = 1e-4;
@@ -46,7 +48,11 @@ OfflineResult Optimize(const char* xml, const BehaviorLibrary& library, const st
   state.qvel = qvel0;
   CostSnapshot snapshot;
   snapshot.cost_index = 0;
-  for (const TermDefinition& t : library.costs[0].terms) snapshot.weights.push_back(t.weight);
+  snapshot.parameters = library.DefaultParameters();
+  for (const CostDefinition& cost : library.costs) {
+    snapshot.weights.emplace_back();
+    for (const TermDefinition& t : cost.terms) snapshot.weights.back().push_back(t.weight);
+  }
   OfflineResult result{};
   result.improved = 0;
   for (int i = 0; i < iterations; i++) {
@@ -68,6 +74,27 @@ TEST_CASE("iLQG swings a torque-limited pendulum up", "[ilqg]") {
   CHECK(std::fabs(std::remainder(r.final_qpos[0], 2 * M_PI)) > M_PI - 0.05);
   CHECK(std::fabs(r.final_qvel[0]) < 0.2);
   CHECK(r.final_cost < 0.6 * r.first_cost);
+}
+
+TEST_CASE("iLQG with substeps and composed Jacobians swings the pendulum up too", "[ilqg][substep]") {
+  // 0.02 s knot intervals, each rolled out as four 5 ms substeps.
+  const OfflineResult r =
+      Optimize(test::kPendulumXml, test::PendulumLibrary(), {0.0}, {0.1}, 201, 4.0, 200, 1, 0.005);
+  INFO("first cost " << r.first_cost << " final cost " << r.final_cost);
+  CHECK(std::fabs(std::remainder(r.final_qpos[0], 2 * M_PI)) > M_PI - 0.05);
+  CHECK(std::fabs(r.final_qvel[0]) < 0.2);
+  CHECK(r.final_cost < 0.6 * r.first_cost);
+}
+
+TEST_CASE("iLQG: later sweeps of an iteration only lower the cost its first sweep reached", "[ilqg]") {
+  // One iteration each from the same start: the first sweeps are identical, the others accepted only when
+  // they lower the cost.
+  const OfflineResult one = Optimize(test::kPendulumXml, test::PendulumLibrary(), {0.0}, {0.1}, 101, 2.0, 1);
+  const OfflineResult four =
+      Optimize(test::kPendulumXml, test::PendulumLibrary(), {0.0}, {0.1}, 101, 2.0, 1, 1, 0, 4);
+  CHECK(four.first_cost == one.first_cost);
+  CHECK(one.improved == 1);
+  CHECK(four.final_cost < one.final_cost);
 }
 
 TEST_CASE("iLQG swings a cart-pole up from rest", "[ilqg]") {

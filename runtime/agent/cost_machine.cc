@@ -25,58 +25,41 @@ CostMachine::CostMachine(const mjModel* m, const BehaviorLibrary& library, std::
 bool CostMachine::Step(State* state, CostState* cost_state, CostSwitch* event) {
   const CostDefinition& cost = library_.costs[cost_state->cost];
   if (cost.transitions.empty()) return false;
-  const double time_in_cost = state->time - cost_state->entered_time;
+  const int from = cost_state->cost;
   mjData* d = data_.get();
   state->ToData(d);
   d->userdata[kUserdataCostIndex] = cost_state->cost;
-  d->userdata[kUserdataTimeInCost] = time_in_cost;
+  d->userdata[kUserdataTimeInCost] = state->time - cost_state->entered_time;
   std::copy(cost_state->parameters.begin(), cost_state->parameters.end(), d->userdata + kUserdataParameters);
   mj_forward(model_, d);
 
-  ResidualContext context;
-  context.cost_index = cost_state->cost;
-  context.time_in_cost = time_in_cost;
-  context.parameters = cost_state->parameters.data();
-  context.ids = ids_.data();
-  for (size_t k = 0; k < cost.transitions.size(); k++) {
-    const TransitionDefinition& t = cost.transitions[k];
-    if (time_in_cost < t.dwell) continue;
-    double measure = 0;
-    if (t.condition_dim > 0) {
-      library_.condition(model_, d, context, t.index, condition_.data());
-      measure = ConditionMeasureValue(t, condition_.data());
-    }
-    if (!TransitionFires(t, measure, time_in_cost)) continue;
-
-    if (!t.alterations.empty()) {
-      // The generated function computes every value before it assigns any, so the parameter vector it reads
-      // (through the context) may be the one it writes.
-      library_.alteration(model_, d, context, t.index, cost_state->parameters.data());
-      std::copy(d->mocap_pos, d->mocap_pos + 3 * model_->nmocap, state->mocap_pos.begin());
-      std::copy(d->mocap_quat, d->mocap_quat + 4 * model_->nmocap, state->mocap_quat.begin());
-    }
-    char reason[512];
-    if (t.condition_dim > 0) {
-      std::snprintf(reason, sizeof(reason), "transition %zu of '%s': %s(%s) %s %g (%.4g) after %.2f s", k + 1,
-                    cost.name.c_str(), t.measure == ConditionMeasure::kL2       ? "l2"
-                                       : t.measure == ConditionMeasure::kMaxAbs ? "max_abs"
-                                       : t.measure == ConditionMeasure::kValue  ? "value"
-                                                                                : NormName(t.norm.type),
-                    t.condition.c_str(), t.below ? "below" : "above", t.threshold, measure, time_in_cost);
-    } else {
-      std::snprintf(reason, sizeof(reason), "transition %zu of '%s': after %g s", k + 1, cost.name.c_str(), t.dwell);
-    }
-    event->time = state->time;
-    event->from = cost_state->cost;
-    event->to = t.to_cost;
-    event->transition = t.index;
-    event->reason = reason;
-    for (const AlterationDefinition& a : t.alterations) event->reason += "; " + a.target + " = " + a.expression;
-    cost_state->cost = t.to_cost;
-    cost_state->entered_time = state->time;
-    return true;
+  const FiredTransition fired = FireFirstTransition(model_, d, library_, ids_.data(), cost_state, condition_.data());
+  if (fired.position < 0) return false;
+  const TransitionDefinition& t = cost.transitions[fired.position];
+  if (!t.alterations.empty()) {
+    std::copy(d->mocap_pos, d->mocap_pos + 3 * model_->nmocap, state->mocap_pos.begin());
+    std::copy(d->mocap_quat, d->mocap_quat + 4 * model_->nmocap, state->mocap_quat.begin());
   }
-  return false;
+  char reason[512];
+  if (t.condition_dim > 0) {
+    std::snprintf(reason, sizeof(reason), "transition %d of '%s': %s(%s) %s %g (%.4g) after %.2f s",
+                  fired.position + 1, cost.name.c_str(),
+                  t.measure == ConditionMeasure::kL2       ? "l2"
+                  : t.measure == ConditionMeasure::kMaxAbs ? "max_abs"
+                  : t.measure == ConditionMeasure::kValue  ? "value"
+                                                           : NormName(t.norm.type),
+                  t.condition.c_str(), t.below ? "below" : "above", t.threshold, fired.measure, fired.time_in_cost);
+  } else {
+    std::snprintf(reason, sizeof(reason), "transition %d of '%s': after %g s", fired.position + 1, cost.name.c_str(),
+                  t.dwell);
+  }
+  event->time = state->time;
+  event->from = from;
+  event->to = t.to_cost;
+  event->transition = t.index;
+  event->reason = reason;
+  for (const AlterationDefinition& a : t.alterations) event->reason += "; " + a.target + " = " + a.expression;
+  return true;
 }
 
 }  // namespace hmpc

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "runtime/cost/behavior_library.h"
+#include "runtime/cost/cost_state.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/model/state.h"
 
@@ -22,13 +23,6 @@ struct CostSwitch {
   int to = 0;
   int transition = -1;  ///< global transition index; -1 for the operator's switch
   std::string reason;   ///< "transition 2 of 'stand': l2(...) below 0.1 (0.08)", or "operator"
-};
-
-/// What the machine works on: the active cost, when it was entered, the parameter vector.
-struct CostState {
-  int cost = 0;
-  double entered_time = 0;
-  std::vector<double> parameters;
 };
 
 class CostMachine {

@@ -121,7 +121,7 @@ bool MpcAgent::PlanIteration() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     snapshot.cost_index = cost_state_.cost;
-    snapshot.weights = weights_[snapshot.cost_index];
+    snapshot.weights = weights_;
     snapshot.parameters = cost_state_.parameters;
     snapshot.cost_entered_time = cost_state_.entered_time;
   }

@@ -75,6 +75,10 @@ int BenchCommand(const std::vector<std::string>& args) {
       options.planner.schedule.knots = cursor.Integer(a, 2, 1000);
     } else if (a == "--horizon") {
       options.planner.schedule.horizon = cursor.Number(a, 0.01, 100);
+    } else if (a == "--sweeps") {
+      options.planner.sweeps = cursor.Integer(a, 1, 20);
+    } else if (a == "--substep") {
+      options.planner.max_substep = cursor.Number(a, 0, 1);
     } else if (a == "--fd-stride") {
       options.planner.fd_stride = cursor.Integer(a, 1, 1000);
     } else if (a == "--passes") {
@@ -84,7 +88,7 @@ int BenchCommand(const std::vector<std::string>& args) {
     } else if (a == "--model") {
       options.robot_model = cursor.Value(a);
     } else {
-      cursor.Unknown(a, {"--threads", "--knots", "--horizon", "--fd-stride", "--passes", "--json", "--model"});
+      cursor.Unknown(a, {"--threads", "--knots", "--horizon", "--fd-stride", "--sweeps", "--substep", "--passes", "--json", "--model"});
     }
   }
 

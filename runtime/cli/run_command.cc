@@ -10,6 +10,7 @@
 #include "runtime/sim/closed_loop.h"
 #include "runtime/sim/closed_loop_system.h"
 #include "runtime/sim/scenario.h"
+#include "runtime/sim/state_trace.h"
 #include "runtime/util/json_writer.h"
 #include "runtime/util/statistics.h"
 
@@ -43,7 +44,7 @@ int RunCommand(const std::vector<std::string>& args) {
   unsigned seed = 0;
   bool json = false;
   bool no_pushes = false;
-  std::string behaviors_file, start_cost;
+  std::string behaviors_file, start_cost, trace_file;
   std::vector<AgentCommand> extra_commands;
   std::vector<Push> pushes;
   while (!cursor.done()) {
@@ -65,6 +66,10 @@ int RunCommand(const std::vector<std::string>& args) {
       no_pushes = true;
     } else if (a == "--json") {
       json = true;
+    } else if (a == "--no-predict") {
+      system_options.planner.predict_transitions = false;
+    } else if (a == "--trace") {
+      trace_file = cursor.Value(a);
     } else if (a == "--threads") {
       system_options.planner.threads = cursor.Integer(a, 1, 256);
     } else if (a == "--plan-ms") {
@@ -83,6 +88,10 @@ int RunCommand(const std::vector<std::string>& args) {
       loop.progress_interval = cursor.Number(a, 0.01, 1e6);
     } else if (a == "--knots") {
       system_options.planner.schedule.knots = cursor.Integer(a, 3, 200);
+    } else if (a == "--sweeps") {
+      system_options.planner.sweeps = cursor.Integer(a, 1, 20);
+    } else if (a == "--substep") {
+      system_options.planner.max_substep = cursor.Number(a, 0, 1);
     } else if (a == "--fd-stride") {
       system_options.planner.fd_stride = cursor.Integer(a, 1, 100);
     } else if (a == "--horizon") {
@@ -130,8 +139,8 @@ int RunCommand(const std::vector<std::string>& args) {
       extra_commands.push_back(c);
     } else {
       cursor.Unknown(a, {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
-                         "--threads", "--plan-ms", "--progress", "--knots", "--fd-stride", "--horizon", "--model", "--behaviors", "--cost", "--weight",
-                         "--param"});
+                         "--threads", "--plan-ms", "--progress", "--knots", "--fd-stride", "--sweeps", "--substep", "--horizon", "--model", "--behaviors", "--cost", "--weight",
+                         "--param", "--trace", "--no-predict"});
     }
   }
   if (pushes.empty() && !no_pushes && setup->pushes) pushes = DefaultPushSchedule(loop.seconds, kDefaultPushForce, seed);
@@ -162,7 +171,12 @@ int RunCommand(const std::vector<std::string>& args) {
   for (const AgentCommand& c : extra_commands) agent.Submit(c);
   system->robot->SetPushes(pushes);
   ScenarioObserver observer(*setup, system->robot->model());
-  loop.observer = [&observer](const mjData* d) { observer.Observe(d); };
+  // The trace samples every 10 ms of sim time (its rows are allocated here, not at 1 kHz).
+  StateTrace trace(system->robot->model(), trace_file.empty() ? 0 : loop.seconds, 0.01);
+  loop.observer = [&](const mjData* d) {
+    observer.Observe(d);
+    if (!trace_file.empty()) trace.Record(d, agent.active_cost());
+  };
 
   FILE* out = json ? stderr : stdout;
   std::fprintf(out, "hmpc run %s: behaviors %s (%s, hash %s)\n", scenario.c_str(), library.name.c_str(),
@@ -206,6 +220,11 @@ int RunCommand(const std::vector<std::string>& args) {
   });
 
   print_events();
+  if (!trace_file.empty()) {
+    std::vector<std::string> cost_names;
+    for (const CostDefinition& c : library.costs) cost_names.push_back(c.name);
+    if (!trace.Write(trace_file, cost_names, &error)) std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
+  }
   const std::string measure = observer.Summary();
   std::fprintf(out, "%s after %.2f s sim (%.2f s wall, real-time factor %.2f): %d iterations, iteration median %.1f ms, "
                "lag median %.1f ms, lowest torso %.3f m, final cost %s%s%s\n",

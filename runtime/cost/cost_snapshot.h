@@ -9,7 +9,9 @@ namespace hmpc {
 /// search alike, so that a weight change can never land half-way through an iteration.
 struct CostSnapshot {
   int cost_index = 0;               ///< the active cost (index into BehaviorLibrary::costs)
-  std::vector<double> weights;      ///< one per term of the active cost
+  /// weights[c][k]: weight of term k of cost c, for every cost, since the planner's horizon may cross a
+  /// transition into another cost.
+  std::vector<std::vector<double>> weights;
   std::vector<double> parameters;   ///< BehaviorLibrary::parameter_dim values
   double cost_entered_time = 0;     ///< time at which the active cost was entered
 };

@@ -32,3 +32,46 @@ bool TransitionFires(const TransitionDefinition& transition, double measure, dou
 }
 
 }  // namespace hmpc
+
+namespace hmpc {
+
+FiredTransition FireFirstTransition(const mjModel* m, mjData* d, const BehaviorLibrary& library, const int* ids,
+                                    CostState* cost_state, double* condition) {
+  FiredTransition fired;
+  const CostDefinition& cost = library.costs[cost_state->cost];
+  const double time_in_cost = d->time - cost_state->entered_time;
+  ResidualContext context;
+  context.cost_index = cost_state->cost;
+  context.time_in_cost = time_in_cost;
+  context.parameters = cost_state->parameters.data();
+  context.ids = ids;
+  for (size_t k = 0; k < cost.transitions.size(); k++) {
+    const TransitionDefinition& t = cost.transitions[k];
+    if (time_in_cost < t.dwell) continue;
+    double measure = 0;
+    if (t.condition_dim > 0) {
+      library.condition(m, d, context, t.index, condition);
+      measure = ConditionMeasureValue(t, condition);
+    }
+    if (!TransitionFires(t, measure, time_in_cost)) continue;
+    // The generated function computes every value before it assigns any, so the parameter vector it reads
+    // (through the context) may be the one it writes.
+    if (!t.alterations.empty()) library.alteration(m, d, context, t.index, cost_state->parameters.data());
+    cost_state->cost = t.to_cost;
+    cost_state->entered_time = d->time;
+    fired.position = static_cast<int>(k);
+    fired.measure = measure;
+    fired.time_in_cost = time_in_cost;
+    return fired;
+  }
+  return fired;
+}
+
+bool HasStateConditions(const CostDefinition& cost) {
+  for (const TransitionDefinition& t : cost.transitions) {
+    if (t.condition_dim > 0) return true;
+  }
+  return false;
+}
+
+}  // namespace hmpc

@@ -1,7 +1,11 @@
-// The measure of a transition's condition residual, and whether the transition fires.
+// The measure of a transition's condition residual, whether a transition fires, and the step that takes the
+// first one that does (shared by the run-time cost machine and the planner's rollouts).
 #pragma once
 
+#include <mujoco/mujoco.h>
+
 #include "runtime/cost/behavior_library.h"
+#include "runtime/cost/cost_state.h"
 
 namespace hmpc {
 
@@ -11,5 +15,22 @@ double ConditionMeasureValue(const TransitionDefinition& transition, const doubl
 /// True when `transition` fires: its dwell time has passed and the measure is on the declared side of the
 /// threshold (strictly below or strictly above). A transition without condition fires on the dwell alone.
 bool TransitionFires(const TransitionDefinition& transition, double measure, double time_in_cost);
+
+/// What FireFirstTransition found.
+struct FiredTransition {
+  int position = -1;        ///< the transition's place in its cost's list (0-based); -1 when none fired
+  double measure = 0;       ///< its condition's measure (0 for a transition on the dwell alone)
+  double time_in_cost = 0;  ///< seconds the cost had been active when it fired
+};
+
+/// Algorithm II's step: tries the transitions of cost_state->cost in the order declared, on `d` (after
+/// mj_forward, at state time d->time); the first that fires applies its alterations (to cost_state->parameters
+/// and to d->mocap_pos / d->mocap_quat), switches cost_state->cost and sets entered_time to d->time. `ids` are
+/// the library's resolved objects; `condition` has room for library.max_condition_dim values. Never allocates.
+FiredTransition FireFirstTransition(const mjModel* m, mjData* d, const BehaviorLibrary& library, const int* ids,
+                                    CostState* cost_state, double* condition);
+
+/// True when `cost` has a transition whose condition is evaluated on the state (not on the dwell time alone).
+bool HasStateConditions(const CostDefinition& cost);
 
 }  // namespace hmpc

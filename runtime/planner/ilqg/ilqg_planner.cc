@@ -5,8 +5,12 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "runtime/cost/residual_sensor.h"
+#include "runtime/cost/transition_condition.h"
+#include "runtime/planner/substep_jacobians.h"
 
 namespace hmpc {
 namespace {
@@ -27,8 +31,11 @@ struct IlqgPlanner::Worker {
   std::vector<double> C, D;  // finite-difference sensor Jacobians, all sensors
   std::vector<double> dx;
   std::vector<double> A, B;  // dynamics Jacobians for BareFiniteDifferenceMs, which must not touch the LQ model
+  SubstepScratch substep_scratch;
+  CostState cost_state;      // the cost machine inside a rollout
+  std::vector<double> condition;
 
-  Worker(const mjModel* source, int nr, int ndx)
+  Worker(const mjModel* source, int nr, int ndx, int np, int condition_dim)
       : model(CopyModel(source)),
         data(mj_makeData(model.get())),
         cost_derivatives(nr, ndx, source->nu),
@@ -37,7 +44,11 @@ struct IlqgPlanner::Worker {
         D(static_cast<size_t>(source->nsensordata) * source->nu),
         dx(ndx),
         A(static_cast<size_t>(ndx) * ndx),
-        B(static_cast<size_t>(ndx) * source->nu) {}
+        B(static_cast<size_t>(ndx) * source->nu),
+        substep_scratch(ndx),
+        condition(std::max(1, condition_dim)) {
+    cost_state.parameters.assign(np, 0.0);
+  }
 };
 
 std::unique_ptr<IlqgPlanner> IlqgPlanner::Create(const mjModel* model, const BehaviorLibrary& library,
@@ -83,19 +94,25 @@ IlqgPlanner::IlqgPlanner(const mjModel* model, const BehaviorLibrary& library, c
       ndx_(2 * model->nv + model->na),
       nu_(model->nu),
       nr_(library.residual_dim),
+      np_(library.parameter_dim),
       residual_address_(ResidualAddress(model)),
       pool_(options.threads),
       mu_(options.mu_initial) {
   std::string unused;
   KnotSteps(options.schedule, &steps_, &unused);
+  for (double h : steps_) {
+    const int n = options.max_substep > 0 ? std::max(1, static_cast<int>(std::ceil(h / options.max_substep - 1e-9))) : 1;
+    substeps_.push_back(n);
+    substep_.push_back(h / n);
+  }
   const int T = options.schedule.knots;
   for (int w = 0; w < pool_.size(); w++) {
-    workers_.push_back(std::make_unique<Worker>(model, nr_, ndx_));
+    workers_.push_back(std::make_unique<Worker>(model, nr_, ndx_, np_, library.max_condition_dim));
     BindResidual(workers_.back()->model.get(), library, ids_);
   }
-  nominal_.Allocate(model, T, nr_);
+  nominal_.Allocate(model, T, nr_, np_);
   candidates_.resize(options.line_search.size());
-  for (Trajectory& c : candidates_) c.Allocate(model, T, nr_);
+  for (Trajectory& c : candidates_) c.Allocate(model, T, nr_, np_);
   policy_.Allocate(model, T);
   warm_k_.assign(static_cast<size_t>(T) * nu_, 0.0);
   ctrl_lower_.resize(nu_);
@@ -133,10 +150,21 @@ void IlqgPlanner::Reset() {
   std::fill(warm_k_.begin(), warm_k_.end(), 0.0);
 }
 
-void IlqgPlanner::SetUserdata(const CostSnapshot& snapshot, double time, mjData* d) const {
-  d->userdata[kUserdataCostIndex] = snapshot.cost_index;
-  d->userdata[kUserdataTimeInCost] = time - snapshot.cost_entered_time;
-  std::copy(snapshot.parameters.begin(), snapshot.parameters.end(), d->userdata + kUserdataParameters);
+void IlqgPlanner::SetUserdata(const CostState& cost_state, mjData* d) const {
+  d->userdata[kUserdataCostIndex] = cost_state.cost;
+  d->userdata[kUserdataTimeInCost] = d->time - cost_state.entered_time;
+  std::copy(cost_state.parameters.begin(), cost_state.parameters.end(), d->userdata + kUserdataParameters);
+}
+
+void IlqgPlanner::SaveCostState(const CostState& cost_state, const mjData* d, int i, Trajectory* tr) const {
+  tr->cost_index[i] = cost_state.cost;
+  tr->entered_time[i] = cost_state.entered_time;
+  std::copy(cost_state.parameters.begin(), cost_state.parameters.end(), tr->parameters.begin() + i * np_);
+  const int nmocap = tr->nmocap;
+  if (nmocap) {
+    std::memcpy(tr->mocap_pos.data() + i * 3 * nmocap, d->mocap_pos, sizeof(double) * 3 * nmocap);
+    std::memcpy(tr->mocap_quat.data() + i * 4 * nmocap, d->mocap_quat, sizeof(double) * 4 * nmocap);
+  }
 }
 
 template <typename ControlLaw>
@@ -145,12 +173,15 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
   mjModel* m = worker.model.get();
   mjData* d = worker.data.get();
   const int T = tr->knots, nq = m->nq, nv = m->nv, na = m->na, nu = m->nu;
-  const CostDefinition& cost = library_.costs[snapshot.cost_index];
   // Only what a rollout reads is reset: mj_resetData would clear the whole arena (about 11 MB, 150 us).
   state.ToData(d);
   std::fill(d->qacc_warmstart, d->qacc_warmstart + nv, 0.0);
   std::fill(d->qfrc_applied, d->qfrc_applied + nv, 0.0);
   std::fill(d->xfrc_applied, d->xfrc_applied + 6 * m->nbody, 0.0);
+  CostState& cs = worker.cost_state;
+  cs.cost = snapshot.cost_index;
+  cs.entered_time = snapshot.cost_entered_time;
+  std::copy(snapshot.parameters.begin(), snapshot.parameters.end(), cs.parameters.begin());
   const int bad_before = d->warning[mjWARN_BADQACC].number;
   tr->total_cost = 0;
   tr->diverged = false;
@@ -160,25 +191,54 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
     std::memcpy(tr->qvel.data() + i * nv, d->qvel, sizeof(double) * nv);
     if (na) std::memcpy(tr->act.data() + i * na, d->act, sizeof(double) * na);
     std::memcpy(tr->qacc_warmstart.data() + i * nv, d->qacc_warmstart, sizeof(double) * nv);
-    SetUserdata(snapshot, d->time, d);
     double* u = tr->ctrl.data() + i * nu;
-    double scale;
-    if (i < T - 1) {
+    const bool terminal = i == T - 1;
+    if (!terminal) {
       control(i, d, u);
       for (int j = 0; j < nu; j++) u[j] = std::min(std::max(u[j], ctrl_lower_[j]), ctrl_upper_[j]);
-      std::memcpy(d->ctrl, u, sizeof(double) * nu);
-      m->opt.timestep = steps_[i];
-      mj_step(m, d);  // sensors (the residual) are computed at the state before the step
-      scale = steps_[i];
-      for (int j = 0; j < nv && !tr->diverged; j++) tr->diverged = !(std::fabs(d->qvel[j]) <= options_.max_speed);
     } else {
       std::memcpy(u, u - nu, sizeof(double) * nu);
-      std::memcpy(d->ctrl, u, sizeof(double) * nu);
-      mj_forward(m, d);
-      scale = options_.terminal_scale * steps_.back();
     }
-    std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
-    tr->cost[i] = scale * CostValue(cost, snapshot.weights.data(), tr->residual.data() + i * nr_);
+    std::memcpy(d->ctrl, u, sizeof(double) * nu);
+    SetUserdata(cs, d);
+    // The knot's cost tries its transitions on this knot's state (the first knot's were tried by the agent on
+    // the same state). mj_step is mj_checkPos, mj_checkVel, mj_forward, mj_checkAcc, mj_Euler: the forward
+    // pass is split off so that the conditions see it, and rerun only for the residual when a cost switched.
+    const CostDefinition& knot_cost = library_.costs[cs.cost];
+    const bool try_transitions = options_.predict_transitions && i > 0 && !knot_cost.transitions.empty();
+    if (try_transitions || terminal) {
+      if (!terminal) {
+        mj_checkPos(m, d);
+        mj_checkVel(m, d);
+      }
+      m->opt.timestep = terminal ? substep_.back() : substep_[i];
+      mj_forward(m, d);
+      if (!terminal) mj_checkAcc(m, d);
+      if (try_transitions && FireFirstTransition(m, d, library_, ids_.data(), &cs, worker.condition.data()).position >= 0) {
+        SetUserdata(cs, d);
+        mj_sensorAcc(m, d);  // the residual is an acceleration-stage sensor
+      }
+    }
+    SaveCostState(cs, d, i, tr);
+    // The residual of the state before the step (sensors are computed before integration).
+    if (!terminal) {
+      m->opt.timestep = substep_[i];
+      if (try_transitions) {
+        std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
+        mj_Euler(m, d);
+      } else {
+        mj_step(m, d);
+        std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
+      }
+      // The rest of the interval, the control held.
+      for (int k = 1; k < substeps_[i]; k++) mj_step(m, d);
+      for (int j = 0; j < nv && !tr->diverged; j++) tr->diverged = !(std::fabs(d->qvel[j]) <= options_.max_speed);
+    } else {
+      std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
+    }
+    const double scale = terminal ? options_.terminal_scale * steps_.back() : steps_[i];
+    tr->cost[i] = scale * CostValue(library_.costs[cs.cost], snapshot.weights[cs.cost].data(),
+                                    tr->residual.data() + i * nr_);
     tr->total_cost += tr->cost[i];
   }
   if (tr->diverged || d->warning[mjWARN_BADQACC].number != bad_before || !std::isfinite(tr->total_cost)) {
@@ -187,24 +247,30 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
   }
 }
 
-void IlqgPlanner::LoadKnotIntoData(const Trajectory& tr, int i, const CostSnapshot& snapshot, mjData* d) const {
-  const int nq = tr.nq, nv = tr.nv, na = tr.na, nu = tr.nu;
+void IlqgPlanner::LoadKnotIntoData(const Trajectory& tr, int i, mjData* d) const {
+  const int nq = tr.nq, nv = tr.nv, na = tr.na, nu = tr.nu, nmocap = tr.nmocap;
   d->time = tr.time[i];
   std::memcpy(d->qpos, tr.qpos.data() + i * nq, sizeof(double) * nq);
   std::memcpy(d->qvel, tr.qvel.data() + i * nv, sizeof(double) * nv);
   if (na) std::memcpy(d->act, tr.act.data() + i * na, sizeof(double) * na);
   std::memcpy(d->ctrl, tr.ctrl.data() + i * nu, sizeof(double) * nu);
   std::memcpy(d->qacc_warmstart, tr.qacc_warmstart.data() + i * nv, sizeof(double) * nv);
-  SetUserdata(snapshot, tr.time[i], d);
+  if (nmocap) {
+    std::memcpy(d->mocap_pos, tr.mocap_pos.data() + i * 3 * nmocap, sizeof(double) * 3 * nmocap);
+    std::memcpy(d->mocap_quat, tr.mocap_quat.data() + i * 4 * nmocap, sizeof(double) * 4 * nmocap);
+  }
+  d->userdata[kUserdataCostIndex] = tr.cost_index[i];
+  d->userdata[kUserdataTimeInCost] = tr.time[i] - tr.entered_time[i];
+  std::copy(tr.parameters.begin() + i * np_, tr.parameters.begin() + (i + 1) * np_, d->userdata + kUserdataParameters);
 }
 
-void IlqgPlanner::FiniteDifference(Worker& worker, int i, const CostSnapshot& snapshot) {
+void IlqgPlanner::FiniteDifference(Worker& worker, int i) {
   mjModel* m = worker.model.get();
   mjData* d = worker.data.get();
   const int T = nominal_.knots;
   const bool terminal = i == T - 1;
-  LoadKnotIntoData(nominal_, i, snapshot, d);
-  m->opt.timestep = terminal ? steps_.back() : steps_[i];
+  LoadKnotIntoData(nominal_, i, d);
+  m->opt.timestep = terminal ? substep_.back() : substep_[i];
   double* A = A_.data() + static_cast<size_t>(i) * ndx_ * ndx_;
   double* B = B_.data() + static_cast<size_t>(i) * ndx_ * nu_;
   mjd_transitionFD(m, d, options_.fd_epsilon, options_.fd_centered, terminal ? nullptr : A,
@@ -215,8 +281,11 @@ void IlqgPlanner::FiniteDifference(Worker& worker, int i, const CostSnapshot& sn
   if (!terminal) {
     std::memcpy(D_.data() + static_cast<size_t>(i) * nr_ * nu_,
                 worker.D.data() + static_cast<size_t>(residual_address_) * nu_, sizeof(double) * nr_ * nu_);
+    ComposeSubstepJacobians(substeps_[i], Eigen::Map<RowMajorMatrix>(A, ndx_, ndx_),
+                            Eigen::Map<RowMajorMatrix>(B, ndx_, nu_), &worker.substep_scratch);
   }
 }
+
 
 void IlqgPlanner::InterpolateSkippedKnots() {
   const int T = nominal_.knots;
@@ -247,7 +316,8 @@ void IlqgPlanner::CostDerivativesAt(Worker& worker, int i, const CostSnapshot& s
   const double* C = C_.data() + static_cast<size_t>(i) * nr_ * ndx_;
   const double* D = terminal ? nullptr : D_.data() + static_cast<size_t>(i) * nr_ * nu_;
   const double scale = terminal ? options_.terminal_scale * steps_.back() : steps_[i];
-  worker.cost_derivatives.Compute(library_.costs[snapshot.cost_index], snapshot.weights.data(),
+  const int c = nominal_.cost_index[i];
+  worker.cost_derivatives.Compute(library_.costs[c], snapshot.weights[c].data(),
                                   nominal_.residual.data() + i * nr_, C, D, scale, lx_.data() + i * ndx_,
                                   terminal ? nullptr : lu_.data() + i * nu_,
                                   lxx_.data() + static_cast<size_t>(i) * ndx_ * ndx_,
@@ -256,6 +326,16 @@ void IlqgPlanner::CostDerivativesAt(Worker& worker, int i, const CostSnapshot& s
 }
 
 IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& snapshot) {
+  bool weights_fit = snapshot.weights.size() == library_.costs.size();
+  for (size_t c = 0; weights_fit && c < library_.costs.size(); c++) {
+    weights_fit = snapshot.weights[c].size() == library_.costs[c].terms.size();
+  }
+  if (!weights_fit || static_cast<int>(snapshot.parameters.size()) != np_ || snapshot.cost_index < 0 ||
+      snapshot.cost_index >= static_cast<int>(library_.costs.size())) {
+    throw std::invalid_argument("IlqgPlanner::Iterate: the cost snapshot does not fit library '" + library_.name +
+                                "' (a weight per term of every cost, " + std::to_string(np_) +
+                                " parameters, a valid cost index)");
+  }
   const auto start = std::chrono::steady_clock::now();
   IterationReport report;
   const int T = nominal_.knots;
@@ -294,13 +374,14 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   //    at the others, then the cost derivatives of every knot.
   phase = std::chrono::steady_clock::now();
   pool_.ParallelFor(static_cast<int>(fd_knots_.size()),
-                    [&](int k, int worker) { FiniteDifference(*workers_[worker], fd_knots_[k], snapshot); });
+                    [&](int k, int worker) { FiniteDifference(*workers_[worker], fd_knots_[k]); });
   InterpolateSkippedKnots();
   pool_.ParallelFor(T, [&](int knot, int worker) { CostDerivativesAt(*workers_[worker], knot, snapshot); });
   report.derivatives_ms = MillisecondsSince(phase);
 
-  // 3) Backward pass, raising the regularization until Quu is positive definite.
-  phase = std::chrono::steady_clock::now();
+  // 3-4) Backward pass and line search; the passes after the first keep the dynamics and residual Jacobians
+  //      of the first (finite differences are most of an iteration) and recompute only the cost derivatives
+  //      at the new nominal, as long as each pass improves.
   LqModel lq;
   lq.knots = T;
   lq.ndx = ndx_;
@@ -312,23 +393,41 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   lq.lxx = lxx_.data();
   lq.luu = luu_.data();
   lq.lux = lux_.data();
-  lq.ctrl = nominal_.ctrl.data();
   lq.ctrl_lower = ctrl_lower_.data();
   lq.ctrl_upper = ctrl_upper_.data();
   BackwardPassResult backward;
-  for (int attempt = 0; attempt < options_.max_regularization_attempts; attempt++) {
-    backward = BackwardPass(lq, mu_, warm_k_);
-    report.backward_attempts++;
-    if (backward.success) break;
-    mu_ = std::min(options_.mu_max, std::max(options_.mu_min, mu_ * options_.mu_increase));
-  }
-  report.mu = mu_;
-  report.backward_ms = MillisecondsSince(phase);
+  std::vector<double>& gains = gains_;  // the last successful backward pass's K, for the policy
+  bool have_gains = false;
+  for (int pass = 0; pass < std::max(1, options_.sweeps); pass++) {
+    if (pass > 0) {
+      if (!report.improved) break;
+      phase = std::chrono::steady_clock::now();
+      pool_.ParallelFor(T, [&](int knot, int worker) { CostDerivativesAt(*workers_[worker], knot, snapshot); });
+      report.derivatives_ms += MillisecondsSince(phase);
+    }
+    phase = std::chrono::steady_clock::now();
+    lq.ctrl = nominal_.ctrl.data();
+    bool success = false;
+    for (int attempt = 0; attempt < options_.max_regularization_attempts; attempt++) {
+      backward = BackwardPass(lq, mu_, warm_k_);
+      report.backward_attempts++;
+      if (backward.success) {
+        success = true;
+        break;
+      }
+      mu_ = std::min(options_.mu_max, std::max(options_.mu_min, mu_ * options_.mu_increase));
+    }
+    report.mu = mu_;
+    report.backward_ms += MillisecondsSince(phase);
+    if (!success) {
+      if (pass == 0) report.backward_failed = true;
+      break;
+    }
+    gains.swap(backward.K);
+    have_gains = true;
 
-  // 4) Forward pass: every line-search step rolled out in parallel; the best that lowers the cost wins.
-  phase = std::chrono::steady_clock::now();
-  int best = -1;
-  if (backward.success) {
+    // Forward pass: every line-search step rolled out in parallel; the best that lowers the cost wins.
+    phase = std::chrono::steady_clock::now();
     report.clamped_controls = backward.clamped_controls;
     warm_k_ = backward.k;
     const int alphas = static_cast<int>(options_.line_search.size());
@@ -340,7 +439,7 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
                 w.evaluator.StateDifference(d->qpos, d->qvel, d->act, nominal_.qpos.data() + i * nominal_.nq,
                                             nominal_.qvel.data() + i * nominal_.nv,
                                             nominal_.act.data() + i * nominal_.na, w.dx.data());
-                const double* K = backward.K.data() + static_cast<size_t>(i) * nu_ * ndx_;
+                const double* K = gains.data() + static_cast<size_t>(i) * nu_ * ndx_;
                 for (int r = 0; r < nu_; r++) {
                   double v = nominal_.ctrl[i * nu_ + r] + alpha * backward.k[i * nu_ + r];
                   for (int c = 0; c < ndx_; c++) v += K[r * ndx_ + c] * w.dx[c];
@@ -352,6 +451,7 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
     auto expected = [&](double alpha) {
       return -(alpha * backward.expected_linear + alpha * alpha * backward.expected_quadratic);
     };
+    int best = -1;
     for (int a = 0; a < alphas; a++) {
       const Trajectory& c = candidates_[a];
       const double actual = nominal_.total_cost - c.total_cost;
@@ -359,6 +459,7 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
       if (actual < options_.min_reduction_ratio * expected(options_.line_search[a])) continue;
       if (best < 0 || c.total_cost < candidates_[best].total_cost) best = a;
     }
+    report.sweeps++;
     if (best >= 0) {
       const double alpha = options_.line_search[best];
       report.improved = true;
@@ -369,14 +470,15 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
       mu_ = std::max(options_.mu_min, mu_ * options_.mu_decrease);
     } else {
       mu_ = std::min(options_.mu_max, std::max(options_.mu_min, mu_ * options_.mu_increase));
+      report.line_search_ms += MillisecondsSince(phase);
+      break;
     }
-  } else {
-    report.backward_failed = true;
-    std::fill(backward.K.begin(), backward.K.end(), 0.0);
-    backward.K.resize(static_cast<size_t>(T) * nu_ * ndx_, 0.0);
+    report.line_search_ms += MillisecondsSince(phase);
   }
-  report.line_search_ms = MillisecondsSince(phase);
+  if (!have_gains) gains.assign(static_cast<size_t>(T) * nu_ * ndx_, 0.0);
   report.cost_after = nominal_.total_cost;
+  report.predicted_switch_knot = nominal_.FirstSwitchKnot();
+  report.predicted_cost = nominal_.cost_index[T - 1];
 
   // 5) The new policy: the nominal trajectory with the backward pass's gains (zero if it failed).
   LinearFeedbackPolicy& p = policy_;
@@ -386,9 +488,8 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   std::copy(nominal_.act.begin(), nominal_.act.end(), p.act.begin());
   std::copy(nominal_.ctrl.begin(), nominal_.ctrl.end(), p.ctrl.begin());
   const size_t gain = static_cast<size_t>(nu_) * ndx_;
-  std::copy(backward.K.begin(), backward.K.begin() + (T - 1) * gain, p.feedback.begin());
-  std::copy(backward.K.begin() + (T - 2) * gain, backward.K.begin() + (T - 1) * gain,
-            p.feedback.begin() + (T - 1) * gain);
+  std::copy(gains_.begin(), gains_.begin() + (T - 1) * gain, p.feedback.begin());
+  std::copy(gains_.begin() + (T - 2) * gain, gains_.begin() + (T - 1) * gain, p.feedback.begin() + (T - 1) * gain);
   if (options_.policy_feedback != 1.0) {
     for (double& k : p.feedback) k *= options_.policy_feedback;
   }
@@ -404,12 +505,10 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
 double IlqgPlanner::BareFiniteDifferenceMs() {
   Worker& w = *workers_[0];
   const int T = nominal_.knots;
-  CostSnapshot snapshot;
-  snapshot.parameters = library_.DefaultParameters();
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < T; i++) {
-    LoadKnotIntoData(nominal_, i, snapshot, w.data.get());
-    w.model->opt.timestep = i < T - 1 ? steps_[i] : steps_.back();
+    LoadKnotIntoData(nominal_, i, w.data.get());
+    w.model->opt.timestep = i < T - 1 ? substep_[i] : substep_.back();
     mjd_transitionFD(w.model.get(), w.data.get(), options_.fd_epsilon, options_.fd_centered, w.A.data(),
                      w.B.data(), w.C.data(), w.D.data());
   }

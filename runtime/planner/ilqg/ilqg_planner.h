@@ -10,6 +10,7 @@
 #include "runtime/cost/behavior_library.h"
 #include "runtime/cost/cost_derivatives.h"
 #include "runtime/cost/cost_snapshot.h"
+#include "runtime/cost/cost_state.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/model/state.h"
 #include "runtime/planner/backward_pass.h"
@@ -51,6 +52,22 @@ struct IlqgOptions {
   double max_speed = 100;
   double terminal_scale = 1.0;      ///< the terminal knot weighs like this many late steps
   double policy_feedback = 1.0;     ///< scales the gains the policy carries (0: open-loop policy)
+  /// Run the cost machine inside every rollout: at each knot after the first, the knot's cost tries its
+  /// transitions on the rolled-out state, and one that fires switches the cost (with its alterations) for the
+  /// rest of the horizon. The plan then prepares for a switch it can see coming (a timed stance change, a foot
+  /// about to reach its target) instead of meeting the new cost unprepared. False plans the whole horizon in
+  /// the active cost, as the seed's Algorithm II does.
+  bool predict_transitions = true;
+  /// Rollouts integrate every knot interval in equal substeps no longer than this (seconds), the control held;
+  /// finite differences take one substep at the knot and compose its Jacobians over the interval
+  /// (A = As^n, B = (I + As + ... + As^(n-1)) Bs). Long steps of explicit Euler through soft contacts
+  /// mispredict single support; substeps buy the accuracy of short steps for about 40 % more time per
+  /// iteration. 0 (the default): one step per interval. BENCHMARKS.md has what each choice measured.
+  double max_substep = 0;
+  /// Sweeps (backward pass and line search) per iteration, while each improves: the sweeps after the first
+  /// reuse the first's dynamics and residual Jacobians and recompute only the cost derivatives at the new
+  /// nominal, so a sweep costs a line search, not the finite differences.
+  int sweeps = 1;
 };
 
 /// What one iteration did and how long each phase took.
@@ -66,7 +83,10 @@ struct IterationReport {
   double rollout_ms = 0, derivatives_ms = 0, backward_ms = 0, line_search_ms = 0, total_ms = 0;
   bool backward_failed = false;  ///< no regularization up to mu_max made Quu positive definite
   int backward_attempts = 0;     ///< backward passes run (each failure raises mu and tries again)
+  int sweeps = 0;                ///< backward pass and line search rounds run
   bool warm_start_feedback = false;  ///< the warm start with the previous policy's feedback was the cheaper
+  int predicted_switch_knot = 0;     ///< first knot of the followed trajectory in another cost; 0 for none
+  int predicted_cost = -1;           ///< the cost at the last knot of the followed trajectory
 };
 
 /// One planning model, one behavior library, a thread pool, and the warm start between iterations.
@@ -82,7 +102,8 @@ class IlqgPlanner {
   IlqgPlanner& operator=(const IlqgPlanner&) = delete;
 
   /// One iLQG iteration from `state` under `snapshot`: warm-started rollout, derivatives of every knot in
-  /// parallel, backward pass, parallel line search. Updates policy().
+  /// parallel, backward pass, parallel line search. Updates policy(). Throws std::invalid_argument when
+  /// `snapshot` does not fit the library (weights of every cost's terms, the parameter vector, the cost index).
   IterationReport Iterate(const State& state, const CostSnapshot& snapshot);
 
   /// The newest policy (from the last Iterate).
@@ -109,22 +130,25 @@ class IlqgPlanner {
   IlqgPlanner(const mjModel* model, const BehaviorLibrary& library, const IlqgOptions& options,
               std::vector<int> ids);
 
-  void LoadKnotIntoData(const Trajectory& trajectory, int knot, const CostSnapshot& snapshot, mjData* d) const;
-  void SetUserdata(const CostSnapshot& snapshot, double time, mjData* d) const;
+  void LoadKnotIntoData(const Trajectory& trajectory, int knot, mjData* d) const;
+  void SetUserdata(const CostState& cost_state, mjData* d) const;
   // Rolls out from `state`; control(i, d, ctrl) chooses the control of step i.
   template <typename ControlLaw>
   void Rollout(Worker& worker, const State& state, const CostSnapshot& snapshot, ControlLaw control,
                Trajectory* trajectory) const;
-  void FiniteDifference(Worker& worker, int knot, const CostSnapshot& snapshot);
+  void FiniteDifference(Worker& worker, int knot);
   void InterpolateSkippedKnots();
   void CostDerivativesAt(Worker& worker, int knot, const CostSnapshot& snapshot);
+  void SaveCostState(const CostState& cost_state, const mjData* d, int knot, Trajectory* trajectory) const;
 
   const mjModel* model_;
   const BehaviorLibrary& library_;
   const IlqgOptions options_;
   std::vector<int> ids_;
   std::vector<double> steps_;
-  int ndx_, nu_, nr_, residual_address_;
+  std::vector<int> substeps_;         // per interval: how many substeps
+  std::vector<double> substep_;       // per interval: the substep (steps_[i] / substeps_[i])
+  int ndx_, nu_, nr_, np_, residual_address_;
   ThreadPool pool_;
   std::vector<std::unique_ptr<Worker>> workers_;
 
@@ -134,6 +158,7 @@ class IlqgPlanner {
   bool have_policy_ = false;
   double mu_;
   std::vector<double> warm_k_;
+  std::vector<double> gains_;  // feedback gains of the newest policy, knots x nu x ndx
   std::vector<double> ctrl_lower_, ctrl_upper_;
   // The local LQ model, one slot per knot.
   std::vector<double> A_, B_, lx_, lu_, lxx_, luu_, lux_;

@@ -1,0 +1,72 @@
+#include "runtime/sim/state_trace.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace hmpc {
+namespace {
+
+// 1 when a geom of `body` is in contact with a geom of another body.
+double Touches(const mjModel* m, const mjData* d, int body) {
+  if (body < 0) return 0;
+  for (int i = 0; i < d->ncon; i++) {
+    const int b1 = m->geom_bodyid[d->contact[i].geom1], b2 = m->geom_bodyid[d->contact[i].geom2];
+    if ((b1 == body) != (b2 == body)) return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+StateTrace::StateTrace(const mjModel* m, double seconds, double interval)
+    : model_(m),
+      interval_(interval),
+      torso_(mj_name2id(m, mjOBJ_BODY, "torso")),
+      right_foot_(mj_name2id(m, mjOBJ_BODY, "right_foot")),
+      left_foot_(mj_name2id(m, mjOBJ_BODY, "left_foot")) {
+  const size_t capacity = static_cast<size_t>(std::ceil(seconds / interval)) + 2;
+  rows_.resize(capacity * kColumns);
+  costs_.resize(capacity);
+}
+
+void StateTrace::Record(const mjData* d, int cost) {
+  if (next_ >= 0 && d->time < next_ - 1e-9) return;
+  if (count_ >= costs_.size()) return;
+  next_ = (next_ < 0 ? d->time : next_) + interval_;
+  double* row = rows_.data() + count_ * kColumns;
+  const int root = torso_ >= 0 ? torso_ : 1;
+  row[0] = d->time;
+  row[1] = d->xpos[3 * root + 2];
+  for (int k = 0; k < 3; k++) row[2 + k] = d->subtree_com[3 * root + k];
+  for (int k = 0; k < 3; k++) row[5 + k] = right_foot_ >= 0 ? d->xpos[3 * right_foot_ + k] : 0;
+  for (int k = 0; k < 3; k++) row[8 + k] = left_foot_ >= 0 ? d->xpos[3 * left_foot_ + k] : 0;
+  row[11] = Touches(model_, d, right_foot_);
+  row[12] = Touches(model_, d, left_foot_);
+  // Heading of the torso in the ground plane (degrees from +x).
+  row[13] = std::atan2(d->xmat[9 * root + 3], d->xmat[9 * root + 0]) * 180 / M_PI;
+  row[14] = d->ncon;
+  costs_[count_] = cost;
+  count_++;
+}
+
+bool StateTrace::Write(const std::string& path, const std::vector<std::string>& cost_names, std::string* error) const {
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) {
+    *error = "cannot write the trace '" + path + "'";
+    return false;
+  }
+  std::fprintf(f, "time,cost,torso_z,com_x,com_y,com_z,right_foot_x,right_foot_y,right_foot_z,left_foot_x,left_foot_y,"
+                  "left_foot_z,right_foot_contact,left_foot_contact,heading_deg,contacts\n");
+  for (size_t i = 0; i < count_; i++) {
+    const double* row = rows_.data() + i * kColumns;
+    const int c = costs_[i];
+    std::fprintf(f, "%.3f,%s", row[0], c >= 0 && c < static_cast<int>(cost_names.size()) ? cost_names[c].c_str() : "?");
+    for (int k = 1; k < kColumns; k++) std::fprintf(f, ",%.4f", row[k]);
+    std::fprintf(f, "\n");
+  }
+  const bool ok = std::fclose(f) == 0;
+  if (!ok) *error = "cannot write the trace '" + path + "'";
+  return ok;
+}
+
+}  // namespace hmpc

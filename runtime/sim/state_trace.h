@@ -1,0 +1,32 @@
+// A trace of a closed-loop run for people and plots: every `interval` seconds of sim time, the active cost and
+// where the robot's body, centre of mass and feet are, and which feet touch the ground.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <string>
+#include <vector>
+
+namespace hmpc {
+
+class StateTrace {
+ public:
+  /// Rows for `seconds` of sim time are allocated here, so that Record never allocates (it runs at 1 kHz).
+  StateTrace(const mjModel* m, double seconds, double interval);
+  /// Records a row when `interval` has passed since the last; `cost` is the active cost's index.
+  void Record(const mjData* d, int cost);
+  /// Writes the rows as CSV with a header; false and why when the file cannot be written.
+  bool Write(const std::string& path, const std::vector<std::string>& cost_names, std::string* error) const;
+
+ private:
+  static constexpr int kColumns = 15;
+  const mjModel* model_;
+  double interval_;
+  double next_ = -1;
+  int torso_, right_foot_, left_foot_;
+  std::vector<double> rows_;  // kColumns values per row
+  std::vector<int> costs_;
+  size_t count_ = 0;
+};
+
+}  // namespace hmpc
