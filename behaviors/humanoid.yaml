@@ -161,7 +161,7 @@ classes:
       swing_height:
         residual: right_foot_centre.z - left_foot_centre.z - swing_lift * shuffle_clearance
         norm: {type: smooth_abs, a: 0.05}
-        weight: 10
+        weight: 30
       # The swing foot stays beside the stance foot (the hips' width to its right), ready to land.
       swing_beside: {residual: (right_foot_centre - left_foot_centre + shuffle_width * lateral).xy, norm: {type: smooth_abs, a: 0.05}, weight: 20}
     transitions:
@@ -179,7 +179,7 @@ classes:
       swing_height:
         residual: left_foot_centre.z - right_foot_centre.z - swing_lift * shuffle_clearance
         norm: {type: smooth_abs, a: 0.05}
-        weight: 10
+        weight: 30
       # The swing foot stays beside the stance foot (the hips' width to its left), ready to land.
       swing_beside: {residual: (left_foot_centre - right_foot_centre - shuffle_width * lateral).xy, norm: {type: smooth_abs, a: 0.05}, weight: 20}
     transitions:

@@ -144,6 +144,7 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
   }
   const Scenario* scenario = FindScenario(scenario_name);
   if (!scenario) throw UsageError("plan: unknown scenario '" + scenario_name + "'");
+  ApplyScenarioPlanner(*scenario, &options.planner);
   std::string error;
   const SelectedBehaviors behaviors = SelectBehaviors(scenario->library, behaviors_file, &error);
   if (!behaviors.library) {

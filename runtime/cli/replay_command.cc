@@ -100,6 +100,7 @@ int ReplayCommand(const std::vector<std::string>& args) {
     std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());
     return 1;
   }
+  ApplyScenarioPlanner(*scenario, &options.planner);  // the planner of the logged run
   std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(*behaviors.library, options, &error);
   if (!system) {
     std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());

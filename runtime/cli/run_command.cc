@@ -47,6 +47,7 @@ int RunCommand(const std::vector<std::string>& args) {
   std::string behaviors_file, start_cost, trace_file;
   std::vector<AgentCommand> extra_commands;
   std::vector<Push> pushes;
+  ApplyScenarioPlanner(*setup, &system_options.planner);
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (a == "--lockstep") {

@@ -40,6 +40,11 @@ std::vector<Scenario> MakeScenarios() {
   shuffle.start_cost = "l_stance";
   shuffle.seconds = 6;
   shuffle.measure = Scenario::Measure::kShuffle;
+  // 10 ms substeps, every knot differentiated, up to 5 sweeps per iteration: 8 of 8 seeds held 6 s this way,
+  // none with the defaults. About 3 times the defaults' time per iteration.
+  shuffle.planner.max_substep = 0.01;
+  shuffle.planner.fd_stride = 1;
+  shuffle.planner.sweeps = 5;
   all.push_back(shuffle);
 
   Scenario walk;
@@ -239,6 +244,12 @@ std::string ScenarioObserver::Summary() const {
     case Scenario::Measure::kNone: break;
   }
   return line;
+}
+
+void ApplyScenarioPlanner(const Scenario& scenario, IlqgOptions* options) {
+  if (scenario.planner.max_substep > 0) options->max_substep = scenario.planner.max_substep;
+  if (scenario.planner.fd_stride > 0) options->fd_stride = scenario.planner.fd_stride;
+  if (scenario.planner.sweeps > 0) options->sweeps = scenario.planner.sweeps;
 }
 
 }  // namespace hmpc

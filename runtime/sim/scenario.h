@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "runtime/agent/agent_command.h"
+#include "runtime/planner/ilqg/ilqg_planner.h"
 #include "runtime/sim/closed_loop_system.h"
 #include "runtime/util/json_writer.h"
 
@@ -28,7 +29,17 @@ struct Scenario {
   /// The operator's input at the start: weights raised, targets set. Applied before the first iteration.
   std::vector<AgentCommand> commands;
   std::vector<double> target;  ///< the target the measure refers to (goal, look-at point, hand target)
+  /// Planner settings the scenario needs beyond IlqgOptions' defaults (0 keeps the default). Single support
+  /// held only with 10 ms dynamics and more optimization per cycle (BENCHMARKS.md, the shuffle's second round).
+  struct PlannerSettings {
+    double max_substep = 0;
+    int fd_stride = 0;
+    int sweeps = 0;
+  } planner;
 };
+
+/// Applies scenario.planner to `options` (the fields it sets; command-line options applied after override it).
+void ApplyScenarioPlanner(const Scenario& scenario, IlqgOptions* options);
 
 /// Every scenario, in the order `hmpc help` lists them.
 const std::vector<Scenario>& Scenarios();
