@@ -31,10 +31,6 @@ bool TransitionFires(const TransitionDefinition& transition, double measure, dou
   return transition.below ? measure < transition.threshold : measure > transition.threshold;
 }
 
-}  // namespace hmpc
-
-namespace hmpc {
-
 FiredTransition FireFirstTransition(const mjModel* m, mjData* d, const BehaviorLibrary& library, const int* ids,
                                     CostState* cost_state, double* condition) {
   FiredTransition fired;
@@ -65,13 +61,6 @@ FiredTransition FireFirstTransition(const mjModel* m, mjData* d, const BehaviorL
     return fired;
   }
   return fired;
-}
-
-bool HasStateConditions(const CostDefinition& cost) {
-  for (const TransitionDefinition& t : cost.transitions) {
-    if (t.condition_dim > 0) return true;
-  }
-  return false;
 }
 
 }  // namespace hmpc

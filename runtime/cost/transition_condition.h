@@ -30,7 +30,4 @@ struct FiredTransition {
 FiredTransition FireFirstTransition(const mjModel* m, mjData* d, const BehaviorLibrary& library, const int* ids,
                                     CostState* cost_state, double* condition);
 
-/// True when `cost` has a transition whose condition is evaluated on the state (not on the dwell time alone).
-bool HasStateConditions(const CostDefinition& cost);
-
 }  // namespace hmpc
