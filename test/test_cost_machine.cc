@@ -237,21 +237,6 @@ TEST_CASE("agent: switches are recorded, weight changes wait a cycle after a tra
 }  // namespace hmpc
 
 namespace hmpc {
-namespace {
-
-CostSnapshot DefaultSnapshot(const BehaviorLibrary& library, int cost, double entered) {
-  CostSnapshot snapshot;
-  snapshot.cost_index = cost;
-  snapshot.cost_entered_time = entered;
-  snapshot.parameters = library.DefaultParameters();
-  for (const CostDefinition& c : library.costs) {
-    snapshot.weights.emplace_back();
-    for (const TermDefinition& t : c.terms) snapshot.weights.back().push_back(t.weight);
-  }
-  return snapshot;
-}
-
-}  // namespace
 
 TEST_CASE("planner: the horizon crosses the transitions the cost machine would take, with their alterations",
           "[machine][ilqg]") {
@@ -266,7 +251,7 @@ TEST_CASE("planner: the horizon crosses the transitions the cost machine would t
   REQUIRE(planner);
   f.state.qpos[0] = 0.3;
   // Entered x at -0.02: x's 0.1 s run out at 0.08 s of the horizon, y's 0.2 s at 0.28 s.
-  const CostSnapshot snapshot = DefaultSnapshot(f.library(), f.Cost("x"), -0.02);
+  const CostSnapshot snapshot = test::DefaultSnapshot(f.library(), f.Cost("x"), -0.02);
   const IterationReport report = planner->Iterate(f.state, snapshot);
   const Trajectory& tr = planner->nominal();
   int first_y = -1, back_to_x = -1;

@@ -46,13 +46,7 @@ OfflineResult Optimize(const char* xml, const BehaviorLibrary& library, const st
   state.Allocate(model.get());
   state.qpos = qpos0;
   state.qvel = qvel0;
-  CostSnapshot snapshot;
-  snapshot.cost_index = 0;
-  snapshot.parameters = library.DefaultParameters();
-  for (const CostDefinition& cost : library.costs) {
-    snapshot.weights.emplace_back();
-    for (const TermDefinition& t : cost.terms) snapshot.weights.back().push_back(t.weight);
-  }
+  const CostSnapshot snapshot = test::DefaultSnapshot(library, 0);
   OfflineResult result{};
   result.improved = 0;
   for (int i = 0; i < iterations; i++) {

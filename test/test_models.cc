@@ -129,6 +129,18 @@ const BehaviorLibrary& CartPoleLibrary() {
   return library;
 }
 
+CostSnapshot DefaultSnapshot(const BehaviorLibrary& library, int cost, double entered) {
+  CostSnapshot snapshot;
+  snapshot.cost_index = cost;
+  snapshot.cost_entered_time = entered;
+  snapshot.parameters = library.DefaultParameters();
+  for (const CostDefinition& c : library.costs) {
+    snapshot.weights.emplace_back();
+    for (const TermDefinition& t : c.terms) snapshot.weights.back().push_back(t.weight);
+  }
+  return snapshot;
+}
+
 const BehaviorLibrary& CompiledLibrary(const std::string& name) {
   for (const BehaviorLibrary* library : CompiledBehaviors()) {
     if (library->name == name) return *library;

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "runtime/cost/behavior_library.h"
+#include "runtime/cost/cost_snapshot.h"
 
 namespace hmpc {
 namespace test {
@@ -19,6 +20,10 @@ extern const char* const kCartPoleXml;
 /// Swing-up costs: residuals of the angle from upright (cosine and sine), velocities and controls, quadratic norms.
 const BehaviorLibrary& PendulumLibrary();
 const BehaviorLibrary& CartPoleLibrary();
+
+/// A planning snapshot of `library` in cost `cost` (entered at `entered`) with the declared weights of every
+/// cost and the default parameters.
+CostSnapshot DefaultSnapshot(const BehaviorLibrary& library, int cost, double entered = 0);
 
 /// The library compiled into the program from behaviors/NAME.yaml; fails the test when there is none.
 const BehaviorLibrary& CompiledLibrary(const std::string& name);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "runtime/sim/ground_contact.h"
+
 namespace hmpc {
 namespace {
 
@@ -101,15 +103,6 @@ std::vector<Scenario> MakeScenarios() {
   return all;
 }
 
-// Whether a geom of body `body` touches the floor (a geom of the world body).
-bool Touches(const mjModel* m, const mjData* d, int body) {
-  for (int i = 0; i < d->ncon; i++) {
-    const int b1 = m->geom_bodyid[d->contact[i].geom1], b2 = m->geom_bodyid[d->contact[i].geom2];
-    if ((b1 == body && b2 == 0) || (b2 == body && b1 == 0)) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 const std::vector<Scenario>& Scenarios() {
@@ -182,7 +175,7 @@ void ScenarioObserver::Observe(const mjData* d) {
       if (stand_time_ < 0 && d->xpos[3 * torso_ + 2] > 1.15) stand_time_ = elapsed;
       break;
     case Scenario::Measure::kShuffle: {
-      const bool right = Touches(model_, d, right_foot_), left = Touches(model_, d, left_foot_);
+      const bool right = TouchesGround(model_, d, right_foot_), left = TouchesGround(model_, d, left_foot_);
       const int support = right && !left ? 1 : left && !right ? 2 : 0;
       if (support != support_) {
         support_ = support;

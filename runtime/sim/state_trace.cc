@@ -3,20 +3,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "runtime/sim/ground_contact.h"
+
 namespace hmpc {
-namespace {
-
-// 1 when a geom of `body` is in contact with a geom of another body.
-double Touches(const mjModel* m, const mjData* d, int body) {
-  if (body < 0) return 0;
-  for (int i = 0; i < d->ncon; i++) {
-    const int b1 = m->geom_bodyid[d->contact[i].geom1], b2 = m->geom_bodyid[d->contact[i].geom2];
-    if ((b1 == body) != (b2 == body)) return 1;
-  }
-  return 0;
-}
-
-}  // namespace
 
 StateTrace::StateTrace(const mjModel* m, double seconds, double interval)
     : model_(m),
@@ -40,8 +29,8 @@ void StateTrace::Record(const mjData* d, int cost) {
   for (int k = 0; k < 3; k++) row[2 + k] = d->subtree_com[3 * root + k];
   for (int k = 0; k < 3; k++) row[5 + k] = right_foot_ >= 0 ? d->xpos[3 * right_foot_ + k] : 0;
   for (int k = 0; k < 3; k++) row[8 + k] = left_foot_ >= 0 ? d->xpos[3 * left_foot_ + k] : 0;
-  row[11] = Touches(model_, d, right_foot_);
-  row[12] = Touches(model_, d, left_foot_);
+  row[11] = TouchesGround(model_, d, right_foot_);
+  row[12] = TouchesGround(model_, d, left_foot_);
   // Heading of the torso in the ground plane (degrees from +x).
   row[13] = std::atan2(d->xmat[9 * root + 3], d->xmat[9 * root + 0]) * 180 / M_PI;
   row[14] = d->ncon;

@@ -1,5 +1,5 @@
 // A trace of a closed-loop run for people and plots: every `interval` seconds of sim time, the active cost and
-// where the robot's body, centre of mass and feet are, and which feet touch the ground.
+// where the robot's body, centre of mass and feet are, and which feet touch the ground (TouchesGround).
 #pragma once
 
 #include <mujoco/mujoco.h>
