@@ -15,12 +15,24 @@ struct OfflineResult {
   double first_cost;
   std::vector<double> final_qpos, final_qvel;
   int improved;
+  int sweeps;                // over all iterations
+  int line_search_rollouts;  // over all iterations
+  bool rollouts_as_batched;  // every iteration rolled out what line_search_batch allows (see the test below)
+};
+
+// The IlqgOptions a test changes from these problems' defaults.
+struct Settings {
+  double terminal_scale = 1;
+  double max_substep = 0;
+  int sweeps = 1;
+  int line_search_batch = 0;
+  int threads = 2;
 };
 
 // Iterates from (qpos0, qvel0) until `iterations`; a small initial velocity breaks the symmetry of hanging still.
 OfflineResult Optimize(const char* xml, const BehaviorLibrary& library, const std::vector<double>& qpos0,
                        const std::vector<double>& qvel0, int knots, double horizon, int iterations,
-                       double terminal_scale = 1, double max_substep = 0, int sweeps = 1) {
+                       const Settings& settings = Settings()) {
   const std::string path = test::WriteTemporaryModel("model.xml", xml);
   std::string error;
   PlanningModelOptions planning;
@@ -32,10 +44,11 @@ OfflineResult Optimize(const char* xml, const BehaviorLibrary& library, const st
   options.schedule.knots = knots;
   options.schedule.horizon = horizon;
   options.schedule.first_step = 0;  // uniform steps
-  options.threads = 2;
-  options.terminal_scale = terminal_scale;
-  options.max_substep = max_substep;
-  options.sweeps = sweeps;
+  options.threads = settings.threads;
+  options.terminal_scale = settings.terminal_scale;
+  options.max_substep = settings.max_substep;
+  options.sweeps = settings.sweeps;
+  options.line_search_batch = settings.line_search_batch;
   // The regularization floor is scaled for the humanoid's costs; these small problems want a smaller one.
   options.mu_min = 1e-6;
   options.mu_initial = 1e-4;
@@ -48,12 +61,21 @@ OfflineResult Optimize(const char* xml, const BehaviorLibrary& library, const st
   state.qvel = qvel0;
   const CostSnapshot snapshot = test::DefaultSnapshot(library, 0);
   OfflineResult result{};
-  result.improved = 0;
+  result.rollouts_as_batched = true;
+  const int steps = static_cast<int>(options.line_search.size());
+  const int batch = settings.line_search_batch > 0 ? settings.line_search_batch : steps;
   for (int i = 0; i < iterations; i++) {
     const IterationReport report = planner->Iterate(state, snapshot);
     if (i == 0) result.first_cost = report.cost_before;
     result.improved += report.improved;
     result.final_cost = report.cost_after;
+    result.sweeps += report.sweeps;
+    result.line_search_rollouts += report.line_search_rollouts;
+    // The first sweep rolls out whole batches until one has an acceptable step (all of them at most); every
+    // later sweep rolls out the first batch only.
+    const int later = report.sweeps - 1;
+    const int first = report.line_search_rollouts - later * batch;
+    result.rollouts_as_batched &= later >= 0 && first >= batch && first <= steps && first % batch == 0;
   }
   const Trajectory& tr = planner->nominal();
   const int T = tr.knots;
@@ -73,7 +95,7 @@ TEST_CASE("iLQG swings a torque-limited pendulum up", "[ilqg]") {
 TEST_CASE("iLQG with substeps and composed Jacobians swings the pendulum up too", "[ilqg][substep]") {
   // 0.02 s knot intervals, each rolled out as four 5 ms substeps.
   const OfflineResult r =
-      Optimize(test::kPendulumXml, test::PendulumLibrary(), {0.0}, {0.1}, 201, 4.0, 200, 1, 0.005);
+      Optimize(test::kPendulumXml, test::PendulumLibrary(), {0.0}, {0.1}, 201, 4.0, 200, Settings{1, 0.005});
   INFO("first cost " << r.first_cost << " final cost " << r.final_cost);
   CHECK(std::fabs(std::remainder(r.final_qpos[0], 2 * M_PI)) > M_PI - 0.05);
   CHECK(std::fabs(r.final_qvel[0]) < 0.2);
@@ -85,15 +107,41 @@ TEST_CASE("iLQG: later sweeps of an iteration only lower the cost its first swee
   // they lower the cost.
   const OfflineResult one = Optimize(test::kPendulumXml, test::PendulumLibrary(), {0.0}, {0.1}, 101, 2.0, 1);
   const OfflineResult four =
-      Optimize(test::kPendulumXml, test::PendulumLibrary(), {0.0}, {0.1}, 101, 2.0, 1, 1, 0, 4);
+      Optimize(test::kPendulumXml, test::PendulumLibrary(), {0.0}, {0.1}, 101, 2.0, 1, Settings{1, 0, 4});
   CHECK(four.first_cost == one.first_cost);
   CHECK(one.improved == 1);
   CHECK(four.final_cost < one.final_cost);
 }
 
+TEST_CASE("iLQG: a batched line search stops at the first batch with an acceptable step", "[ilqg]") {
+  // Two steps at a time out of six, three sweeps an iteration: far fewer rollouts than all six each sweep,
+  // the same result on one thread as on two, and the pendulum still swings up.
+  Settings batched;
+  batched.sweeps = 3;
+  batched.line_search_batch = 2;
+  const OfflineResult two = Optimize(test::kPendulumXml, test::PendulumLibrary(), {0.0}, {0.1}, 201, 4.0, 200, batched);
+  batched.threads = 1;
+  const OfflineResult one = Optimize(test::kPendulumXml, test::PendulumLibrary(), {0.0}, {0.1}, 201, 4.0, 200, batched);
+  INFO("sweeps " << two.sweeps << " rollouts " << two.line_search_rollouts << " final cost " << two.final_cost);
+  CHECK(two.rollouts_as_batched);
+  CHECK(two.line_search_rollouts < 6 * two.sweeps / 2);
+  CHECK(one.final_cost == two.final_cost);
+  CHECK(one.final_qpos == two.final_qpos);
+  CHECK(std::fabs(std::remainder(two.final_qpos[0], 2 * M_PI)) > M_PI - 0.05);
+  CHECK(std::fabs(two.final_qvel[0]) < 0.2);
+  CHECK(two.final_cost < 0.6 * two.first_cost);
+
+  // Unbatched, every sweep rolls out all six.
+  Settings all;
+  all.sweeps = 3;
+  const OfflineResult unbatched = Optimize(test::kPendulumXml, test::PendulumLibrary(), {0.0}, {0.1}, 101, 2.0, 5, all);
+  CHECK(unbatched.rollouts_as_batched);
+  CHECK(unbatched.line_search_rollouts == 6 * unbatched.sweeps);
+}
+
 TEST_CASE("iLQG swings a cart-pole up from rest", "[ilqg]") {
   const OfflineResult r =
-      Optimize(test::kCartPoleXml, test::CartPoleLibrary(), {0.0, M_PI}, {0.0, 0.1}, 201, 4.0, 200, 50);
+      Optimize(test::kCartPoleXml, test::CartPoleLibrary(), {0.0, M_PI}, {0.0, 0.1}, 201, 4.0, 200, Settings{50});
   INFO("first cost " << r.first_cost << " final cost " << r.final_cost);
   const double pole = std::remainder(r.final_qpos[1], 2 * M_PI);
   CHECK(std::fabs(pole) < 0.05);

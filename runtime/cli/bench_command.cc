@@ -77,6 +77,8 @@ int BenchCommand(const std::vector<std::string>& args) {
       options.planner.schedule.horizon = cursor.Number(a, 0.01, 100);
     } else if (a == "--sweeps") {
       options.planner.sweeps = cursor.Integer(a, 1, 20);
+    } else if (a == "--ls-batch") {
+      options.planner.line_search_batch = cursor.Integer(a, 0, 100);
     } else if (a == "--substep") {
       options.planner.max_substep = cursor.Number(a, 0, 1);
     } else if (a == "--fd-stride") {
@@ -88,7 +90,7 @@ int BenchCommand(const std::vector<std::string>& args) {
     } else if (a == "--model") {
       options.robot_model = cursor.Value(a);
     } else {
-      cursor.Unknown(a, {"--threads", "--knots", "--horizon", "--fd-stride", "--sweeps", "--substep", "--passes", "--json", "--model"});
+      cursor.Unknown(a, {"--threads", "--knots", "--horizon", "--fd-stride", "--sweeps", "--ls-batch", "--substep", "--passes", "--json", "--model"});
     }
   }
 
@@ -132,6 +134,7 @@ int BenchCommand(const std::vector<std::string>& args) {
   const std::vector<IterationRecord> records = agent.IterationRecords();
   std::vector<double> total, rollout, derivatives, backward, line_search;
   int improved = 0;
+  double sweeps = 0, line_search_rollouts = 0;
   for (size_t i = first; i < records.size(); i++) {
     const IterationReport& r = records[i].report;
     total.push_back(r.total_ms);
@@ -140,7 +143,10 @@ int BenchCommand(const std::vector<std::string>& args) {
     backward.push_back(r.backward_ms);
     line_search.push_back(r.line_search_ms);
     improved += r.improved;
+    sweeps += r.sweeps;
+    line_search_rollouts += r.line_search_rollouts;
   }
+  const double per_iteration = total.empty() ? 1.0 : static_cast<double>(total.size());
 
   // mj_step on the simulated robot's model and on the planning model (first knot step), standing.
   const mjModel* sim_model = system->robot->model();
@@ -187,6 +193,8 @@ int BenchCommand(const std::vector<std::string>& args) {
         .Add("horizon_s", options.planner.schedule.horizon)
         .Add("iterations", static_cast<int>(total.size()))
         .Add("improved_fraction", total.empty() ? 0.0 : static_cast<double>(improved) / total.size())
+        .Add("sweeps_per_iteration", sweeps / per_iteration)
+        .Add("line_search_rollouts_per_iteration", line_search_rollouts / per_iteration)
         .Add("iteration_ms", Spread(total))
         .Add("phase_median_ms", phases)
         .Add("derivatives_ms", Spread(derivatives))
@@ -209,7 +217,8 @@ int BenchCommand(const std::vector<std::string>& args) {
                 Median(derivatives), planner.differentiated_knots(), options.planner.schedule.knots, Median(fd_floor),
                 Median(derivatives) / Median(fd_floor));
     std::printf("  backward pass  median %6.2f ms\n", Median(backward));
-    std::printf("  line search    median %6.2f ms\n", Median(line_search));
+    std::printf("  line search    median %6.2f ms  (%.1f sweeps, %.1f rollouts per iteration)\n", Median(line_search),
+                sweeps / per_iteration, line_search_rollouts / per_iteration);
     std::printf("  improved       %d of %zu iterations\n", improved, total.size());
     std::printf("  mj_step        %6.1f us (robot, 1 kHz)   %6.1f us (planning model, first knot)\n",
                 Median(step_us), Median(plan_step_us));

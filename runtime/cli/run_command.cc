@@ -91,6 +91,8 @@ int RunCommand(const std::vector<std::string>& args) {
       system_options.planner.schedule.knots = cursor.Integer(a, 3, 200);
     } else if (a == "--sweeps") {
       system_options.planner.sweeps = cursor.Integer(a, 1, 20);
+    } else if (a == "--ls-batch") {
+      system_options.planner.line_search_batch = cursor.Integer(a, 0, 100);
     } else if (a == "--substep") {
       system_options.planner.max_substep = cursor.Number(a, 0, 1);
     } else if (a == "--fd-stride") {
@@ -140,7 +142,7 @@ int RunCommand(const std::vector<std::string>& args) {
       extra_commands.push_back(c);
     } else {
       cursor.Unknown(a, {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
-                         "--threads", "--plan-ms", "--progress", "--knots", "--fd-stride", "--sweeps", "--substep", "--horizon", "--model", "--behaviors", "--cost", "--weight",
+                         "--threads", "--plan-ms", "--progress", "--knots", "--fd-stride", "--sweeps", "--ls-batch", "--substep", "--horizon", "--model", "--behaviors", "--cost", "--weight",
                          "--param", "--trace", "--no-predict"});
     }
   }

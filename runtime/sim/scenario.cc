@@ -243,6 +243,7 @@ void ApplyScenarioPlanner(const Scenario& scenario, IlqgOptions* options) {
   if (scenario.planner.max_substep > 0) options->max_substep = scenario.planner.max_substep;
   if (scenario.planner.fd_stride > 0) options->fd_stride = scenario.planner.fd_stride;
   if (scenario.planner.sweeps > 0) options->sweeps = scenario.planner.sweeps;
+  if (scenario.planner.line_search_batch > 0) options->line_search_batch = scenario.planner.line_search_batch;
 }
 
 }  // namespace hmpc

@@ -35,6 +35,7 @@ struct Scenario {
     double max_substep = 0;
     int fd_stride = 0;
     int sweeps = 0;
+    int line_search_batch = 0;
   } planner;
 };
 

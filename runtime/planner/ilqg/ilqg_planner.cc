@@ -431,33 +431,40 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
     report.clamped_controls = backward.clamped_controls;
     warm_k_ = backward.k;
     const int alphas = static_cast<int>(options_.line_search.size());
-    pool_.ParallelFor(alphas, [&](int a, int worker) {
-      Worker& w = *workers_[worker];
-      const double alpha = options_.line_search[a];
-      Rollout(w, state, snapshot,
-              [&](int i, const mjData* d, double* u) {
-                w.evaluator.StateDifference(d->qpos, d->qvel, d->act, nominal_.qpos.data() + i * nominal_.nq,
-                                            nominal_.qvel.data() + i * nominal_.nv,
-                                            nominal_.act.data() + i * nominal_.na, w.dx.data());
-                const double* K = gains.data() + static_cast<size_t>(i) * nu_ * ndx_;
-                for (int r = 0; r < nu_; r++) {
-                  double v = nominal_.ctrl[i * nu_ + r] + alpha * backward.k[i * nu_ + r];
-                  for (int c = 0; c < ndx_; c++) v += K[r * ndx_ + c] * w.dx[c];
-                  u[r] = v;
-                }
-              },
-              &candidates_[a]);
-    });
+    const int batch = options_.line_search_batch > 0 ? std::min(options_.line_search_batch, alphas) : alphas;
     auto expected = [&](double alpha) {
       return -(alpha * backward.expected_linear + alpha * alpha * backward.expected_quadratic);
     };
     int best = -1;
-    for (int a = 0; a < alphas; a++) {
-      const Trajectory& c = candidates_[a];
-      const double actual = nominal_.total_cost - c.total_cost;
-      if (c.diverged || !(actual > 0)) continue;
-      if (actual < options_.min_reduction_ratio * expected(options_.line_search[a])) continue;
-      if (best < 0 || c.total_cost < candidates_[best].total_cost) best = a;
+    // A later sweep only refines what the first found: it tries the first batch and no smaller steps.
+    const int tried = pass > 0 && batch < alphas ? batch : alphas;
+    for (int first = 0; first < tried && best < 0; first += batch) {
+      const int count = std::min(batch, tried - first);
+      pool_.ParallelFor(count, [&](int b, int worker) {
+        Worker& w = *workers_[worker];
+        const double alpha = options_.line_search[first + b];
+        Rollout(w, state, snapshot,
+                [&](int i, const mjData* d, double* u) {
+                  w.evaluator.StateDifference(d->qpos, d->qvel, d->act, nominal_.qpos.data() + i * nominal_.nq,
+                                              nominal_.qvel.data() + i * nominal_.nv,
+                                              nominal_.act.data() + i * nominal_.na, w.dx.data());
+                  const double* K = gains.data() + static_cast<size_t>(i) * nu_ * ndx_;
+                  for (int r = 0; r < nu_; r++) {
+                    double v = nominal_.ctrl[i * nu_ + r] + alpha * backward.k[i * nu_ + r];
+                    for (int c = 0; c < ndx_; c++) v += K[r * ndx_ + c] * w.dx[c];
+                    u[r] = v;
+                  }
+                },
+                &candidates_[first + b]);
+      });
+      report.line_search_rollouts += count;
+      for (int a = first; a < first + count; a++) {
+        const Trajectory& c = candidates_[a];
+        const double actual = nominal_.total_cost - c.total_cost;
+        if (c.diverged || !(actual > 0)) continue;
+        if (actual < options_.min_reduction_ratio * expected(options_.line_search[a])) continue;
+        if (best < 0 || c.total_cost < candidates_[best].total_cost) best = a;
+      }
     }
     report.sweeps++;
     if (best >= 0) {

@@ -35,6 +35,12 @@ struct IlqgOptions {
   /// at least min_reduction_ratio times the reduction the backward pass expected for it; the cheapest
   /// acceptable one is taken.
   std::vector<double> line_search = {1.0, 0.5, 0.25, 0.1, 0.03, 0.01};
+  /// Roll the steps out this many at a time, in the order listed, and stop at the first batch with an
+  /// acceptable step (the cheapest of that batch wins); the sweeps after the first try the first batch only.
+  /// Most sweeps accept one of the first two steps, so with several sweeps per iteration this saves most of
+  /// the line search. 0 rolls out every step at once. The batches do not depend on the thread count, so
+  /// results stay the same on any machine.
+  int line_search_batch = 0;
   double min_reduction_ratio = 0.0;
   double mu_initial = 1e-1;        ///< Levenberg-Marquardt regularization of Quu
   /// Floor of mu. Below it the gains grow large enough to destabilize the humanoid's stiff contacts; the
@@ -84,6 +90,7 @@ struct IterationReport {
   bool backward_failed = false;  ///< no regularization up to mu_max made Quu positive definite
   int backward_attempts = 0;     ///< backward passes run (each failure raises mu and tries again)
   int sweeps = 0;                ///< backward pass and line search rounds run
+  int line_search_rollouts = 0;  ///< line-search steps rolled out, over all sweeps
   bool warm_start_feedback = false;  ///< the warm start with the previous policy's feedback was the cheaper
   int predicted_switch_knot = 0;     ///< first knot of the followed trajectory in another cost; 0 for none
   int predicted_cost = -1;           ///< the cost at the last knot of the followed trajectory
