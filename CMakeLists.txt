@@ -81,8 +81,17 @@ list(FILTER HMPC_COMPILER_SOURCES EXCLUDE REGEX "/compiler/hmpcc_main.cc$")
 add_library(hmpc_compiler STATIC ${HMPC_COMPILER_SOURCES})
 target_link_libraries(hmpc_compiler PUBLIC hmpc_runtime yaml-cpp)
 # Where `hmpc compile` finds the headers generated code includes (overridable with HMPC_INCLUDE_DIR).
+# `hmpc compile` builds behavior libraries with the code-generation flags of the built-in behaviors: the
+# optimization level and -march decide where the compiler fuses multiply-adds, so a library built otherwise
+# computes other residuals (in the last bits) and a run with it goes differently.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" HMPC_BUILD_TYPE_UPPER)
+set(HMPC_BEHAVIOR_CODEGEN_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${HMPC_BUILD_TYPE_UPPER}}")
+if(HMPC_NATIVE_ARCH AND HMPC_HAS_MARCH_NATIVE)
+  string(APPEND HMPC_BEHAVIOR_CODEGEN_FLAGS " -march=native")
+endif()
 target_compile_definitions(hmpc_compiler PRIVATE
-  HMPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HMPC_MUJOCO_INCLUDE_DIR="${MUJOCO_INCLUDE_DIR}")
+  HMPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HMPC_MUJOCO_INCLUDE_DIR="${MUJOCO_INCLUDE_DIR}"
+  HMPC_BEHAVIOR_CODEGEN_FLAGS="${HMPC_BEHAVIOR_CODEGEN_FLAGS}")
 add_executable(hmpcc ${CMAKE_SOURCE_DIR}/compiler/hmpcc_main.cc)
 target_link_libraries(hmpcc PRIVATE hmpc_compiler)
 

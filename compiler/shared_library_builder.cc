@@ -25,6 +25,9 @@ CxxToolchain DefaultToolchain() {
     t.include_dirs.push_back(HMPC_SOURCE_DIR);
   }
   t.include_dirs.push_back(HMPC_MUJOCO_INCLUDE_DIR);
+  std::istringstream flags(HMPC_BEHAVIOR_CODEGEN_FLAGS);
+  for (std::string flag; flags >> flag;) t.codegen_flags.push_back(flag);
+  if (t.codegen_flags.empty()) t.codegen_flags.push_back("-O2");
   return t;
 }
 
@@ -95,8 +98,10 @@ std::vector<std::string> CommonFlags(const CxxToolchain& t) {
 bool BuildSharedLibrary(const CxxToolchain& toolchain, const std::string& source, const std::string& output,
                         std::string* error) {
   std::vector<std::string> argv = CommonFlags(toolchain);
-  // -O2 without -ffast-math: the residuals must match the statically compiled ones exactly.
-  for (const char* flag : {"-O2", "-fPIC", "-shared", "-DHMPC_BEHAVIOR_SHARED_LIBRARY", "-o"}) argv.push_back(flag);
+  // Without -ffast-math and for the processor hmpc was built for: a compiled spec must compute the residuals
+  // of the same spec built into hmpc bit for bit, or a run with it is a different run.
+  argv.insert(argv.end(), toolchain.codegen_flags.begin(), toolchain.codegen_flags.end());
+  for (const char* flag : {"-fPIC", "-shared", "-DHMPC_BEHAVIOR_SHARED_LIBRARY", "-o"}) argv.push_back(flag);
   argv.push_back(output);
   argv.push_back("-");
   argv.push_back("-lmujoco");

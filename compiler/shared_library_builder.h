@@ -11,6 +11,8 @@ namespace compiler {
 struct CxxToolchain {
   std::string compiler = "c++";          ///< $CXX when set
   std::vector<std::string> include_dirs;  ///< hmpc's source root (for runtime/cost/*.h) and MuJoCo's
+  /// Optimization and target flags: those hmpc's built-in behaviors were compiled with (-O2 when none).
+  std::vector<std::string> codegen_flags;
 };
 
 /// The toolchain this program was built with: $CXX or c++; the include directory from $HMPC_INCLUDE_DIR or the

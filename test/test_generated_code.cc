@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -303,45 +304,65 @@ TEST_CASE("generated code computes every quantity and operation of the language"
 }
 
 TEST_CASE("a behavior compiled to a shared library equals the compiled-in one", "[compiler][codegen]") {
-  const BehaviorLibrary& builtin = test::CompiledLibrary("stand");
-  compiler::Diagnostics diagnostics;
-  compiler::CompiledBehavior behavior;
-  REQUIRE(compiler::CompileBehaviorFile(HMPC_SOURCE_DIR "/behaviors/stand.yaml", &diagnostics, &behavior));
-  CHECK(behavior.content_hash == builtin.content_hash);
+  // Bit for bit: `hmpc compile` builds with the code-generation flags of the built-in behaviors (where the
+  // compiler fuses multiply-adds depends on them, and a run with other last bits is another run).
   const std::string dir = Directory(test::WriteTemporaryModel("unused.xml", ""));
-  const std::string path = dir + "/stand.so";
   std::string error;
-  REQUIRE(compiler::BuildSharedLibrary(compiler::DefaultToolchain(), compiler::GenerateBehaviorSource(behavior), path,
-                                       &error));
-  std::unique_ptr<LoadedBehaviorLibrary> loaded = LoadedBehaviorLibrary::Open(path, &error);
-  INFO(error);
-  REQUIRE(loaded);
-  const BehaviorLibrary& shared = loaded->library();
-  CHECK(&shared != &builtin);
-  CHECK(shared.residual != builtin.residual);
-  REQUIRE(shared.residual_dim == builtin.residual_dim);
+  for (const std::string name : {"stand", "humanoid"}) {
+    INFO(name);
+    const BehaviorLibrary& builtin = test::CompiledLibrary(name);
+    compiler::Diagnostics diagnostics;
+    compiler::CompiledBehavior behavior;
+    REQUIRE(compiler::CompileBehaviorFile(HMPC_SOURCE_DIR "/behaviors/" + name + ".yaml", &diagnostics, &behavior));
+    CHECK(behavior.content_hash == builtin.content_hash);
+    const std::string path = dir + "/" + name + ".so";
+    REQUIRE(compiler::BuildSharedLibrary(compiler::DefaultToolchain(), compiler::GenerateBehaviorSource(behavior),
+                                         path, &error));
+    std::unique_ptr<LoadedBehaviorLibrary> loaded = LoadedBehaviorLibrary::Open(path, &error);
+    INFO(error);
+    REQUIRE(loaded);
+    const BehaviorLibrary& shared = loaded->library();
+    CHECK(&shared != &builtin);
+    CHECK(shared.residual != builtin.residual);
+    REQUIRE(shared.residual_dim == builtin.residual_dim);
 
-  std::string model_path;
-  REQUIRE(ResolveModelPath(builtin.robot_model, &model_path, &error));
-  UniqueModel m1 = LoadPlanningModel(model_path, builtin, PlanningModelOptions(), &error);
-  UniqueModel m2 = LoadPlanningModel(model_path, shared, PlanningModelOptions(), &error);
-  std::vector<int> ids;
-  REQUIRE(ResolveObjects(m1.get(), builtin, &ids, &error));
-  BindResidual(m1.get(), builtin, ids);
-  BindResidual(m2.get(), shared, ids);
-  UniqueData d1(mj_makeData(m1.get())), d2(mj_makeData(m2.get()));
-  for (mjData* d : {d1.get(), d2.get()}) {
-    d->qpos[2] = 1.2;
-    for (int j = 7; j < m1->nq; j++) d->qpos[j] = 0.1 * std::sin(j);
-    for (int j = 0; j < m1->nv; j++) d->qvel[j] = 0.2 * std::cos(j);
-    d->userdata[kUserdataParameters] = 1.25;
-    mj_forward(m1.get(), d);
+    std::string model_path;
+    REQUIRE(ResolveModelPath(builtin.robot_model, &model_path, &error));
+    UniqueModel m1 = LoadPlanningModel(model_path, builtin, PlanningModelOptions(), &error);
+    UniqueModel m2 = LoadPlanningModel(model_path, shared, PlanningModelOptions(), &error);
+    std::vector<int> ids;
+    REQUIRE(ResolveObjects(m1.get(), builtin, &ids, &error));
+    BindResidual(m1.get(), builtin, ids);
+    BindResidual(m2.get(), shared, ids);
+    UniqueData d1(mj_makeData(m1.get())), d2(mj_makeData(m2.get()));
+    const std::vector<double> parameters = builtin.DefaultParameters();
+    // Postures, speeds and controls drawn from a seeded generator, the same for both libraries.
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> unit(-1, 1);
+    int differing = 0;
+    for (int sample = 0; sample < 200; sample++) {
+      d1->qpos[2] = 1.2 + 0.1 * unit(random);
+      for (int j = 7; j < m1->nq; j++) d1->qpos[j] = 0.5 * unit(random);
+      for (int j = 0; j < m1->nv; j++) d1->qvel[j] = unit(random);
+      for (int j = 0; j < m1->nu; j++) d1->ctrl[j] = unit(random);
+      d1->time = 0.37;
+      d1->userdata[kUserdataTimeInCost] = 0.5 + 0.5 * unit(random);
+      mju_copy(d1->userdata + kUserdataParameters, parameters.data(), builtin.parameter_dim);
+      mju_copy(d2->qpos, d1->qpos, m1->nq);
+      mju_copy(d2->qvel, d1->qvel, m1->nv);
+      mju_copy(d2->ctrl, d1->ctrl, m1->nu);
+      d2->time = d1->time;
+      mju_copy(d2->userdata, d1->userdata, m1->nuserdata);
+      mj_forward(m1.get(), d1.get());
+      mj_forward(m2.get(), d2.get());
+      const double* r1 = d1->sensordata + ResidualAddress(m1.get());
+      const double* r2 = d2->sensordata + ResidualAddress(m2.get());
+      for (int i = 0; i < builtin.residual_dim; i++) differing += r1[i] != r2[i];
+    }
+    CHECK(differing == 0);
+    UnbindResidual(m1.get());
+    UnbindResidual(m2.get());
   }
-  const double* r1 = d1->sensordata + ResidualAddress(m1.get());
-  const double* r2 = d2->sensordata + ResidualAddress(m2.get());
-  for (int i = 0; i < builtin.residual_dim; i++) CHECK(r1[i] == Approx(r2[i]).margin(1e-12));
-  UnbindResidual(m1.get());
-  UnbindResidual(m2.get());
 
   // What is not a behavior library is refused with the reason.
   CHECK_FALSE(LoadedBehaviorLibrary::Open(dir + "/missing.so", &error));
