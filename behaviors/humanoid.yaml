@@ -3,7 +3,7 @@
 #   common (V-A regularizers, V-D subtasks at weight 0)
 #     standing (V-B.1) ........ stand
 #     single_support (V-B.2) .. l_stance <-> r_stance (the in-place shuffle, every 800 ms)
-#       walking (V-B.3) ....... right_step -> right_stance -> left_step -> left_stance -> right_step ..., walk -> stand
+#       walking (V-B.3) ....... walk -> left_stance -> right_step -> right_stance -> left_step -> left_stance ...
 #     getting_up (V-C.1) ...... all_fours -> kneel -> crouch -> stand
 #
 # Sizes: Atlas stood its pelvis at about 0.9 m and its torso at 1.2 m; this humanoid's torso stands at 1.28 m with
@@ -24,6 +24,9 @@ parameters:
   left_hand_direction: {value: [1, 0, 0], type: vector}
   goal: {value: [3, 0, 0], type: position, unit: m, description: where walking ends}
   step_length: {value: 0.2, unit: m, min: 0, max: 0.5, description: how far ahead of the stance foot a step lands}
+  step_width: {value: 0.15, unit: m, min: 0.05, max: 0.4, description: how far beside the stance foot a step lands}
+  step_clearance: {value: 0.08, unit: m, min: 0, max: 0.3, description: swing foot height in a step}
+  walk_height: {value: 1.15, unit: m, min: 0.5, max: 1.6, description: torso height when walking}
   foot_target: {value: [0, 0, 0], type: position, unit: m, description: "swing foot target, set on each step"}
   shuffle_clearance: {value: 0.1, unit: m, min: 0, max: 0.3, description: swing foot above the stance foot}
   shuffle_width: {value: 0.15, unit: m, min: 0.05, max: 0.4, description: swing foot beside the stance foot}
@@ -38,6 +41,9 @@ residuals:
   # The swing foot's lift in a shuffle stance, 0 to 1 over the stance's 0.8 s: down, up from 0.1 s to 0.3 s,
   # down again from 0.6 s to 0.75 s.
   swing_lift: clamp(min((time_in_cost - 0.1) / 0.2, (0.75 - time_in_cost) / 0.15), 0, 1)
+  # The swing foot's lift in a walking step, 0 to 1 over the step's 0.6 s: up by 0.15 s, down from 0.4 s to
+  # 0.55 s, so that it lands before the stance state takes over.
+  step_lift: clamp(min(time_in_cost / 0.15, (0.55 - time_in_cost) / 0.15), 0, 1)
   # The robot's left in the ground plane, from the torso's heading.
   lateral: cross([0, 0, 1], heading(torso))
   # Unit direction from the torso to the look-at target, in the ground plane.
@@ -189,7 +195,13 @@ classes:
     extends: upright
     abstract: true
     description: Walking (V-B.3); every state heads for the goal and stops when it is near.
+    # The torso walks 10 cm lower than it stands: with straight legs a foot cannot land a step ahead.
+    remove: [stand_height]
     terms:
+      stand_height:
+        residual: pos(torso).z - walk_height
+        norm: {type: smooth_abs, a: 0.2}
+        weight: 100
       heading_to_goal:
         residual: heading(torso).xy - normalize((goal - pos(torso)).xy)
         norm: {type: smooth_abs, a: 0.1}
@@ -202,70 +214,89 @@ classes:
       - to: stand
         when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
 
+  # A step is a shuffle stance whose swing foot goes to foot_target: balance on the stance foot's capture point,
+  # the stance foot down and still, the swing foot lifted by a profile that lands it before the step ends.
   right_step:
     extends: walking
-    description: Left foot carries the robot; the right foot swings to foot_target.
+    description: Left foot carries the robot; the right foot swings to foot_target and lands there.
     terms:
-      stance_stability: {residual: (subtree_com(torso) - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 30}
-      swing_to_target: {residual: right_foot_centre - foot_target, norm: {type: smooth_abs, a: 0.05}, weight: 60}
-      swing_clearance: {residual: right_foot_centre.z - 0.06, norm: {type: smooth_abs, a: 0.05}, weight: 10}
+      stance_stability: {residual: (capture_point - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
+      stance_down: {residual: left_foot_centre.z - 0.027, norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      stance_still: {residual: linvel(left_foot), norm: {type: smooth_abs, a: 0.05}, weight: 50}
+      swing_height:
+        residual: right_foot_centre.z - left_foot_centre.z - step_lift * step_clearance
+        norm: {type: smooth_abs, a: 0.05}
+        weight: 30
+      swing_to_target: {residual: (right_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
     transitions:
-      - to: right_stance
-        when: {residual: right_foot_centre - foot_target, norm: l2, below: 0.05}
-        after: 0.2
+      - {to: right_stance, after: 0.6}
 
+  # A stance is double support: the capture point moves onto the foot that just landed, which stays on its
+  # target (without `landed` the plan lands the foot short, where the transfer is cheaper), both feet down and
+  # still. It hands over to the next step when the capture point is over the new stance foot, at most 0.4 s.
   right_stance:
     extends: walking
     description: Both feet down; the centre of mass moves onto the right foot.
     terms:
-      transfer: {residual: (subtree_com(torso) - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 40}
+      transfer: {residual: (capture_point - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
+      landed: {residual: (right_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
+      feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
     transitions:
       - to: left_step
-        when: {residual: (subtree_com(torso) - right_foot_centre).xy, norm: l2, below: 0.06}
+        when: {residual: (capture_point - right_foot_centre).xy, norm: l2, below: 0.04}
+        after: 0.1
         alter:
-          foot_target: right_foot_centre + step_length * heading(torso) + 0.2 * lateral
+          foot_target: right_foot_centre + step_length * heading(torso) + step_width * lateral
       - to: left_step
-        after: 0.6
+        after: 0.4
         alter:
-          foot_target: right_foot_centre + step_length * heading(torso) + 0.2 * lateral
+          foot_target: right_foot_centre + step_length * heading(torso) + step_width * lateral
 
   left_step:
     extends: walking
     description: The mirror of right_step.
     terms:
-      stance_stability: {residual: (subtree_com(torso) - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 30}
-      swing_to_target: {residual: left_foot_centre - foot_target, norm: {type: smooth_abs, a: 0.05}, weight: 60}
-      swing_clearance: {residual: left_foot_centre.z - 0.06, norm: {type: smooth_abs, a: 0.05}, weight: 10}
+      stance_stability: {residual: (capture_point - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
+      stance_down: {residual: right_foot_centre.z - 0.027, norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      stance_still: {residual: linvel(right_foot), norm: {type: smooth_abs, a: 0.05}, weight: 50}
+      swing_height:
+        residual: left_foot_centre.z - right_foot_centre.z - step_lift * step_clearance
+        norm: {type: smooth_abs, a: 0.05}
+        weight: 30
+      swing_to_target: {residual: (left_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
     transitions:
-      - to: left_stance
-        when: {residual: left_foot_centre - foot_target, norm: l2, below: 0.05}
-        after: 0.2
+      - {to: left_stance, after: 0.6}
 
   left_stance:
     extends: walking
     description: The mirror of right_stance.
     terms:
-      transfer: {residual: (subtree_com(torso) - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.05}, weight: 40}
+      transfer: {residual: (capture_point - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
+      landed: {residual: (left_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
+      feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
     transitions:
       - to: right_step
-        when: {residual: (subtree_com(torso) - left_foot_centre).xy, norm: l2, below: 0.06}
+        when: {residual: (capture_point - left_foot_centre).xy, norm: l2, below: 0.04}
+        after: 0.1
         alter:
-          foot_target: left_foot_centre + step_length * heading(torso) - 0.2 * lateral
+          foot_target: left_foot_centre + step_length * heading(torso) - step_width * lateral
       - to: right_step
-        after: 0.6
+        after: 0.4
         alter:
-          foot_target: left_foot_centre + step_length * heading(torso) - 0.2 * lateral
+          foot_target: left_foot_centre + step_length * heading(torso) - step_width * lateral
 
-  # Walking starts here: the first step's target is set by the first transition.
+  # Walking starts here: a weight transfer onto the left foot, then the cycle. That first left_stance holds the
+  # left foot on foot_target's default (the origin, where the scenarios start the robot, 4 cm from the left
+  # foot). Setting foot_target to left_foot_centre on this transition is the cleaner start; measured at two
+  # seeds only (seed 2 fell, as it does without), it is not adopted untested (BENCHMARKS.md).
   walk:
     extends: standing
     entry: true
-    description: Stand, then start the walking cycle toward the goal with a right step.
+    description: Stand, then start the walking cycle toward the goal by moving onto the left foot.
     transitions:
-      - to: right_step
-        after: 0.3
-        alter:
-          foot_target: left_foot_centre + step_length * heading(torso) - 0.2 * lateral
+      - {to: left_stance, after: 0.3}
 
   getting_up:
     extends: common

@@ -48,6 +48,7 @@ int RunCommand(const std::vector<std::string>& args) {
   std::vector<AgentCommand> extra_commands;
   std::vector<Push> pushes;
   ApplyScenarioPlanner(*setup, &system_options.planner);
+  loop.lockstep_plan_time = ScenarioLockstepPlanTime(*setup);
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (a == "--lockstep") {

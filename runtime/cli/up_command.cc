@@ -150,8 +150,6 @@ int UpCommand(const std::vector<std::string>& args) {
     } else if (a == "--in-process") {
       in_process = true;
     } else if (a == "--lockstep") {
-      sim_extra.push_back("--lockstep-plan-ms");
-      sim_extra.push_back("20");
       lockstep = true;
     } else if (a == "--knots" || a == "--threads") {
       plan_extra.push_back(a);
@@ -161,7 +159,12 @@ int UpCommand(const std::vector<std::string>& args) {
                          "--contact-timeconst", "--knots", "--threads", "--lockstep", "--log", "--in-process"});
     }
   }
-  if (!FindScenario(scenario_name)) throw UsageError("up: unknown scenario '" + scenario_name + "'");
+  const Scenario* scenario = FindScenario(scenario_name);
+  if (!scenario) throw UsageError("up: unknown scenario '" + scenario_name + "'");
+  if (lockstep) {
+    sim_extra.push_back("--lockstep-plan-ms");
+    sim_extra.push_back(std::to_string(ScenarioLockstepPlanTime(*scenario) * 1000));
+  }
   if (url.rfind("memq", 0) == 0 && !in_process) {
     throw UsageError("up: memq:// reaches one process only: give --in-process, or a udpm URL");
   }

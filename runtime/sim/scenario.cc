@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "runtime/sim/closed_loop.h"
 #include "runtime/sim/ground_contact.h"
 
 namespace hmpc {
@@ -54,10 +55,16 @@ std::vector<Scenario> MakeScenarios() {
   walk.description = "walk to a goal 3 m ahead, then stand";
   walk.library = "humanoid";
   walk.start_cost = "walk";
-  walk.seconds = 15;
+  walk.seconds = 20;
   walk.measure = Scenario::Measure::kWalk;
   walk.target = {3, 0, 0};
   walk.commands = {SetParameter("goal", walk.target)};
+  // Walking is single support too: the shuffle's dynamics and sweeps, and an iteration every 5 ms (with 10 ms
+  // it fell after 14.5 s, with 20 ms after 6 s).
+  walk.planner.max_substep = 0.01;
+  walk.planner.fd_stride = 1;
+  walk.planner.sweeps = 5;
+  walk.planner.lockstep_plan_time = 0.005;
   all.push_back(walk);
 
   Scenario turn;
@@ -244,6 +251,11 @@ void ApplyScenarioPlanner(const Scenario& scenario, IlqgOptions* options) {
   if (scenario.planner.fd_stride > 0) options->fd_stride = scenario.planner.fd_stride;
   if (scenario.planner.sweeps > 0) options->sweeps = scenario.planner.sweeps;
   if (scenario.planner.line_search_batch > 0) options->line_search_batch = scenario.planner.line_search_batch;
+}
+
+double ScenarioLockstepPlanTime(const Scenario& scenario) {
+  const double own = scenario.planner.lockstep_plan_time;
+  return own > 0 ? own : ClosedLoopOptions().lockstep_plan_time;
 }
 
 }  // namespace hmpc

@@ -36,11 +36,19 @@ struct Scenario {
     int fd_stride = 0;
     int sweeps = 0;
     int line_search_batch = 0;
+    /// Lockstep only: the virtual time one planning iteration takes (0 keeps the loop's 20 ms). It models a
+    /// planner that fast, not this machine: walking reached its goal only with an iteration every 5 ms,
+    /// which this machine does in about 90 ms (BENCHMARKS.md, walking's third round).
+    double lockstep_plan_time = 0;
   } planner;
 };
 
 /// Applies scenario.planner to `options` (the fields it sets; command-line options applied after override it).
 void ApplyScenarioPlanner(const Scenario& scenario, IlqgOptions* options);
+
+/// The virtual time of one planning iteration in the scenario's lockstep runs, in seconds (20 ms unless the
+/// scenario sets its own).
+double ScenarioLockstepPlanTime(const Scenario& scenario);
 
 /// Every scenario, in the order `hmpc help` lists them.
 const std::vector<Scenario>& Scenarios();
