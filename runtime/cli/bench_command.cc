@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "runtime/cli/commands.h"
+#include "runtime/cli/planner_flags.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/sim/closed_loop.h"
 #include "runtime/sim/closed_loop_system.h"
@@ -69,28 +70,17 @@ int BenchCommand(const std::vector<std::string>& args) {
   int passes = 5;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
-    if (a == "--threads") {
-      options.planner.threads = cursor.Integer(a, 1, 256);
-    } else if (a == "--knots") {
-      options.planner.schedule.knots = cursor.Integer(a, 2, 1000);
-    } else if (a == "--horizon") {
-      options.planner.schedule.horizon = cursor.Number(a, 0.01, 100);
-    } else if (a == "--sweeps") {
-      options.planner.sweeps = cursor.Integer(a, 1, 20);
-    } else if (a == "--ls-batch") {
-      options.planner.line_search_batch = cursor.Integer(a, 0, 100);
-    } else if (a == "--substep") {
-      options.planner.max_substep = cursor.Number(a, 0, 1);
-    } else if (a == "--fd-stride") {
-      options.planner.fd_stride = cursor.Integer(a, 1, 1000);
-    } else if (a == "--passes") {
+    if (ParsePlannerFlag(a, cursor, &options.planner)) continue;
+    if (a == "--passes") {
       passes = cursor.Integer(a, 1, 1000);
     } else if (a == "--json") {
       json = true;
     } else if (a == "--model") {
       options.robot_model = cursor.Value(a);
     } else {
-      cursor.Unknown(a, {"--threads", "--knots", "--horizon", "--fd-stride", "--sweeps", "--ls-batch", "--substep", "--passes", "--json", "--model"});
+      std::vector<std::string> valid = PlannerFlags();
+      valid.insert(valid.end(), {"--passes", "--json", "--model"});
+      cursor.Unknown(a, valid);
     }
   }
 

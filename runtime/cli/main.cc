@@ -39,7 +39,7 @@ const char* kUsage =
     "  sim | plan | control [--url URL] ...\n"
     "      one process of the system: the robot (1 kHz physics), the MPC planner, the 1 kHz controller\n"
     "  bench plan [--threads N] [--knots K] [--horizon H] [--fd-stride N] [--substep S] [--sweeps N]\n"
-    "             [--ls-batch N] [--passes N] [--json] [--model FILE]\n"
+    "             [--ls-batch N] [--no-predict] [--passes N] [--json] [--model FILE]\n"
     "      planner timing on the standing humanoid\n"
     "  help\n"
     "      this text\n"

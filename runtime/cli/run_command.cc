@@ -6,6 +6,7 @@
 
 #include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
+#include "runtime/cli/planner_flags.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/sim/closed_loop.h"
 #include "runtime/sim/closed_loop_system.h"
@@ -51,6 +52,7 @@ int RunCommand(const std::vector<std::string>& args) {
   loop.lockstep_plan_time = ScenarioLockstepPlanTime(*setup);
   while (!cursor.done()) {
     const std::string a = cursor.Next();
+    if (ParsePlannerFlag(a, cursor, &system_options.planner)) continue;
     if (a == "--lockstep") {
       loop.mode = ClosedLoopOptions::Mode::kLockstep;
     } else if (a == "--realtime") {
@@ -68,12 +70,8 @@ int RunCommand(const std::vector<std::string>& args) {
       no_pushes = true;
     } else if (a == "--json") {
       json = true;
-    } else if (a == "--no-predict") {
-      system_options.planner.predict_transitions = false;
     } else if (a == "--trace") {
       trace_file = cursor.Value(a);
-    } else if (a == "--threads") {
-      system_options.planner.threads = cursor.Integer(a, 1, 256);
     } else if (a == "--plan-ms") {
       const std::string v = cursor.Value(a);
       if (v == "measured") {
@@ -88,18 +86,6 @@ int RunCommand(const std::vector<std::string>& args) {
       }
     } else if (a == "--progress") {
       loop.progress_interval = cursor.Number(a, 0.01, 1e6);
-    } else if (a == "--knots") {
-      system_options.planner.schedule.knots = cursor.Integer(a, 3, 200);
-    } else if (a == "--sweeps") {
-      system_options.planner.sweeps = cursor.Integer(a, 1, 20);
-    } else if (a == "--ls-batch") {
-      system_options.planner.line_search_batch = cursor.Integer(a, 0, 100);
-    } else if (a == "--substep") {
-      system_options.planner.max_substep = cursor.Number(a, 0, 1);
-    } else if (a == "--fd-stride") {
-      system_options.planner.fd_stride = cursor.Integer(a, 1, 100);
-    } else if (a == "--horizon") {
-      system_options.planner.schedule.horizon = cursor.Number(a, 0.05, 5);
     } else if (a == "--model") {
       system_options.robot_model = cursor.Value(a);
     } else if (a == "--behaviors") {
@@ -142,9 +128,11 @@ int RunCommand(const std::vector<std::string>& args) {
       if (c.values.empty()) throw UsageError("run: --param expects NAME=V1[,V2,...], got '" + v + "'");
       extra_commands.push_back(c);
     } else {
-      cursor.Unknown(a, {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
-                         "--threads", "--plan-ms", "--progress", "--knots", "--fd-stride", "--sweeps", "--ls-batch", "--substep", "--horizon", "--model", "--behaviors", "--cost", "--weight",
-                         "--param", "--trace", "--no-predict"});
+      std::vector<std::string> valid = PlannerFlags();
+      valid.insert(valid.end(), {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
+                                 "--plan-ms", "--progress", "--model", "--behaviors", "--cost", "--weight", "--param",
+                                 "--trace"});
+      cursor.Unknown(a, valid);
     }
   }
   if (pushes.empty() && !no_pushes && setup->pushes) pushes = DefaultPushSchedule(loop.seconds, kDefaultPushForce, seed);
