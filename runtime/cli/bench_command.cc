@@ -68,9 +68,10 @@ int BenchCommand(const std::vector<std::string>& args) {
   ClosedLoopSystemOptions options;
   bool json = false;
   int passes = 5;
+  PlannerFlagValues planner_flags;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
-    if (ParsePlannerFlag(a, cursor, &options.planner)) continue;
+    if (planner_flags.Parse(a, cursor)) continue;
     if (a == "--passes") {
       passes = cursor.Integer(a, 1, 1000);
     } else if (a == "--json") {
@@ -83,6 +84,7 @@ int BenchCommand(const std::vector<std::string>& args) {
       cursor.Unknown(a, valid);
     }
   }
+  planner_flags.ApplyTo(&options.planner);
 
   std::string error;
   // The states come from the default planner so that every configuration plans from the same ones.

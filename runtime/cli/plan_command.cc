@@ -18,6 +18,7 @@
 #include "hmpc/lcmt_robot_state.hpp"
 #include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
+#include "runtime/cli/planner_flags.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/lcm/policy_message.h"
@@ -122,6 +123,7 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
   ArgumentCursor cursor(args, "plan");
   std::string url, scenario_name = "stand", behaviors_file, start_cost;
   ClosedLoopSystemOptions options;
+  PlannerFlagValues planner_flags;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (a == "--url") {
@@ -132,19 +134,20 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
       behaviors_file = cursor.Value(a);
     } else if (a == "--cost") {
       start_cost = cursor.Value(a);
-    } else if (a == "--threads") {
-      options.planner.threads = cursor.Integer(a, 1, 256);
-    } else if (a == "--knots") {
-      options.planner.schedule.knots = cursor.Integer(a, 3, 200);
+    } else if (planner_flags.Parse(a, cursor)) {
+      continue;
     } else if (a == "--model") {
       options.robot_model = cursor.Value(a);
     } else {
-      cursor.Unknown(a, {"--url", "--scenario", "--behaviors", "--cost", "--threads", "--knots", "--model"});
+      std::vector<std::string> valid = PlannerFlags();
+      valid.insert(valid.end(), {"--url", "--scenario", "--behaviors", "--cost", "--model"});
+      cursor.Unknown(a, valid);
     }
   }
   const Scenario* scenario = FindScenario(scenario_name);
   if (!scenario) throw UsageError("plan: unknown scenario '" + scenario_name + "'");
   ApplyScenarioPlanner(*scenario, &options.planner);
+  planner_flags.ApplyTo(&options.planner);
   std::string error;
   const SelectedBehaviors behaviors = SelectBehaviors(scenario->library, behaviors_file, &error);
   if (!behaviors.library) {
@@ -182,9 +185,13 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
       while (running.load()) lcm->handleTimeout(20);
     });
   }
-  std::printf("hmpc plan: behaviors %s (hash %s), scenario %s, %d threads, %d knots\n", library.name.c_str(),
-              library.content_hash.c_str(), scenario->name.c_str(), agent.planner().threads(),
-              options.planner.schedule.knots);
+  const IlqgOptions& po = options.planner;
+  std::printf(
+      "hmpc plan: behaviors %s (hash %s), scenario %s, %d threads, %d knots over %g s, substep %g s, fd stride %d, "
+      "sweeps %d, line-search batch %d, prediction %s\n",
+      library.name.c_str(), library.content_hash.c_str(), scenario->name.c_str(), agent.planner().threads(),
+      po.schedule.knots, po.schedule.horizon, po.max_substep, po.fd_stride, po.sweeps, po.line_search_batch,
+      po.predict_transitions ? "on" : "off");
   std::fflush(stdout);
 
   // Per-term costs at the planned-from state, from the library's residual function on a data of our own.

@@ -1,28 +1,59 @@
 #include "runtime/cli/planner_flags.h"
 
+#include <cstdio>
+
 namespace hmpc {
 
-bool ParsePlannerFlag(const std::string& flag, ArgumentCursor& cursor, IlqgOptions* options) {
+bool PlannerFlagValues::Parse(const std::string& flag, ArgumentCursor& cursor) {
   if (flag == "--threads") {
-    options->threads = cursor.Integer(flag, 1, 256);
+    threads_ = cursor.Integer(flag, 1, 256);
   } else if (flag == "--knots") {
-    options->schedule.knots = cursor.Integer(flag, 3, 200);
+    knots_ = cursor.Integer(flag, 3, 200);
   } else if (flag == "--horizon") {
-    options->schedule.horizon = cursor.Number(flag, 0.05, 5);
+    horizon_ = cursor.Number(flag, 0.05, 5);
   } else if (flag == "--fd-stride") {
-    options->fd_stride = cursor.Integer(flag, 1, 100);
+    fd_stride_ = cursor.Integer(flag, 1, 100);
   } else if (flag == "--substep") {
-    options->max_substep = cursor.Number(flag, 0, 1);
+    max_substep_ = cursor.Number(flag, 0, 1);
   } else if (flag == "--sweeps") {
-    options->sweeps = cursor.Integer(flag, 1, 20);
+    sweeps_ = cursor.Integer(flag, 1, 20);
   } else if (flag == "--ls-batch") {
-    options->line_search_batch = cursor.Integer(flag, 0, 100);
+    line_search_batch_ = cursor.Integer(flag, 0, 100);
   } else if (flag == "--no-predict") {
-    options->predict_transitions = false;
+    no_predict_ = true;
   } else {
     return false;
   }
   return true;
+}
+
+void PlannerFlagValues::ApplyTo(IlqgOptions* options) const {
+  if (threads_) options->threads = *threads_;
+  if (knots_) options->schedule.knots = *knots_;
+  if (horizon_) options->schedule.horizon = *horizon_;
+  if (fd_stride_) options->fd_stride = *fd_stride_;
+  if (max_substep_) options->max_substep = *max_substep_;
+  if (sweeps_) options->sweeps = *sweeps_;
+  if (line_search_batch_) options->line_search_batch = *line_search_batch_;
+  if (no_predict_) options->predict_transitions = false;
+}
+
+std::vector<std::string> PlannerFlagValues::ToArguments() const {
+  std::vector<std::string> out;
+  auto number = [&out](const char* flag, double v) {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.17g", v);
+    out.insert(out.end(), {flag, text});
+  };
+  if (threads_) out.insert(out.end(), {"--threads", std::to_string(*threads_)});
+  if (knots_) out.insert(out.end(), {"--knots", std::to_string(*knots_)});
+  if (horizon_) number("--horizon", *horizon_);
+  if (fd_stride_) out.insert(out.end(), {"--fd-stride", std::to_string(*fd_stride_)});
+  if (max_substep_) number("--substep", *max_substep_);
+  if (sweeps_) out.insert(out.end(), {"--sweeps", std::to_string(*sweeps_)});
+  if (line_search_batch_) out.insert(out.end(), {"--ls-batch", std::to_string(*line_search_batch_)});
+  if (no_predict_) out.push_back("--no-predict");
+  return out;
 }
 
 const std::vector<std::string>& PlannerFlags() {

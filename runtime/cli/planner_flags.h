@@ -1,6 +1,8 @@
-// The planner's tuning flags, one parser for the commands that take them (`hmpc run`, `hmpc bench plan`).
+// The planner's tuning flags, one parser for every command that takes them (`hmpc run`, `hmpc bench plan`,
+// `hmpc plan`, and `hmpc up`, which hands them on to `hmpc plan`).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,11 +11,28 @@
 
 namespace hmpc {
 
-/// When `flag` is one of PlannerFlags(), reads its value from `cursor` into `options` and returns true;
-/// otherwise returns false and consumes nothing. A value out of range is a UsageError naming the flag.
-bool ParsePlannerFlag(const std::string& flag, ArgumentCursor& cursor, IlqgOptions* options);
+/// The planner settings named on one command line. They apply over the defaults and a scenario's own
+/// settings (`Scenario::planner`), whatever the order of the flags and the scenario on the line.
+class PlannerFlagValues {
+ public:
+  /// When `flag` is one of PlannerFlags(), reads its value from `cursor` and returns true; otherwise returns
+  /// false and consumes nothing. A value out of range is a UsageError naming the flag. A flag given twice
+  /// keeps the last value.
+  bool Parse(const std::string& flag, ArgumentCursor& cursor);
 
-/// The flags ParsePlannerFlag takes: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps,
+  /// Sets the named settings in `options`, leaving the others as they are.
+  void ApplyTo(IlqgOptions* options) const;
+
+  /// The named settings as flags again (numbers at full precision), for a command that hands them on.
+  std::vector<std::string> ToArguments() const;
+
+ private:
+  std::optional<int> threads_, knots_, fd_stride_, sweeps_, line_search_batch_;
+  std::optional<double> horizon_, max_substep_;
+  bool no_predict_ = false;
+};
+
+/// The flags PlannerFlagValues takes: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps,
 /// --ls-batch, --no-predict.
 const std::vector<std::string>& PlannerFlags();
 

@@ -48,11 +48,11 @@ int RunCommand(const std::vector<std::string>& args) {
   std::string behaviors_file, start_cost, trace_file;
   std::vector<AgentCommand> extra_commands;
   std::vector<Push> pushes;
-  ApplyScenarioPlanner(*setup, &system_options.planner);
+  PlannerFlagValues planner_flags;
   loop.lockstep_plan_time = ScenarioLockstepPlanTime(*setup);
   while (!cursor.done()) {
     const std::string a = cursor.Next();
-    if (ParsePlannerFlag(a, cursor, &system_options.planner)) continue;
+    if (planner_flags.Parse(a, cursor)) continue;
     if (a == "--lockstep") {
       loop.mode = ClosedLoopOptions::Mode::kLockstep;
     } else if (a == "--realtime") {
@@ -135,6 +135,8 @@ int RunCommand(const std::vector<std::string>& args) {
       cursor.Unknown(a, valid);
     }
   }
+  ApplyScenarioPlanner(*setup, &system_options.planner);
+  planner_flags.ApplyTo(&system_options.planner);
   if (pushes.empty() && !no_pushes && setup->pushes) pushes = DefaultPushSchedule(loop.seconds, kDefaultPushForce, seed);
   if (no_pushes) pushes.clear();
 

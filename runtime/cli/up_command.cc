@@ -21,6 +21,7 @@
 #include "hmpc/lcmt_heartbeat.hpp"
 #include "hmpc/lcmt_planner_status.hpp"
 #include "runtime/cli/commands.h"
+#include "runtime/cli/planner_flags.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/sim/scenario.h"
 #include "runtime/system/lcm_transport.h"
@@ -128,6 +129,7 @@ int UpCommand(const std::vector<std::string>& args) {
   std::string scenario_name = "stand", url, seed = "0";
   double seconds = 10;
   std::vector<std::string> sim_extra, plan_extra;
+  PlannerFlagValues planner_flags;
   bool lockstep = false, in_process = false;
   std::string log_path;
   while (!cursor.done()) {
@@ -151,14 +153,17 @@ int UpCommand(const std::vector<std::string>& args) {
       in_process = true;
     } else if (a == "--lockstep") {
       lockstep = true;
-    } else if (a == "--knots" || a == "--threads") {
-      plan_extra.push_back(a);
-      plan_extra.push_back(cursor.Value(a));
+    } else if (planner_flags.Parse(a, cursor)) {
+      continue;
     } else {
-      cursor.Unknown(a, {"--scenario", "--seconds", "--seed", "--url", "--pushes", "--mass-scale", "--friction-scale",
-                         "--contact-timeconst", "--knots", "--threads", "--lockstep", "--log", "--in-process"});
+      std::vector<std::string> valid = PlannerFlags();
+      valid.insert(valid.end(), {"--scenario", "--seconds", "--seed", "--url", "--pushes", "--mass-scale",
+                                 "--friction-scale", "--contact-timeconst", "--lockstep", "--log", "--in-process"});
+      cursor.Unknown(a, valid);
     }
   }
+  // The planner process gets the planner's flags as given; it applies them over the scenario's settings.
+  plan_extra = planner_flags.ToArguments();
   const Scenario* scenario = FindScenario(scenario_name);
   if (!scenario) throw UsageError("up: unknown scenario '" + scenario_name + "'");
   if (lockstep) {

@@ -34,10 +34,17 @@ expect 0 "^0\.101,l_stance,1\.[0-9]{4}(,-?[0-9]+\.[0-9]{4}){13}$" -- cat "$work/
 rows=$(($(wc -l < "$work/trace.csv") - 1))
 if [ "$rows" -ne 30 ]; then echo "FAIL: the trace of 0.3 s has $rows rows, not 30"; failures=$((failures + 1)); fi
 expect 2 "run: unknown argument '--tarce'" -- "$hmpc" run stand --tarce x.csv
-# The planner's flags: one parser for run and bench, the same ranges and the same list in the error.
+# The planner's flags: one parser for run, bench, plan and up, the same ranges and the same list in the error;
+# plan applies them over the scenario's settings (the shuffle's substeps, fd stride and sweeps), and up hands
+# them on to plan.
 expect 2 "run: --knots expects an integer in \[3, 200\], got '1'" -- "$hmpc" run stand --knots 1
 expect 2 "bench: --knots expects an integer in \[3, 200\], got '1'" -- "$hmpc" bench plan --knots 1
 expect 2 "bench: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --passes" -- \
   "$hmpc" bench plan --sweep 2
+expect 2 "up: --sweeps expects an integer in \[1, 20\], got '0'" -- "$hmpc" up --sweeps 0
+expect 2 "plan: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --url" -- \
+  "$hmpc" plan --sweep 2
+expect 0 "hmpc plan: behaviors humanoid .*scenario shuffle, 2 threads, 16 knots over 0.5 s, substep 0.01 s, fd stride 1, sweeps 2, line-search batch 0, prediction on" -- \
+  "$hmpc" up --in-process --lockstep --seconds 0.1 --scenario shuffle --sweeps 2
 echo "$failures failures"
 exit $((failures > 0))
