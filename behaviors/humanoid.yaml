@@ -351,7 +351,8 @@ classes:
     entry: true
     description: The first cost of a get-up; it hands over to all_fours at once, turning a robot on its back.
     terms:
-      roll_over: {residual: axis_x(torso).z + 1, norm: {type: smooth_abs, a: 0.1}, weight: 10}
+      # At weight 10, two of four seeds stayed on their backs for 10 s; at 30 all four roll over in 1.0-1.6 s.
+      roll_over: {residual: axis_x(torso).z + 1, norm: {type: smooth_abs, a: 0.1}, weight: 30}
     transitions:
       - to: all_fours
         when: {residual: axis_x(torso).z + 1, norm: l2, below: 0.5}

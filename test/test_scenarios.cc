@@ -1,6 +1,7 @@
 // The scenarios of hmpc run, in lockstep, judged by physical outcome: the robot does not fall and the
 // scenario's measure is within its bound (turn: heading error under 10 degrees; reach: hand within 5 cm; the
-// shuffle: 6 alternating single-support phases in 6 s; walk: at the goal within 0.3 m), at two seeds each; the shuffle's
+// shuffle: 6 alternating single-support phases in 6 s; walk: at the goal within 0.3 m; get-up: the stages it
+// reaches, as it does not stand up yet), at two seeds each; the shuffle's
 // costs alternate every 800 ms through the cost machine.
 #include <catch2/catch.hpp>
 
@@ -101,6 +102,27 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
     // The four-state cycle ran (many steps), and the last switch is the one to standing at the goal.
     REQUIRE(o.switches.size() >= 20);
     CHECK(o.last_switch_to == "stand");
+  }
+}
+
+TEST_CASE("get-up: the first stages of the sequence, from the back and from the front", "[closed_loop][scenario]") {
+  // The humanoid does not stand up yet (BENCHMARKS.md: it kneels at best, and falls over from the kneel). This
+  // pins the stages it does reach, by the physical conditions of their transitions: from the back it rolls onto
+  // its front (the torso's forward axis points down) and the cost machine hands over to all fours; from the
+  // front it gets onto hands and knees with the torso at 0.55 m, which hands all fours over to kneel. Seeds
+  // 1-4 from the back roll over in 1.0-1.6 s; from the front, kneel is reached at 0.5 s but for seed 2.
+  for (unsigned seed : {1u, 2u}) {
+    const ScenarioOutcome back = Run("getup-back", seed, 2.5);
+    INFO("back, seed " << seed << ": " << back.measure);
+    REQUIRE(back.switches.size() >= 2);
+    CHECK(back.switches[1].reason.find("transition 1 of 'lying'") == 0);
+    CHECK(back.switches[1].time < 2);
+    const ScenarioOutcome front = Run("getup-front", seed, 4);
+    INFO("front, seed " << seed << ": " << front.measure);
+    REQUIRE(front.switches.size() >= 3);
+    CHECK(front.last_switch_to == "kneel");
+    CHECK(front.switches.back().reason.find("transition 1 of 'all_fours'") == 0);
+    CHECK(front.switches.back().time < 4);  // seed 1 at 0.5 s, seed 2 at 3.8 s
   }
 }
 
