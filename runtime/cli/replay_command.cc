@@ -12,6 +12,7 @@
 #include "hmpc/lcmt_robot_state.hpp"
 #include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
+#include "runtime/cli/planner_flags.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/lcm/state_message.h"
 #include "runtime/sim/closed_loop_system.h"
@@ -28,20 +29,22 @@ int ReplayCommand(const std::vector<std::string>& args) {
   double threshold = 1e-6;
   bool json = false;
   ClosedLoopSystemOptions options;
+  PlannerFlagValues planner_flags;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
+    if (planner_flags.Parse(a, cursor)) continue;
     if (a == "--scenario") {
       scenario_name = cursor.Value(a);
     } else if (a == "--behaviors") {
       behaviors_file = cursor.Value(a);
     } else if (a == "--threshold") {
       threshold = cursor.Number(a, 0, 1e6);
-    } else if (a == "--threads") {
-      options.planner.threads = cursor.Integer(a, 1, 256);
     } else if (a == "--json") {
       json = true;
     } else if (!a.empty() && a[0] == '-') {
-      cursor.Unknown(a, {"--scenario", "--behaviors", "--threshold", "--threads", "--json"});
+      std::vector<std::string> valid = PlannerFlags();
+      valid.insert(valid.end(), {"--scenario", "--behaviors", "--threshold", "--json"});
+      cursor.Unknown(a, valid);
     } else if (file.empty()) {
       file = a;
     } else {
@@ -51,6 +54,9 @@ int ReplayCommand(const std::vector<std::string>& args) {
   if (file.empty()) throw UsageError("replay: usage: hmpc replay FILE [--scenario NAME] [--threshold U] [--json]");
   const Scenario* scenario = FindScenario(scenario_name);
   if (!scenario) throw UsageError("replay: unknown scenario '" + scenario_name + "'");
+  // Plan as `hmpc plan` did: the scenario's planner settings, then the flags (give the run's own flags).
+  ApplyScenarioPlanner(*scenario, &options.planner);
+  planner_flags.ApplyTo(&options.planner);
 
   // The log: the first state (where the planner warmed up), the policies, the operator's commands.
   lcm::LogFile log(file, "r");
@@ -100,7 +106,6 @@ int ReplayCommand(const std::vector<std::string>& args) {
     std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());
     return 1;
   }
-  ApplyScenarioPlanner(*scenario, &options.planner);  // the planner of the logged run
   std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(*behaviors.library, options, &error);
   if (!system) {
     std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());
