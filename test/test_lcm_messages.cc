@@ -14,6 +14,7 @@
 #include "hmpc/lcmt_heartbeat.hpp"
 #include "hmpc/lcmt_operator_command.hpp"
 #include "hmpc/lcmt_planner_status.hpp"
+#include "runtime/lcm/planner_settings_message.h"
 #include "hmpc/lcmt_policy.hpp"
 #include "hmpc/lcmt_robot_state.hpp"
 #include "runtime/control/policy_controller.h"
@@ -125,10 +126,38 @@ TEST_CASE("every LCM type survives encode and decode", "[lcm]") {
   s.term_cost = {0.5, 0.25};
   s.paused = true;
   s.command_message = "weight set";
+  IlqgOptions planned;
+  planned.schedule.knots = 24;
+  planned.schedule.horizon = 0.7;
+  planned.max_substep = 0.01;
+  planned.fd_stride = 1;
+  planned.sweeps = 5;
+  planned.line_search_batch = 2;
+  planned.predict_transitions = false;
+  FillPlannerSettings(planned, 2, &s);
   const lcmt_planner_status s2 = RoundTrip(s);
   CHECK(s2.term_name == s.term_name);
   CHECK(s2.term_cost == s.term_cost);
   CHECK(s2.paused);
+  // The planner's settings come back as they went; the threads are reported, not read back.
+  CHECK(s2.threads == 2);
+  IlqgOptions read;
+  read.threads = 7;
+  REQUIRE(PlannerSettingsFromStatus(s2, &read));
+  CHECK(read.schedule.knots == 24);
+  CHECK(read.schedule.horizon == 0.7);
+  CHECK(read.max_substep == 0.01);
+  CHECK(read.fd_stride == 1);
+  CHECK(read.sweeps == 5);
+  CHECK(read.line_search_batch == 2);
+  CHECK_FALSE(read.predict_transitions);
+  CHECK(read.threads == 7);
+  // A status without settings (zeros) changes nothing.
+  lcmt_planner_status empty{};
+  IlqgOptions untouched;
+  CHECK_FALSE(PlannerSettingsFromStatus(empty, &untouched));
+  CHECK(untouched.schedule.knots == IlqgOptions().schedule.knots);
+  CHECK(untouched.sweeps == IlqgOptions().sweeps);
 
   UniqueModel m = Humanoid();
   UniqueData d(mj_makeData(m.get()));

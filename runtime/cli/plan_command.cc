@@ -21,6 +21,7 @@
 #include "runtime/cli/planner_flags.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/cost/residual_sensor.h"
+#include "runtime/lcm/planner_settings_message.h"
 #include "runtime/lcm/policy_message.h"
 #include "runtime/lcm/state_message.h"
 #include "runtime/sim/closed_loop_system.h"
@@ -202,6 +203,7 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
 
   lcmt_policy policy_msg{};  // generated LCM types leave members unset
   lcmt_planner_status status{};  // generated LCM types leave members unset
+  FillPlannerSettings(agent.planner().options(), agent.planner().threads(), &status);
   lcmt_heartbeat heartbeat{};  // generated LCM types leave members unset
   heartbeat.process = "plan";
   heartbeat.pid = static_cast<int32_t>(getpid());

@@ -8,12 +8,14 @@
 #include <vector>
 
 #include "hmpc/lcmt_operator_command.hpp"
+#include "hmpc/lcmt_planner_status.hpp"
 #include "hmpc/lcmt_policy.hpp"
 #include "hmpc/lcmt_robot_state.hpp"
 #include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
 #include "runtime/cli/planner_flags.h"
 #include "runtime/cli/usage_error.h"
+#include "runtime/lcm/planner_settings_message.h"
 #include "runtime/lcm/state_message.h"
 #include "runtime/sim/closed_loop_system.h"
 #include "runtime/sim/scenario.h"
@@ -54,9 +56,6 @@ int ReplayCommand(const std::vector<std::string>& args) {
   if (file.empty()) throw UsageError("replay: usage: hmpc replay FILE [--scenario NAME] [--threshold U] [--json]");
   const Scenario* scenario = FindScenario(scenario_name);
   if (!scenario) throw UsageError("replay: unknown scenario '" + scenario_name + "'");
-  // Plan as `hmpc plan` did: the scenario's planner settings, then the flags (give the run's own flags).
-  ApplyScenarioPlanner(*scenario, &options.planner);
-  planner_flags.ApplyTo(&options.planner);
 
   // The log: the first state (where the planner warmed up), the policies, the operator's commands.
   lcm::LogFile log(file, "r");
@@ -73,12 +72,17 @@ int ReplayCommand(const std::vector<std::string>& args) {
   std::vector<Logged> events;
   lcmt_robot_state first_state{};  // generated LCM types leave members unset
   bool have_first = false;
+  lcmt_planner_status first_status{};  // generated LCM types leave members unset
+  bool have_status = false;
   long undecodable = 0;
   while (const lcm::LogEvent* e = log.readNextEvent()) {
     const auto* data = static_cast<const uint8_t*>(e->data);
     if (e->channel == kStateChannel && !have_first) {
       have_first = first_state.decode(data, 0, e->datalen) == e->datalen;
       undecodable += !have_first;
+    } else if (e->channel == kStatusChannel && !have_status) {
+      have_status = first_status.decode(data, 0, e->datalen) == e->datalen;
+      undecodable += !have_status;
     } else if (e->channel == kPolicyChannel) {
       Logged l{e->timestamp, true, {}, {}};
       if (l.policy.decode(data, 0, e->datalen) == e->datalen) {
@@ -106,6 +110,11 @@ int ReplayCommand(const std::vector<std::string>& args) {
     std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());
     return 1;
   }
+  // Plan as the logged run's planner did: the scenario's settings, then those its status messages recorded,
+  // then the flags given here.
+  ApplyScenarioPlanner(*scenario, &options.planner);
+  const bool settings_from_log = have_status && PlannerSettingsFromStatus(first_status, &options.planner);
+  planner_flags.ApplyTo(&options.planner);
   std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(*behaviors.library, options, &error);
   if (!system) {
     std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());
@@ -180,9 +189,12 @@ int ReplayCommand(const std::vector<std::string>& args) {
         .Add("control_difference_median", Median(control_diff))
         .Add("control_difference_max", control_diff.empty() ? 0.0 : *std::max_element(control_diff.begin(), control_diff.end()))
         .Add("reference_difference_median", Median(reference_diff))
-        .Add("undecodable", static_cast<int>(undecodable));
+        .Add("undecodable", static_cast<int>(undecodable))
+        .Add("settings_from_log", settings_from_log);
     std::printf("%s\n", o.str().c_str());
   } else {
+    std::printf("hmpc replay: planner settings from %s\n",
+                settings_from_log ? "the log's status messages" : "the scenario (the log records none)");
     std::printf("hmpc replay: %ld policies re-planned from their logged states; %ld differ by more than %g in the "
                 "first knot's controls (median %.3g, max %.3g; reference at the last knot: median %.3g); %ld "
                 "undecodable messages\n",
