@@ -1,6 +1,7 @@
 // The scenarios of hmpc run, in lockstep, judged by physical outcome: the robot does not fall and the
 // scenario's measure is within its bound (turn: heading error under 10 degrees; reach: hand within 5 cm; the
-// shuffle: 6 alternating single-support phases in 6 s; walk: at the goal within 0.3 m; get-up: the stages it
+// shuffle: 6 alternating single-support phases in 6 s; shuffle-turn: more than half way round to a target 90
+// degrees to the side; walk: at the goal within 0.3 m; get-up: the stages it
 // reaches, as it does not stand up yet), at two seeds each; the shuffle's
 // costs alternate every 800 ms through the cost machine.
 #include <catch2/catch.hpp>
@@ -86,6 +87,19 @@ TEST_CASE("shuffle: the humanoid shuffles 6 s on alternating feet without fallin
     CHECK_FALSE(o.result.fell);
     CHECK(Field(o.measure, "single_support_phases") >= 6);
     CHECK(o.switches.size() >= 8);
+  }
+}
+
+TEST_CASE("shuffle-turn: the shuffle with face look-at turns gradually toward a target 90 degrees to the side",
+          "[closed_loop][scenario]") {
+  // The seed's combination. Seeds 1-3 turn 58-70 degrees in 8 s on alternating feet (BENCHMARKS.md).
+  for (unsigned seed : {1u, 2u}) {
+    const ScenarioOutcome o = Run("shuffle-turn", seed, 8);
+    INFO("seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
+    for (const CommandResult& c : o.commands) CHECK(c.accepted);
+    CHECK_FALSE(o.result.fell);
+    CHECK(Field(o.measure, "final_heading_error_deg") < 45);  // from 90: more than half way round
+    CHECK(o.switches.size() >= 10);  // still shuffling: a stance switch every 0.8 s
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "runtime/cli/commands.h"
 #include "runtime/cli/usage_error.h"
+#include "runtime/sim/scenario.h"
 
 namespace {
 
@@ -19,8 +20,8 @@ const char* kUsage =
     "            [--json] [--trace FILE.csv] [--threads N] [--plan-ms MS|measured] [--progress S] [--model FILE]\n"
     "            [--behaviors LIB] [--cost NAME] [--weight [COST.]TERM=W]... [--param NAME=V[,V...]]...\n"
     "            [--knots K] [--horizon H] [--fd-stride N] [--substep S] [--sweeps N] [--ls-batch N] [--no-predict]\n"
-    "      closed-loop MPC of the humanoid in simulation; SCENARIO is stand, shuffle, walk, turn, reach,\n"
-    "      getup-back or getup-front; progress once a second, every cost switch as it happens\n"
+    "      closed-loop MPC of the humanoid in simulation, SCENARIO one of those listed at the end; progress\n"
+    "      once a second, every cost switch as it happens\n"
     "  check FILE... [--format text|json] [--no-compile]\n"
     "      validate behavior specs against their robot model and test-compile the generated code\n"
     "  explain FILE [COST] [--format text|json]\n"
@@ -58,7 +59,10 @@ int main(int argc, char** argv) {
   mju_user_warning = CountWarning;
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
-    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    FILE* out = args.empty() ? stderr : stdout;
+    std::fputs(kUsage, out);
+    std::fputs("\nscenarios of hmpc run:\n", out);
+    for (const hmpc::Scenario& s : hmpc::Scenarios()) std::fprintf(out, "  %-13s %s\n", s.name.c_str(), s.description.c_str());
     return args.empty() ? 2 : 0;
   }
   const std::string command = args[0];

@@ -50,6 +50,18 @@ std::vector<Scenario> MakeScenarios() {
   shuffle.planner.sweeps = 5;
   all.push_back(shuffle);
 
+  // The seed's combination "shuffle + face look-at turns gradually": the stances' orientation term and the
+  // face look-at both pull toward a target 90 degrees to the left.
+  Scenario shuffle_turn = shuffle;
+  shuffle_turn.name = "shuffle-turn";
+  shuffle_turn.description = "in-place shuffle with face look-at: turn gradually toward a target 90 degrees to the left";
+  shuffle_turn.seconds = 8;
+  shuffle_turn.measure = Scenario::Measure::kTurn;
+  shuffle_turn.target = {0, 5, 1.4};
+  shuffle_turn.commands = {SetParameter("look_target", shuffle_turn.target), SetWeight("l_stance", "face_look_at", 1),
+                           SetWeight("r_stance", "face_look_at", 1)};
+  all.push_back(shuffle_turn);
+
   Scenario walk;
   walk.name = "walk";
   walk.description = "walk to a goal 3 m ahead, then stand";
