@@ -2,23 +2,38 @@
 
 #include <cstdio>
 
+#include "runtime/planner/ilqg/option_ranges.h"
+
 namespace hmpc {
+namespace {
+
+using R = IlqgOptionRanges;
+
+int Integer(const std::string& flag, ArgumentCursor& cursor, IntRange range) {
+  return cursor.Integer(flag, range.min, range.max);
+}
+
+double Number(const std::string& flag, ArgumentCursor& cursor, RealRange range) {
+  return cursor.Number(flag, range.min, range.max);
+}
+
+}  // namespace
 
 bool PlannerFlagValues::Parse(const std::string& flag, ArgumentCursor& cursor) {
   if (flag == "--threads") {
-    threads_ = cursor.Integer(flag, 1, 256);
+    threads_ = Integer(flag, cursor, R::threads);
   } else if (flag == "--knots") {
-    knots_ = cursor.Integer(flag, 3, 200);
+    knots_ = Integer(flag, cursor, R::knots);
   } else if (flag == "--horizon") {
-    horizon_ = cursor.Number(flag, 0.05, 5);
+    horizon_ = Number(flag, cursor, R::horizon);
   } else if (flag == "--fd-stride") {
-    fd_stride_ = cursor.Integer(flag, 1, 100);
+    fd_stride_ = Integer(flag, cursor, R::fd_stride);
   } else if (flag == "--substep") {
-    max_substep_ = cursor.Number(flag, 0, 1);
+    max_substep_ = Number(flag, cursor, R::max_substep);
   } else if (flag == "--sweeps") {
-    sweeps_ = cursor.Integer(flag, 1, 20);
+    sweeps_ = Integer(flag, cursor, R::sweeps);
   } else if (flag == "--ls-batch") {
-    line_search_batch_ = cursor.Integer(flag, 0, 100);
+    line_search_batch_ = Integer(flag, cursor, R::line_search_batch);
   } else if (flag == "--no-predict") {
     no_predict_ = true;
   } else {

@@ -1,6 +1,6 @@
 #include "runtime/lcm/planner_settings_message.h"
 
-#include <cmath>
+#include "runtime/planner/ilqg/option_ranges.h"
 
 namespace hmpc {
 
@@ -16,12 +16,10 @@ void FillPlannerSettings(const IlqgOptions& options, int threads, lcmt_planner_s
 }
 
 bool PlannerSettingsFromStatus(const lcmt_planner_status& status, IlqgOptions* options) {
-  // The ranges of the planner's flags (runtime/cli/planner_flags.cc): anything else is not a setting to trust.
-  const bool valid = status.knots >= 3 && status.knots <= 200 &&
-                     std::isfinite(status.horizon) && status.horizon >= 0.05 && status.horizon <= 5 &&
-                     std::isfinite(status.max_substep) && status.max_substep >= 0 && status.max_substep <= 1 &&
-                     status.fd_stride >= 1 && status.fd_stride <= 100 && status.sweeps >= 1 && status.sweeps <= 20 &&
-                     status.line_search_batch >= 0 && status.line_search_batch <= 100;
+  using R = IlqgOptionRanges;
+  const bool valid = R::knots.Contains(status.knots) && R::horizon.Contains(status.horizon) &&
+                     R::max_substep.Contains(status.max_substep) && R::fd_stride.Contains(status.fd_stride) &&
+                     R::sweeps.Contains(status.sweeps) && R::line_search_batch.Contains(status.line_search_batch);
   if (!valid) return false;
   options->schedule.knots = status.knots;
   options->schedule.horizon = status.horizon;

@@ -12,7 +12,7 @@ void FillPlannerSettings(const IlqgOptions& options, int threads, lcmt_planner_s
 
 /// Reads the settings that shape a plan back into `options`, leaving its other fields alone; not the threads,
 /// which change how fast a plan comes, not what it is. False, leaving `options` untouched, when a value is out
-/// of the range of the planner's flags (a status without settings reads as zeros).
+/// of the ranges of runtime/planner/ilqg/option_ranges.h (those of the planner's flags) (a status without settings reads as zeros).
 bool PlannerSettingsFromStatus(const lcmt_planner_status& status, IlqgOptions* options);
 
 }  // namespace hmpc
