@@ -137,8 +137,12 @@ int RunCommand(const std::vector<std::string>& args) {
   }
   ApplyScenarioPlanner(*setup, &system_options.planner);
   planner_flags.ApplyTo(&system_options.planner);
+  // --push replaces the default schedule and --no-push drops it: together they contradict each other, and
+  // dropping the given pushes silently would hide the mistake.
+  if (no_pushes && !pushes.empty()) {
+    throw UsageError("run: --no-push drops the default pushes and --push replaces them; give one or the other");
+  }
   if (pushes.empty() && !no_pushes && setup->pushes) pushes = DefaultPushSchedule(loop.seconds, kDefaultPushForce, seed);
-  if (no_pushes) pushes.clear();
 
   std::string error;
   const SelectedBehaviors behaviors = SelectBehaviors(setup->library, behaviors_file, &error);

@@ -34,6 +34,10 @@ expect 0 "^0\.101,l_stance,1\.[0-9]{4}(,-?[0-9]+\.[0-9]{4}){13}$" -- cat "$work/
 rows=$(($(wc -l < "$work/trace.csv") - 1))
 if [ "$rows" -ne 30 ]; then echo "FAIL: the trace of 0.3 s has $rows rows, not 30"; failures=$((failures + 1)); fi
 expect 2 "run: unknown argument '--tarce'" -- "$hmpc" run stand --tarce x.csv
+# --push replaces the default pushes, --no-push drops them; both together is a usage error, not a silent drop.
+expect 2 "run: --no-push drops the default pushes and --push replaces them; give one or the other" -- \
+  "$hmpc" run stand --no-push --push 50@1 --seconds 0.1
+expect 0 '"pushes":\[\{"force_n":50,"time_s":0.1,' -- "$hmpc" run stand --push 50@0.1 --seconds 0.2 --json
 # The planner's flags: one parser for run, bench, plan and up, the same ranges and the same list in the error;
 # plan applies them over the scenario's settings (the shuffle's substeps, fd stride and sweeps), and up hands
 # them on to plan.
