@@ -30,6 +30,7 @@ parameters:
   foot_target: {value: [0, 0, 0], type: position, unit: m, description: "swing foot target, set on each step"}
   shuffle_clearance: {value: 0.1, unit: m, min: 0, max: 0.3, description: swing foot above the stance foot}
   shuffle_width: {value: 0.15, unit: m, min: 0.05, max: 0.4, description: swing foot beside the stance foot}
+  shuffle_placement_gain: {value: 6, min: 0, max: 20, description: "swing foot ahead of the stance foot per metre of the capture point's lead"}
 
 residuals:
   right_foot_centre: pos(right_foot) + 0.035 * axis_x(right_foot)
@@ -168,8 +169,14 @@ classes:
         residual: right_foot_centre.z - left_foot_centre.z - swing_lift * shuffle_clearance
         norm: {type: smooth_abs, a: 0.05}
         weight: 30
-      # The swing foot stays beside the stance foot (the hips' width to its right), ready to land.
-      swing_beside: {residual: (right_foot_centre - left_foot_centre + shuffle_width * lateral).xy, norm: {type: smooth_abs, a: 0.05}, weight: 20}
+      # The swing foot stays beside the stance foot (the hips' width to its right), ready to land, and ahead of
+      # it by shuffle_placement_gain times the capture point's lead along the heading (behind when it lags):
+      # the foot lands where balance is heading, and a pull forward (head reach) becomes a creep.
+      swing_beside:
+        residual: "(right_foot_centre - left_foot_centre + shuffle_width * lateral
+                    - shuffle_placement_gain * dot(capture_point - left_foot_centre, heading(torso)) * heading(torso)).xy"
+        norm: {type: smooth_abs, a: 0.05}
+        weight: 20
     transitions:
       - {to: r_stance, after: 0.8}
 
@@ -186,8 +193,12 @@ classes:
         residual: left_foot_centre.z - right_foot_centre.z - swing_lift * shuffle_clearance
         norm: {type: smooth_abs, a: 0.05}
         weight: 30
-      # The swing foot stays beside the stance foot (the hips' width to its left), ready to land.
-      swing_beside: {residual: (left_foot_centre - right_foot_centre - shuffle_width * lateral).xy, norm: {type: smooth_abs, a: 0.05}, weight: 20}
+      # The placement of l_stance, mirrored.
+      swing_beside:
+        residual: "(left_foot_centre - right_foot_centre - shuffle_width * lateral
+                    - shuffle_placement_gain * dot(capture_point - right_foot_centre, heading(torso)) * heading(torso)).xy"
+        norm: {type: smooth_abs, a: 0.05}
+        weight: 20
     transitions:
       - {to: l_stance, after: 0.8}
 

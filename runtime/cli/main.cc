@@ -1,6 +1,7 @@
 // hmpc: one program with subcommands, like git.
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <string>
@@ -62,7 +63,11 @@ int main(int argc, char** argv) {
     FILE* out = args.empty() ? stderr : stdout;
     std::fputs(kUsage, out);
     std::fputs("\nscenarios of hmpc run:\n", out);
-    for (const hmpc::Scenario& s : hmpc::Scenarios()) std::fprintf(out, "  %-13s %s\n", s.name.c_str(), s.description.c_str());
+    int width = 0;  // the longest name's, so that the descriptions line up
+    for (const hmpc::Scenario& s : hmpc::Scenarios()) width = std::max(width, static_cast<int>(s.name.size()));
+    for (const hmpc::Scenario& s : hmpc::Scenarios()) {
+      std::fprintf(out, "  %-*s  %s\n", width, s.name.c_str(), s.description.c_str());
+    }
     return args.empty() ? 2 : 0;
   }
   const std::string command = args[0];

@@ -62,6 +62,19 @@ std::vector<Scenario> MakeScenarios() {
                            SetWeight("r_stance", "face_look_at", 1)};
   all.push_back(shuffle_turn);
 
+  // The seed's combination "shuffle + head reach induces slow walking (about 5 mm/s) forward": the head drawn
+  // toward a target 1 m ahead, the stances' foot placement following the capture point's lead. Weight 10
+  // creeps less; 30 falls (BENCHMARKS.md).
+  Scenario shuffle_creep = shuffle;
+  shuffle_creep.name = "shuffle-creep";
+  shuffle_creep.description = "in-place shuffle with head reach: creep toward a head target 1 m ahead";
+  shuffle_creep.seconds = 12;
+  shuffle_creep.measure = Scenario::Measure::kCreep;
+  shuffle_creep.target = {1, 0, 1.4};
+  shuffle_creep.commands = {SetParameter("head_target", shuffle_creep.target), SetWeight("l_stance", "head_reach", 20),
+                            SetWeight("r_stance", "head_reach", 20)};
+  all.push_back(shuffle_creep);
+
   Scenario walk;
   walk.name = "walk";
   walk.description = "walk to a goal 3 m ahead, then stand";
@@ -208,9 +221,18 @@ void ScenarioObserver::Observe(const mjData* d) {
       }
       break;
     }
+    case Scenario::Measure::kCreep:  // reported from the start and last positions
     case Scenario::Measure::kNone:
       break;
   }
+}
+
+double ScenarioObserver::Progress() const {
+  const std::vector<double>& target = scenario_.target;
+  const double to[2] = {target[0] - start_xy_[0], target[1] - start_xy_[1]};
+  const double length = std::hypot(to[0], to[1]);
+  if (length == 0) return 0;
+  return ((last_xy_[0] - start_xy_[0]) * to[0] + (last_xy_[1] - start_xy_[1]) * to[1]) / length;
 }
 
 JsonObject ScenarioObserver::Report() const {
@@ -230,6 +252,13 @@ JsonObject ScenarioObserver::Report() const {
       if (stand_time_ >= 0) o.Add("time_to_stand_s", stand_time_);
       break;
     case Scenario::Measure::kShuffle: o.Add("single_support_phases", phases_); break;
+    case Scenario::Measure::kCreep: {
+      const double elapsed = last_time_ - start_time_;
+      o.Add("progress_m", Progress())
+          .Add("distance_m", std::hypot(last_xy_[0] - start_xy_[0], last_xy_[1] - start_xy_[1]))
+          .Add("speed_mm_s", elapsed > 0 ? 1000 * Progress() / elapsed : 0.0);
+      break;
+    }
     case Scenario::Measure::kNone: break;
   }
   return o;
@@ -253,6 +282,9 @@ std::string ScenarioObserver::Summary() const {
       }
       break;
     case Scenario::Measure::kShuffle: std::snprintf(line, sizeof(line), "%d alternating single-support phases", phases_); break;
+    case Scenario::Measure::kCreep:
+      std::snprintf(line, sizeof(line), "centre of mass %.3f m toward the target", Progress());
+      break;
     case Scenario::Measure::kNone: break;
   }
   return line;

@@ -16,7 +16,7 @@ namespace hmpc {
 
 struct Scenario {
   enum class Start { kStanding, kLyingOnBack, kLyingOnFront };
-  enum class Measure { kNone, kShuffle, kWalk, kTurn, kReach, kGetUp };
+  enum class Measure { kNone, kShuffle, kWalk, kTurn, kReach, kGetUp, kCreep };
 
   std::string name;
   std::string description;
@@ -66,11 +66,14 @@ class ScenarioObserver {
   ScenarioObserver(const Scenario& scenario, const mjModel* m);
   void Observe(const mjData* d);
   /// The measure's fields (distance_m, time_to_goal_s, final_heading_error_deg, hand_error_m, time_to_stand_s,
-  /// single_support_phases, ...), as JSON fields and as one line for people.
+  /// single_support_phases, progress_m, ...), as JSON fields and as one line for people.
   JsonObject Report() const;
   std::string Summary() const;
 
  private:
+  // The centre of mass's displacement from the start toward the target, in the ground plane.
+  double Progress() const;
+
   const Scenario& scenario_;
   const mjModel* model_;
   int torso_, right_foot_, left_foot_, right_hand_;

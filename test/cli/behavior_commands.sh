@@ -51,7 +51,8 @@ expect 2 "plan: unknown argument '--sweep' \(valid: --threads, --knots, --horizo
 expect 0 "hmpc plan: behaviors humanoid .*scenario shuffle, 2 threads, 16 knots over 0.5 s, substep 0.01 s, fd stride 1, sweeps 2, line-search batch 0, prediction on" -- \
   "$hmpc" up --in-process --lockstep --seconds 0.1 --scenario shuffle --sweeps 2
 # hmpc help lists every scenario of hmpc run with its description, from the scenarios themselves.
-expect 0 "^  shuffle-turn  in-place shuffle with face look-at" -- "$hmpc" help
-expect 0 "^  getup-front   get up from lying on the front" -- "$hmpc" help
+expect 0 "^  shuffle-turn   in-place shuffle with face look-at" -- "$hmpc" help
+expect 0 "^  getup-front    get up from lying on the front" -- "$hmpc" help
+expect 0 "^  shuffle-creep  in-place shuffle with head reach" -- "$hmpc" help
 echo "$failures failures"
 exit $((failures > 0))
