@@ -56,6 +56,17 @@ double Field(const std::string& json, const std::string& key) {
   return std::stod(json.substr(at + key.size() + 3));
 }
 
+// Runs one of the shuffle's combinations with a subtask term: the operator's commands are accepted, the robot
+// does not fall and shuffles on (a stance switch every 0.8 s) all along. Returns the measure.
+std::string RunShuffleCombination(const std::string& name, unsigned seed, double seconds) {
+  const ScenarioOutcome o = Run(name, seed, seconds);
+  INFO(name << ", seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
+  for (const CommandResult& c : o.commands) CHECK(c.accepted);
+  CHECK_FALSE(o.result.fell);
+  CHECK(o.switches.size() + 1 >= static_cast<size_t>(seconds / 0.8 + 0.5));
+  return o.measure;
+}
+
 }  // namespace
 
 TEST_CASE("turn: standing with face look-at faces a target 90 degrees to the side", "[closed_loop][scenario]") {
@@ -95,28 +106,15 @@ TEST_CASE("shuffle-turn: the shuffle with face look-at turns gradually toward a 
   // The seed's combination. Of seeds 1-6, 4 hold 8 s and 3 of them turn more than half way (seeds 2, 3 and 5:
   // 84, 48 and 48 degrees); seeds 1 and 6 fall (BENCHMARKS.md). This pins the first two that turn.
   for (unsigned seed : {2u, 3u}) {
-    const ScenarioOutcome o = Run("shuffle-turn", seed, 8);
-    INFO("seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
-    for (const CommandResult& c : o.commands) CHECK(c.accepted);
-    CHECK_FALSE(o.result.fell);
-    CHECK(Field(o.measure, "final_heading_error_deg") < 45);  // from 90: more than half way round
-    CHECK(o.switches.size() >= 10);  // still shuffling: a stance switch every 0.8 s
+    CHECK(Field(RunShuffleCombination("shuffle-turn", seed, 8), "final_heading_error_deg") < 45);  // from 90
   }
 }
 
-TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head target ahead",
-          "[closed_loop][scenario]") {
+TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head target ahead", "[closed_loop][scenario]") {
   // The seed's combination: slow walking (about 5 mm/s) toward the head target. The shuffle alone drifts
-  // backward here (2-6 cm in 8 s at seeds 1-3); with the head drawn forward, seeds 2 and 3 creep 7 and 10 cm
-  // forward in 12 s (BENCHMARKS.md).
-  for (unsigned seed : {2u, 3u}) {
-    const ScenarioOutcome o = Run("shuffle-creep", seed, 12);
-    INFO("seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
-    for (const CommandResult& c : o.commands) CHECK(c.accepted);
-    CHECK_FALSE(o.result.fell);
-    CHECK(Field(o.measure, "progress_m") > 0.04);
-    CHECK(o.switches.size() >= 14);  // on alternating feet all along
-  }
+  // backward here (5.5-7.1 cm in 12 s at seeds 1-3); with the head drawn forward, seeds 2 and 3 creep 7 and
+  // 10 cm forward in 12 s (BENCHMARKS.md).
+  for (unsigned seed : {2u, 3u}) CHECK(Field(RunShuffleCombination("shuffle-creep", seed, 12), "progress_m") > 0.04);
 }
 
 TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {

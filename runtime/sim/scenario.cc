@@ -26,6 +26,21 @@ AgentCommand SetParameter(const std::string& parameter, std::vector<double> valu
   return c;
 }
 
+// The shuffle with a subtask term raised in both stances: the seed's combinations of the in-place shuffle.
+Scenario ShuffleCombination(const Scenario& shuffle, const std::string& name, const std::string& description,
+                            double seconds, Scenario::Measure measure, const std::vector<double>& target,
+                            const std::string& target_parameter, const std::string& term, double weight) {
+  Scenario s = shuffle;
+  s.name = name;
+  s.description = description;
+  s.seconds = seconds;
+  s.measure = measure;
+  s.target = target;
+  s.commands = {SetParameter(target_parameter, target), SetWeight("l_stance", term, weight),
+                SetWeight("r_stance", term, weight)};
+  return s;
+}
+
 std::vector<Scenario> MakeScenarios() {
   std::vector<Scenario> all;
   Scenario stand;
@@ -52,28 +67,15 @@ std::vector<Scenario> MakeScenarios() {
 
   // The seed's combination "shuffle + face look-at turns gradually": the stances' orientation term and the
   // face look-at both pull toward a target 90 degrees to the left.
-  Scenario shuffle_turn = shuffle;
-  shuffle_turn.name = "shuffle-turn";
-  shuffle_turn.description = "in-place shuffle with face look-at: turn gradually toward a target 90 degrees to the left";
-  shuffle_turn.seconds = 8;
-  shuffle_turn.measure = Scenario::Measure::kTurn;
-  shuffle_turn.target = {0, 5, 1.4};
-  shuffle_turn.commands = {SetParameter("look_target", shuffle_turn.target), SetWeight("l_stance", "face_look_at", 1),
-                           SetWeight("r_stance", "face_look_at", 1)};
-  all.push_back(shuffle_turn);
-
+  all.push_back(ShuffleCombination(
+      shuffle, "shuffle-turn", "in-place shuffle with face look-at: turn gradually toward a target 90 degrees to the left",
+      8, Scenario::Measure::kTurn, {0, 5, 1.4}, "look_target", "face_look_at", 1));
   // The seed's combination "shuffle + head reach induces slow walking (about 5 mm/s) forward": the head drawn
   // toward a target 1 m ahead, the stances' foot placement following the capture point's lead. Weight 10
   // creeps less; 30 falls (BENCHMARKS.md).
-  Scenario shuffle_creep = shuffle;
-  shuffle_creep.name = "shuffle-creep";
-  shuffle_creep.description = "in-place shuffle with head reach: creep toward a head target 1 m ahead";
-  shuffle_creep.seconds = 12;
-  shuffle_creep.measure = Scenario::Measure::kCreep;
-  shuffle_creep.target = {1, 0, 1.4};
-  shuffle_creep.commands = {SetParameter("head_target", shuffle_creep.target), SetWeight("l_stance", "head_reach", 20),
-                            SetWeight("r_stance", "head_reach", 20)};
-  all.push_back(shuffle_creep);
+  all.push_back(ShuffleCombination(shuffle, "shuffle-creep",
+                                   "in-place shuffle with head reach: creep toward a head target 1 m ahead", 12,
+                                   Scenario::Measure::kCreep, {1, 0, 1.4}, "head_target", "head_reach", 20));
 
   Scenario walk;
   walk.name = "walk";
