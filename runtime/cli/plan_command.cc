@@ -204,6 +204,7 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
   lcmt_policy policy_msg{};  // generated LCM types leave members unset
   lcmt_planner_status status{};  // generated LCM types leave members unset
   FillPlannerSettings(agent.planner().options(), agent.planner().threads(), &status);
+  status.scenario = scenario->name;
   lcmt_heartbeat heartbeat{};  // generated LCM types leave members unset
   heartbeat.process = "plan";
   heartbeat.pid = static_cast<int32_t>(getpid());

@@ -27,7 +27,7 @@ namespace hmpc {
 
 int ReplayCommand(const std::vector<std::string>& args) {
   ArgumentCursor cursor(args, "replay");
-  std::string file, scenario_name = "stand", behaviors_file;
+  std::string file, scenario_name, behaviors_file;  // scenario: the flag's, else the log's
   double threshold = 1e-6;
   bool json = false;
   ClosedLoopSystemOptions options;
@@ -54,8 +54,9 @@ int ReplayCommand(const std::vector<std::string>& args) {
     }
   }
   if (file.empty()) throw UsageError("replay: usage: hmpc replay FILE [--scenario NAME] [--threshold U] [--json]");
-  const Scenario* scenario = FindScenario(scenario_name);
-  if (!scenario) throw UsageError("replay: unknown scenario '" + scenario_name + "'");
+  if (!scenario_name.empty() && !FindScenario(scenario_name)) {
+    throw UsageError("replay: unknown scenario '" + scenario_name + "'");
+  }
 
   // The log: the first state (where the planner warmed up), the policies, the operator's commands.
   lcm::LogFile log(file, "r");
@@ -101,6 +102,17 @@ int ReplayCommand(const std::vector<std::string>& args) {
   }
   if (!have_first || events.empty()) {
     std::fprintf(stderr, "hmpc replay: error: the log has no robot state or no policy (record one with hmpc up --log)\n");
+    return 1;
+  }
+
+  // The scenario: the one given, else the one the planner's status names, else stand (a log without status).
+  const bool scenario_from_log = scenario_name.empty() && have_status && !first_status.scenario.empty();
+  if (scenario_from_log) scenario_name = first_status.scenario;
+  if (scenario_name.empty()) scenario_name = "stand";
+  const Scenario* scenario = FindScenario(scenario_name);
+  if (!scenario) {
+    std::fprintf(stderr, "hmpc replay: error: the log's planner ran scenario '%s', which this hmpc does not know; name "
+                 "one with --scenario\n", scenario_name.c_str());
     return 1;
   }
 
@@ -190,10 +202,13 @@ int ReplayCommand(const std::vector<std::string>& args) {
         .Add("control_difference_max", control_diff.empty() ? 0.0 : *std::max_element(control_diff.begin(), control_diff.end()))
         .Add("reference_difference_median", Median(reference_diff))
         .Add("undecodable", static_cast<int>(undecodable))
-        .Add("settings_from_log", settings_from_log);
+        .Add("settings_from_log", settings_from_log)
+        .Add("scenario", scenario->name)
+        .Add("scenario_from_log", scenario_from_log);
     std::printf("%s\n", o.str().c_str());
   } else {
-    std::printf("hmpc replay: planner settings from %s\n",
+    std::printf("hmpc replay: scenario %s (%s); planner settings from %s\n", scenario->name.c_str(),
+                scenario_from_log ? "from the log" : have_status ? "given" : "the log names none",
                 settings_from_log ? "the log's status messages" : "the scenario (the log records none)");
     std::printf("hmpc replay: %ld policies re-planned from their logged states; %ld differ by more than %g in the "
                 "first knot's controls (median %.3g, max %.3g; reference at the last knot: median %.3g); %ld "

@@ -23,14 +23,14 @@ else
   echo "FAIL: replay"; failures=$((failures + 1))
 fi
 # A scenario with planner settings of its own, and a planner flag on top (2 sweeps for the shuffle's 5): the
-# planner's status messages record its settings, so replay plans as the run did without being told; a flag
-# given to replay overrides them, and then the policies differ.
+# planner's status messages record the scenario and its settings, so replay plans as the run did without being
+# told; a flag given to replay overrides them, and then the policies differ.
 "$hmpc" up --scenario shuffle --seconds 1 --lockstep --sweeps 2 --log "$work/shuffle.lcmlog" > "$work/up2.log" 2>&1 ||
   { echo "FAIL: hmpc up --scenario shuffle"; cat "$work/up2.log"; exit 1; }
-same=$("$hmpc" replay "$work/shuffle.lcmlog" --scenario shuffle --json)
+same=$("$hmpc" replay "$work/shuffle.lcmlog" --json)
 other=$("$hmpc" replay "$work/shuffle.lcmlog" --scenario shuffle --sweeps 5 --json)
 policies=$(grep -o '"policies":[0-9]*' <<<"$same" | cut -d: -f2)
-if [ "${policies:-0}" -ge 10 ] && grep -q '"differing":0' <<<"$same" && grep -q '"settings_from_log":true' <<<"$same" &&
+if [ "${policies:-0}" -ge 10 ] && grep -q '"differing":0' <<<"$same" && grep -q '"settings_from_log":true,"scenario":"shuffle","scenario_from_log":true' <<<"$same" &&
    grep -q '"differing":[1-9]' <<<"$other"; then
   echo "ok: the shuffle's $policies policies re-planned with the logged settings: none differs; with --sweeps 5: $(grep -o '"differing":[0-9]*' <<<"$other")"
 else
