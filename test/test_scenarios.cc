@@ -6,6 +6,8 @@
 // costs alternate every 800 ms through the cost machine.
 #include <catch2/catch.hpp>
 
+#include "runtime/model/model_search_path.h"
+#include "runtime/model/robot_models.h"
 #include "runtime/sim/closed_loop.h"
 #include "runtime/sim/closed_loop_system.h"
 #include "runtime/sim/scenario.h"
@@ -34,8 +36,8 @@ ScenarioOutcome Run(const std::string& name, unsigned seed, double seconds) {
   INFO(error);
   REQUIRE(system);
   PrepareScenario(*scenario, "", seed, system.get());
-  ScenarioObserver observer(*scenario, system->robot->model());
   ClosedLoopOptions loop;
+  ScenarioObserver observer(*scenario, system->robot->model(), loop.fall_height);
   loop.seconds = seconds;
   loop.lockstep_plan_time = ScenarioLockstepPlanTime(*scenario);
   loop.observer = [&observer](const mjData* d) { observer.Observe(d); };
@@ -68,6 +70,30 @@ std::string RunShuffleCombination(const std::string& name, unsigned seed, double
 }
 
 }  // namespace
+
+TEST_CASE("walk measure: a robot falling through the goal has not reached it", "[scenario_measure]") {
+  const Scenario* walk = FindScenario("walk");
+  REQUIRE(walk);
+  std::string path, error;
+  REQUIRE(ResolveModelPath("humanoid/humanoid.xml", &path, &error));
+  UniqueModel m(mj_loadXML(path.c_str(), nullptr, nullptr, 0));
+  REQUIRE(m);
+  UniqueData d(mj_makeData(m.get()));
+  ScenarioObserver observer(*walk, m.get(), 0.8);
+  // The torso (the free joint's body) at the given place, its subtree's centre of mass with it.
+  const auto place = [&](double x, double z) {
+    d->qpos[0] = x;
+    d->qpos[2] = z;
+    mj_kinematics(m.get(), d.get());
+    mj_comPos(m.get(), d.get());
+    observer.Observe(d.get());
+  };
+  place(0, 1.3);
+  place(walk->target[0], 0.3);  // lying at the goal
+  CHECK(observer.Report().str().find("\"reached_goal\":false") != std::string::npos);
+  place(walk->target[0], 1.3);  // on its feet there
+  CHECK(observer.Report().str().find("\"reached_goal\":true") != std::string::npos);
+}
 
 TEST_CASE("turn: standing with face look-at faces a target 90 degrees to the side", "[closed_loop][scenario]") {
   for (unsigned seed : {1u, 2u}) {

@@ -168,7 +168,7 @@ int RunCommand(const std::vector<std::string>& args) {
   PrepareScenario(*setup, start_cost, seed, system.get());
   for (const AgentCommand& c : extra_commands) agent.Submit(c);
   system->robot->SetPushes(pushes);
-  ScenarioObserver observer(*setup, system->robot->model());
+  ScenarioObserver observer(*setup, system->robot->model(), loop.fall_height);
   // The trace samples every 10 ms of sim time (its rows are allocated here, not at 1 kHz).
   StateTrace trace(system->robot->model(), trace_file.empty() ? 0 : loop.seconds, 0.01);
   loop.observer = [&](const mjData* d) {

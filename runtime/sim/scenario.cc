@@ -168,7 +168,8 @@ void PrepareScenario(const Scenario& scenario, const std::string& start_cost, un
   }
 }
 
-ScenarioObserver::ScenarioObserver(const Scenario& scenario, const mjModel* m) : scenario_(scenario), model_(m) {
+ScenarioObserver::ScenarioObserver(const Scenario& scenario, const mjModel* m, double fall_height)
+    : scenario_(scenario), model_(m), fall_height_(fall_height) {
   torso_ = mj_name2id(m, mjOBJ_BODY, "torso");
   right_foot_ = mj_name2id(m, mjOBJ_BODY, "right_foot");
   left_foot_ = mj_name2id(m, mjOBJ_BODY, "left_foot");
@@ -190,7 +191,10 @@ void ScenarioObserver::Observe(const mjData* d) {
   const std::vector<double>& target = scenario_.target;
   switch (scenario_.measure) {
     case Scenario::Measure::kWalk:
-      if (goal_time_ < 0 && std::hypot(com[0] - target[0], com[1] - target[1]) < 0.3) goal_time_ = elapsed;
+      if (goal_time_ < 0 && std::hypot(com[0] - target[0], com[1] - target[1]) < 0.3 &&
+          d->xpos[3 * torso_ + 2] >= fall_height_) {
+        goal_time_ = elapsed;
+      }
       break;
     case Scenario::Measure::kTurn: {
       const double* R = d->xmat + 9 * torso_;

@@ -63,7 +63,9 @@ void PrepareScenario(const Scenario& scenario, const std::string& start_cost, un
 /// Observes a run step by step (at 1 kHz; no allocation after construction) and reports the scenario's measure.
 class ScenarioObserver {
  public:
-  ScenarioObserver(const Scenario& scenario, const mjModel* m);
+  /// `fall_height`: the torso height below which the robot has fallen (ClosedLoopOptions::fall_height); a
+  /// robot falling through the goal has not reached it.
+  ScenarioObserver(const Scenario& scenario, const mjModel* m, double fall_height);
   void Observe(const mjData* d);
   /// The measure's fields (distance_m, time_to_goal_s, final_heading_error_deg, hand_error_m, time_to_stand_s,
   /// single_support_phases, progress_m, ...), as JSON fields and as one line for people.
@@ -76,6 +78,7 @@ class ScenarioObserver {
 
   const Scenario& scenario_;
   const mjModel* model_;
+  const double fall_height_;
   int torso_, right_foot_, left_foot_, right_hand_;
   double start_time_ = -1;
   double start_xy_[2] = {0, 0};
