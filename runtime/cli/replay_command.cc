@@ -106,7 +106,8 @@ int ReplayCommand(const std::vector<std::string>& args) {
   }
 
   // The scenario: the one given, else the one the planner's status names, else stand (a log without status).
-  const bool scenario_from_log = scenario_name.empty() && have_status && !first_status.scenario.empty();
+  const bool scenario_given = !scenario_name.empty();
+  const bool scenario_from_log = !scenario_given && have_status && !first_status.scenario.empty();
   if (scenario_from_log) scenario_name = first_status.scenario;
   if (scenario_name.empty()) scenario_name = "stand";
   const Scenario* scenario = FindScenario(scenario_name);
@@ -208,7 +209,7 @@ int ReplayCommand(const std::vector<std::string>& args) {
     std::printf("%s\n", o.str().c_str());
   } else {
     std::printf("hmpc replay: scenario %s (%s); planner settings from %s\n", scenario->name.c_str(),
-                scenario_from_log ? "from the log" : have_status ? "given" : "the log names none",
+                scenario_from_log ? "from the log" : scenario_given ? "given" : "the log names none",
                 settings_from_log ? "the log's status messages" : "the scenario (the log records none)");
     std::printf("hmpc replay: %ld policies re-planned from their logged states; %ld differ by more than %g in the "
                 "first knot's controls (median %.3g, max %.3g; reference at the last knot: median %.3g); %ld "
