@@ -1,8 +1,8 @@
 // The scenarios of hmpc run, in lockstep, judged by physical outcome: the robot does not fall and the
 // scenario's measure is within its bound (turn: heading error under 10 degrees; reach: hand within 5 cm; the
 // shuffle: 6 alternating single-support phases in 6 s; shuffle-turn: more than half way round to a target 90
-// degrees to the side; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within 0.3 m; get-
-// up: the stages it reaches, as it does not stand up yet), at two seeds each; the shuffle's costs alternate
+// degrees to the side; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within 0.3 m;
+// get-up: the stages it reaches, as it does not stand up yet), at two seeds each; the shuffle's costs alternate
 // every 800 ms through the cost machine.
 #include <catch2/catch.hpp>
 
