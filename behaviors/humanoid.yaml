@@ -205,7 +205,7 @@ classes:
   walking:
     extends: upright
     abstract: true
-    description: Walking (V-B.3); every state heads for the goal and stops when it is near.
+    description: Walking (V-B.3); every state heads for the goal, and a stance near it hands over to standing.
     # The torso walks 10 cm lower than it stands: with straight legs a foot cannot land a step ahead.
     remove: [stand_height]
     terms:
@@ -221,9 +221,6 @@ classes:
         residual: "[axis_x(torso).xy - axis_x(right_foot).xy, axis_x(torso).xy - axis_x(left_foot).xy]"
         norm: {type: smooth_abs, a: 0.1}
         weight: 5
-    transitions:
-      - to: stand
-        when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
 
   # A step is a shuffle stance whose swing foot goes to foot_target: balance on the stance foot's capture point,
   # the stance foot down and still, the swing foot lifted by a profile that lands it before the step ends.
@@ -244,7 +241,9 @@ classes:
 
   # A stance is double support: the capture point moves onto the foot that just landed, which stays on its
   # target (without `landed` the plan lands the foot short, where the transfer is cheaper), both feet down and
-  # still. It hands over to the next step when the capture point is over the new stance foot, at most 0.4 s.
+  # still. It hands over to the next step when the capture point is over the new stance foot, at most 0.4 s,
+  # and to standing once the centre of mass is within 0.3 m of the goal. Only a stance stops the walk: from a
+  # step, `stand` took the robot with a foot in the air and it staggered on (BENCHMARKS.md, sixth round).
   right_stance:
     extends: walking
     description: Both feet down; the centre of mass moves onto the right foot.
@@ -254,6 +253,8 @@ classes:
       feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
       feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
     transitions:
+      - to: stand
+        when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
       - to: left_step
         when: {residual: (capture_point - right_foot_centre).xy, norm: l2, below: 0.04}
         after: 0.1
@@ -288,6 +289,8 @@ classes:
       feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
       feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
     transitions:
+      - to: stand
+        when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
       - to: right_step
         when: {residual: (capture_point - left_foot_centre).xy, norm: l2, below: 0.04}
         after: 0.1
