@@ -144,9 +144,9 @@ TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head targe
 }
 
 TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
-  // The walk scenario's lockstep models an iteration every 5 ms (this machine takes about 90 ms). Seeds 1-5
-  // reach the goal at 1, 3 and 4; seeds 2 and 5 fall after 12.3 s and 9.6 s (BENCHMARKS.md). This pins the two
-  // first that reach it.
+  // The walk scenario's lockstep models an iteration every 5 ms (this machine takes about 90 ms). Seeds 1-20
+  // reach the goal at 13, the first at seeds 1, 3 and 4; seeds 2 and 5 fall after 12.3 s and 9.6 s
+  // (BENCHMARKS.md). This pins the two first that reach it.
   for (unsigned seed : {1u, 3u}) {
     const ScenarioOutcome o = Run("walk", seed, 18);
     INFO("seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
