@@ -45,6 +45,10 @@ residuals:
   # The swing foot's lift in a walking step, 0 to 1 over the step's 0.6 s: up by 0.15 s, down from 0.4 s to
   # 0.55 s, so that it lands before the stance state takes over.
   step_lift: clamp(min(time_in_cost / 0.15, (0.55 - time_in_cost) / 0.15), 0, 1)
+  # How far the capture point leads a step, as a fraction of the way from the stance foot to foot_target: 0 when
+  # the step starts, growing to 0.3 when the foot lands (0.6 s). The robot falls toward where its foot will land
+  # instead of stopping over the stance foot at every step (BENCHMARKS.md, eighth round).
+  step_lead: 0.3 * clamp(time_in_cost / 0.6, 0, 1)
   # The robot's left in the ground plane, from the torso's heading.
   lateral: cross([0, 0, 1], heading(torso))
   # Unit direction from the torso to the look-at target, in the ground plane.
@@ -115,6 +119,12 @@ classes:
         norm: {type: smooth_abs, a: 0.2}
         weight: 100
       com_velocity: {residual: subtree_linvel(torso).xy, norm: quadratic, weight: 10}
+    # A torso below 0.6 m has fallen (it stands at 1.25 m, walks at 1.15 m, kneels at 0.8 m): the robot hands
+    # over to getting up instead of balancing or stepping on. Each cost's own transitions come first; they fire
+    # at most once in 0.1 s, so a fall is caught within a control cycle of its happening.
+    transitions:
+      - to: lying
+        when: {residual: pos(torso).z, norm: value, below: 0.6}
 
   standing:
     extends: upright
@@ -222,13 +232,14 @@ classes:
         norm: {type: smooth_abs, a: 0.1}
         weight: 5
 
-  # A step is a shuffle stance whose swing foot goes to foot_target: balance on the stance foot's capture point,
-  # the stance foot down and still, the swing foot lifted by a profile that lands it before the step ends.
+  # A step is a shuffle stance whose swing foot goes to foot_target: the capture point held over the stance foot
+  # and drawn step_lead of the way toward the target, the stance foot down and still, the swing foot lifted by a
+  # profile that lands it before the step ends.
   right_step:
     extends: walking
     description: Left foot carries the robot; the right foot swings to foot_target and lands there.
     terms:
-      stance_stability: {residual: (capture_point - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
+      stance_stability: {residual: "(capture_point - left_foot_centre - step_lead * (foot_target - left_foot_centre)).xy", norm: {type: smooth_abs, a: 0.03}, weight: 150}
       stance_down: {residual: left_foot_centre.z - 0.027, norm: {type: smooth_abs, a: 0.02}, weight: 50}
       stance_still: {residual: linvel(left_foot), norm: {type: smooth_abs, a: 0.05}, weight: 50}
       swing_height:
@@ -269,7 +280,7 @@ classes:
     extends: walking
     description: The mirror of right_step.
     terms:
-      stance_stability: {residual: (capture_point - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
+      stance_stability: {residual: "(capture_point - right_foot_centre - step_lead * (foot_target - right_foot_centre)).xy", norm: {type: smooth_abs, a: 0.03}, weight: 150}
       stance_down: {residual: right_foot_centre.z - 0.027, norm: {type: smooth_abs, a: 0.02}, weight: 50}
       stance_still: {residual: linvel(right_foot), norm: {type: smooth_abs, a: 0.05}, weight: 50}
       swing_height:

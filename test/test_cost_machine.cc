@@ -18,6 +18,7 @@
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/planner/ilqg/ilqg_planner.h"
 #include "runtime/cost/behavior_loader.h"
+#include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
 #include "test/test_models.h"
 
@@ -168,6 +169,41 @@ TEST_CASE("cost machine: the first transition that fires wins, with its alterati
   REQUIRE(machine->Step(&f.state, &cs, &event));
   CHECK(cs.cost == f.Cost("a"));
   CHECK(event.reason.find("l2(qpos(hinge)) below 0.5 (0.4)") != std::string::npos);
+}
+
+TEST_CASE("humanoid: every cost on its feet hands a fallen robot over to getting up", "[machine]") {
+  const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
+  std::string model_path, error;
+  REQUIRE(ResolveModelPath(library.robot_model, &model_path, &error));
+  UniqueModel model = LoadPlanningModel(model_path, library, PlanningModelOptions(), &error);
+  REQUIRE(model);
+  std::unique_ptr<CostMachine> machine = CostMachine::Create(model.get(), library, &error);
+  REQUIRE(machine);
+  State state;
+  state.Allocate(model.get());
+  const int lying = library.CostIndex("lying");
+  for (const char* name : {"stand", "l_stance", "r_stance", "walk", "right_step", "right_stance", "left_step",
+                           "left_stance"}) {
+    INFO(name);
+    CostState cs;
+    cs.cost = library.CostIndex(name);
+    REQUIRE(cs.cost >= 0);
+    cs.parameters = library.DefaultParameters();
+    CostSwitch event;
+    // Just entered (no timed transition of its own can fire), the torso (the root body) at the walking height,
+    // then at 0.61 m, above the threshold, then at 0.59 m, lying on the ground; the rest of qpos is qpos0.
+    mju_copy(state.qpos.data(), model->qpos0, model->nq);
+    state.time = 0.01;
+    cs.entered_time = 0;
+    for (const double height : {1.15, 0.61}) {
+      state.qpos[2] = height;
+      CHECK_FALSE(machine->Step(&state, &cs, &event));
+    }
+    state.qpos[2] = 0.59;
+    REQUIRE(machine->Step(&state, &cs, &event));
+    CHECK(cs.cost == lying);
+    CHECK(event.reason.find("value(pos(torso).z) below 0.6 (0.59)") != std::string::npos);
+  }
 }
 
 TEST_CASE("agent: switches are recorded, weight changes wait a cycle after a transition, the warm start survives",

@@ -1,7 +1,7 @@
 // The scenarios of hmpc run, in lockstep, judged by physical outcome: the robot does not fall and the
 // scenario's measure is within its bound (turn: heading error under 10 degrees; reach: hand within 5 cm; the
 // shuffle: 6 alternating single-support phases in 6 s; shuffle-turn: more than half way round to a target 90
-// degrees to the side; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within 0.3 m;
+// degrees to the side; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within 0.3 m, in 14 s;
 // get-up: the stages it reaches, as it does not stand up yet), at two seeds each; the shuffle's costs alternate
 // every 800 ms through the cost machine.
 #include <catch2/catch.hpp>
@@ -145,14 +145,15 @@ TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head targe
 
 TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
   // The walk scenario's lockstep models an iteration every 5 ms (this machine takes about 90 ms). Seeds 1-20
-  // reach the goal at 13, the first at seeds 1, 3 and 4; seeds 2 and 5 fall after 12.3 s and 9.6 s
-  // (BENCHMARKS.md). This pins the two first that reach it.
-  for (unsigned seed : {1u, 3u}) {
-    const ScenarioOutcome o = Run("walk", seed, 18);
+  // reach the goal at 18, in 12.5-13.6 s; seeds 11 and 18 fall (BENCHMARKS.md, eighth round). This pins the
+  // first two, and their pace: at the goal within 14 s, where the costs before the step's lead took 16-17 s.
+  for (unsigned seed : {1u, 2u}) {
+    const ScenarioOutcome o = Run("walk", seed, 15);
     INFO("seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
     CHECK_FALSE(o.result.fell);
     CHECK(o.measure.find("\"reached_goal\":true") != std::string::npos);
     CHECK(Field(o.measure, "goal_error_m") < 0.3);
+    CHECK(Field(o.measure, "time_to_goal_s") < 14);
     // The four-state cycle ran (many steps), and the last switch is the one to standing at the goal.
     REQUIRE(o.switches.size() >= 20);
     CHECK(o.last_switch_to == "stand");

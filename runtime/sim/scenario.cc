@@ -211,6 +211,7 @@ void ScenarioObserver::Observe(const mjData* d) {
       break;
     case Scenario::Measure::kGetUp:
       if (stand_time_ < 0 && d->xpos[3 * torso_ + 2] > 1.15) stand_time_ = elapsed;
+      last_torso_height_ = d->xpos[3 * torso_ + 2];
       break;
     case Scenario::Measure::kShuffle: {
       const bool right = TouchesGround(model_, d, right_foot_), left = TouchesGround(model_, d, left_foot_);
@@ -256,6 +257,7 @@ JsonObject ScenarioObserver::Report() const {
     case Scenario::Measure::kGetUp:
       o.Add("stood_up", stand_time_ >= 0);
       if (stand_time_ >= 0) o.Add("time_to_stand_s", stand_time_);
+      o.Add("standing_at_end", last_torso_height_ > 1.1);
       break;
     case Scenario::Measure::kShuffle: o.Add("single_support_phases", phases_); break;
     case Scenario::Measure::kCreep: {
@@ -282,7 +284,8 @@ std::string ScenarioObserver::Summary() const {
     case Scenario::Measure::kReach: std::snprintf(line, sizeof(line), "final hand error %.3f m", hand_error_); break;
     case Scenario::Measure::kGetUp:
       if (stand_time_ >= 0) {
-        std::snprintf(line, sizeof(line), "stood up after %.2f s", stand_time_);
+        std::snprintf(line, sizeof(line), "stood up after %.2f s, %s at the end", stand_time_,
+                      last_torso_height_ > 1.1 ? "standing" : "down again");
       } else {
         std::snprintf(line, sizeof(line), "did not stand up");
       }
