@@ -211,7 +211,7 @@ void ScenarioObserver::Observe(const mjData* d) {
       break;
     case Scenario::Measure::kGetUp:
       if (stand_time_ < 0 && d->xpos[3 * torso_ + 2] > 1.15) stand_time_ = elapsed;
-      last_torso_height_ = d->xpos[3 * torso_ + 2];
+      standing_ = d->xpos[3 * torso_ + 2] > 1.1;
       break;
     case Scenario::Measure::kShuffle: {
       const bool right = TouchesGround(model_, d, right_foot_), left = TouchesGround(model_, d, left_foot_);
@@ -257,7 +257,7 @@ JsonObject ScenarioObserver::Report() const {
     case Scenario::Measure::kGetUp:
       o.Add("stood_up", stand_time_ >= 0);
       if (stand_time_ >= 0) o.Add("time_to_stand_s", stand_time_);
-      o.Add("standing_at_end", last_torso_height_ > 1.1);
+      o.Add("standing_at_end", standing_);
       break;
     case Scenario::Measure::kShuffle: o.Add("single_support_phases", phases_); break;
     case Scenario::Measure::kCreep: {
@@ -285,7 +285,7 @@ std::string ScenarioObserver::Summary() const {
     case Scenario::Measure::kGetUp:
       if (stand_time_ >= 0) {
         std::snprintf(line, sizeof(line), "stood up after %.2f s, %s at the end", stand_time_,
-                      last_torso_height_ > 1.1 ? "standing" : "down again");
+                      standing_ ? "standing" : "down again");
       } else {
         std::snprintf(line, sizeof(line), "did not stand up");
       }

@@ -88,7 +88,7 @@ class ScenarioObserver {
   double heading_error_deg_ = 0;
   double hand_error_ = 0;
   double stand_time_ = -1;          // the first time the torso rose above 1.15 m
-  double last_torso_height_ = 0;    // standing at the end: above 1.1 m (it stands at 1.25 m)
+  bool standing_ = false;           // the torso above 1.1 m at the last state seen (it stands at 1.25 m)
   // Single-support phases: the foot alone on the ground now and for how long, and the last one counted.
   int support_ = 0;            // 0 none or both, 1 right only, 2 left only
   double support_since_ = 0;
