@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The operator console against a running system (inside a network namespace, via scripts/netns-run.sh): every
-# command is acknowledged in the planner's status, or refused with the reason.
+# command is acknowledged in the planner's status, or refused with the reason. The system runs in lockstep: on
+# the wall clock this machine's planner is too slow for the turn (it falls at about 2 s, BENCHMARKS.md), and a
+# fallen robot's cost switches to the get-up, which the status checks below would misread.
 # Usage: operator.sh HMPC
 set -uo pipefail
 hmpc=$1
@@ -8,7 +10,7 @@ work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
 source "$(dirname "$0")/../lib/expect.sh"
 expect 1 "no answer from the planner" -- "$hmpc" op --timeout 0.5 weight stand_height 90
-"$hmpc" up --seconds 12 --scenario turn > "$work/up.log" 2>&1 &
+"$hmpc" up --lockstep --seconds 6 --scenario turn > "$work/up.log" 2>&1 &
 up=$!
 sleep 3
 expect 0 "planner at t=.*cost 'stand'" -- "$hmpc" op status
@@ -28,5 +30,11 @@ expect 0 "accepted: resumed" -- "$hmpc" op resume
 expect 2 "usage: hmpc op" -- "$hmpc" op weight
 expect 2 "is not a number" -- "$hmpc" op weight stand_height heavy
 wait "$up"
+up_status=$?
+if [ "$up_status" -eq 0 ] && grep -q "the robot did not fall" "$work/up.log"; then
+  echo "ok: hmpc up finished cleanly and the robot did not fall through the commands"
+else
+  echo "FAIL: hmpc up exited $up_status:"; tail -5 "$work/up.log"; failures=$((failures + 1))
+fi
 echo "$failures failures"
 exit $((failures > 0))
