@@ -121,10 +121,13 @@ classes:
       com_velocity: {residual: subtree_linvel(torso).xy, norm: quadratic, weight: 10}
     # A torso below 0.6 m has fallen (it stands at 1.25 m, walks at 1.15 m, kneels at 0.8 m): the robot hands
     # over to getting up instead of balancing or stepping on. Each cost's own transitions come first; they fire
-    # at most once in 0.1 s, so a fall is caught within a control cycle of its happening.
+    # at most once in 0.1 s, so a fall is caught within a control cycle of its happening. It is not predicted:
+    # in the horizon `lying` would be cheaper for a fallen robot than the cost it left, which would make a fall
+    # look like a way out to the plan; the plan keeps the cost on its feet and fights the fall to the end.
     transitions:
       - to: lying
         when: {residual: pos(torso).z, norm: value, below: 0.6}
+        predict: false
 
   standing:
     extends: upright

@@ -270,6 +270,7 @@ class Compilation {
       def.below = t.below;
       def.threshold = t.threshold;
       def.dwell = t.dwell;
+      def.predicted = t.predict;
       def.origin = f.origin;
       bool ok = !t.to.empty() && ResolveCostName(t.to, t.to_location, what, &def.to_cost);
       if (t.condition.present) {

@@ -59,6 +59,7 @@ struct TransitionSpec {
   bool below = true;
   double threshold = 0;
   double dwell = 0;
+  bool predict = true;  ///< `predict: false`: the planner's rollouts do not take this transition
   std::vector<AlterationSpec> alterations;
 };
 

@@ -635,7 +635,8 @@ class Generator {
         out_ += "      t.norm = MakeNorm(hmpc::NormType::" + std::string(NormTypeName(t.norm.type)) + ", " +
                 Number(t.norm.parameter[0]) + ", " + Number(t.norm.parameter[1]) + ");\n";
         out_ += std::string("      t.below = ") + (t.below ? "true" : "false") + ";\n      t.threshold = " + Number(t.threshold) +
-                ";\n      t.dwell = " + Number(t.dwell) + ";\n      t.origin = " + Quote(t.origin) + ";\n";
+                ";\n      t.dwell = " + Number(t.dwell) + ";\n      t.predicted = " + (t.predicted ? "true" : "false") +
+                ";\n      t.origin = " + Quote(t.origin) + ";\n";
         for (const AlterationDefinition& a : t.alterations) {
           out_ += "      t.alterations.push_back({" + Quote(a.target) + ", " + Quote(a.expression) + ", " + Int(a.dim) + "});\n";
         }

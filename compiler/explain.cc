@@ -47,6 +47,7 @@ std::string DescribeCondition(const TransitionDefinition& t) {
     s = measure + "(" + t.condition + ") " + (t.below ? "below " : "above ") + FormatNumber(t.threshold);
   }
   if (t.dwell > 0) s += (s.empty() ? "" : ", ") + std::string("after ") + FormatNumber(t.dwell) + " s in the cost";
+  if (!t.predicted) s += ", not predicted in the horizon";
   return s;
 }
 
@@ -122,6 +123,7 @@ std::string ExplainCostJson(const CompiledBehavior& b, int index) {
         .Add("comparison", t.below ? "below" : "above")
         .Add("threshold", t.threshold)
         .Add("after_s", t.dwell)
+        .Add("predicted", t.predicted)
         .Add("origin", t.origin)
         .AddRaw("alterations", alterations);
     transitions.push_back(o.str());

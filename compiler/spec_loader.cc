@@ -282,6 +282,8 @@ class SpecReader {
       const YAML::Node when = r.Optional("when");
       const YAML::Node after = r.Optional("after");
       const YAML::Node alter = r.Optional("alter");
+      const YAML::Node predict = r.Optional("predict");
+      if (predict.IsDefined()) ReadBool(source_, predict, what + " predict", d_, &t.predict);
       if (after.IsDefined() && ReadNumber(source_, after, what + " after", d_, &t.dwell) && t.dwell < 0) {
         d_->Error(source_.Where(after), what + ": 'after' is a time in seconds, it cannot be negative");
       }

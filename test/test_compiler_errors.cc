@@ -91,6 +91,9 @@ std::vector<ErrorCase> Cases() {
        "unknown cost 'wlak'"},
       {"transition to an abstract class", h + "classes:\n  base: {abstract: true}\n  stand:\n    extends: base\n    terms:\n" +
        ok_term + "    transitions:\n      - {to: base, after: 1}\n", 10, "base", "class 'base' is abstract"},
+      {"predict that is not a boolean", h + stand_class + ok_term +
+       "    transitions:\n      - {to: stand, after: 1, predict: sometimes}\n", 8, "sometimes",
+       "predict: expected true or false, found the scalar 'sometimes'"},
       {"transition without condition", h + stand_class + ok_term + "    transitions:\n      - {to: stand}\n", 8, "{to",
        "needs 'when' (a condition), 'after' (seconds in the cost), or both"},
       {"threshold given twice", h + stand_class + ok_term +

@@ -37,7 +37,7 @@ const char* const kHierarchy =
     "      velocity: {residual: qvel, norm: quadratic, weight: 2}\n"
     "      height: {residual: pos(torso).z - 1.2, norm: {type: smooth_abs, a: 0.1}, weight: 3}\n"
     "    transitions:\n"
-    "      - {to: leaf, after: 5}\n"
+    "      - {to: leaf, after: 5, predict: false}\n"
     "  middle:\n"
     "    extends: root\n"
     "    abstract: true\n"
@@ -100,6 +100,10 @@ TEST_CASE("inheritance: overrides, removals and additions over several levels", 
   CHECK(leaf.transitions[1].definition.dwell == 1);
   CHECK(leaf.transitions[2].definition.origin == "root");
   CHECK(leaf.transitions[2].definition.dwell == 5);
+  // Transitions are predicted in the horizon unless the spec says `predict: false`.
+  CHECK(leaf.transitions[0].definition.predicted);
+  CHECK(leaf.transitions[1].definition.predicted);
+  CHECK_FALSE(leaf.transitions[2].definition.predicted);
   // Global indices are distinct and dense.
   std::vector<bool> seen(r.behavior.transition_count, false);
   for (const compiler::CompiledCost& c : r.behavior.costs) {

@@ -1,6 +1,7 @@
 // The run-time cost machine (Algorithm II of the seed): transitions tried in the order declared, the first
 // that fires wins; dwell times; alterations simultaneous and applied with the switch; the operator's weight
-// changes wait for a cycle without a transition; the warm start survives a switch; every switch is recorded.
+// changes wait for a cycle without a transition; the warm start survives a switch; every switch is recorded;
+// the planner's horizon crosses the transitions the machine would take, except those marked `predict: false`.
 #include <mujoco/mujoco.h>
 
 #include <fstream>
@@ -81,6 +82,29 @@ classes:
       - {to: x, after: 0.2}
 )";
 
+// x's first transition (to y after 0.1 s) is not predicted; its second (to z after 0.2 s) is.
+const char* const kUnpredictedSpec = R"(robot: pendulum.xml
+default_cost: x
+classes:
+  base:
+    abstract: true
+    terms:
+      effort: {residual: ctrl, norm: quadratic, weight: 0.01}
+      down: {residual: qpos(hinge), norm: quadratic, weight: 1}
+  x:
+    extends: base
+    transitions:
+      - {to: y, after: 0.1, predict: false}
+      - {to: z, after: 0.2}
+  y:
+    extends: base
+    transitions:
+      - {to: x, after: 0.2, predict: false}
+  z:
+    extends: base
+    entry: true
+)";
+
 struct MachineFixture {
   explicit MachineFixture(const char* spec = kMachineSpec, const std::string& name = "machine") {
     const std::string model_path = test::WriteTemporaryModel("pendulum.xml", test::kPendulumXml);
@@ -104,6 +128,19 @@ struct MachineFixture {
   }
   const BehaviorLibrary& library() const { return loaded->library(); }
   int Cost(const char* name) const { return library().CostIndex(name); }
+  // A one-thread planner over 21 knots and 0.4 s, so that switches 0.1-0.3 s ahead fall inside its horizon.
+  std::unique_ptr<IlqgPlanner> HorizonPlanner(bool predict_transitions = true) const {
+    IlqgOptions options;
+    options.schedule.knots = 21;
+    options.schedule.horizon = 0.4;
+    options.threads = 1;
+    options.predict_transitions = predict_transitions;
+    std::string error;
+    std::unique_ptr<IlqgPlanner> planner = IlqgPlanner::Create(model.get(), library(), options, &error);
+    INFO(error);
+    REQUIRE(planner);
+    return planner;
+  }
 
   std::unique_ptr<LoadedBehaviorLibrary> loaded;
   UniqueModel model;
@@ -277,14 +314,7 @@ namespace hmpc {
 TEST_CASE("planner: the horizon crosses the transitions the cost machine would take, with their alterations",
           "[machine][ilqg]") {
   MachineFixture f(kHorizonSpec, "horizon");
-  IlqgOptions options;
-  options.schedule.knots = 21;
-  options.schedule.horizon = 0.4;
-  options.threads = 1;
-  std::string error;
-  std::unique_ptr<IlqgPlanner> planner = IlqgPlanner::Create(f.model.get(), f.library(), options, &error);
-  INFO(error);
-  REQUIRE(planner);
+  std::unique_ptr<IlqgPlanner> planner = f.HorizonPlanner();
   f.state.qpos[0] = 0.3;
   // Entered x at -0.02: x's 0.1 s run out at 0.08 s of the horizon, y's 0.2 s at 0.28 s.
   const CostSnapshot snapshot = test::DefaultSnapshot(f.library(), f.Cost("x"), -0.02);
@@ -319,9 +349,7 @@ TEST_CASE("planner: the horizon crosses the transitions the cost machine would t
         Approx(tr.qpos[(first_y + 1) * tr.nq] - tr.parameters[(first_y + 1) * tr.np]).margin(1e-12));
 
   // Without prediction the whole horizon stays in x.
-  options.predict_transitions = false;
-  std::unique_ptr<IlqgPlanner> blind = IlqgPlanner::Create(f.model.get(), f.library(), options, &error);
-  REQUIRE(blind);
+  std::unique_ptr<IlqgPlanner> blind = f.HorizonPlanner(false);
   const IterationReport blind_report = blind->Iterate(f.state, snapshot);
   for (int i = 0; i < blind->nominal().knots; i++) CHECK(blind->nominal().cost_index[i] == f.Cost("x"));
   CHECK(blind_report.predicted_switch_knot == 0);
@@ -333,6 +361,50 @@ TEST_CASE("planner: the horizon crosses the transitions the cost machine would t
   CostSnapshot no_parameters = snapshot;
   no_parameters.parameters.clear();
   CHECK_THROWS_AS(blind->Iterate(f.state, no_parameters), std::invalid_argument);
+}
+
+TEST_CASE("planner: a transition marked predict: false is taken by the cost machine, never inside the horizon",
+          "[machine][ilqg]") {
+  MachineFixture f(kUnpredictedSpec, "unpredicted");
+  const int x = f.Cost("x"), y = f.Cost("y"), z = f.Cost("z");
+  std::unique_ptr<IlqgPlanner> planner = f.HorizonPlanner();
+  f.state.qpos[0] = 0.3;
+  // Entered x at -0.02: the unpredicted transition could fire from 0.08 s on; the rollout skips it, tries the
+  // next one, and switches to z from 0.18 s (0.2 s in x) to the end.
+  const CostSnapshot snapshot = test::DefaultSnapshot(f.library(), x, -0.02);
+  const IterationReport report = planner->Iterate(f.state, snapshot);
+  const Trajectory& tr = planner->nominal();
+  int first_z = -1;
+  for (int i = 0; i < tr.knots; i++) {
+    INFO("knot " << i << " at " << tr.time[i] << " s");
+    const bool in_z = tr.time[i] - (-0.02) >= 0.2 - 1e-12;
+    CHECK(tr.cost_index[i] == (in_z ? z : x));
+    if (in_z && first_z < 0) first_z = i;
+  }
+  REQUIRE(first_z > 0);
+  CHECK(report.predicted_switch_knot == first_z);
+
+  // The run-time machine takes it: 0.1 s into x the cost is y, by the first transition.
+  std::string error;
+  std::unique_ptr<CostMachine> machine = CostMachine::Create(f.model.get(), f.library(), &error);
+  REQUIRE(machine);
+  CostState cs;
+  cs.cost = x;
+  cs.entered_time = 0;
+  cs.parameters = f.library().DefaultParameters();
+  CostSwitch event;
+  f.state.time = 0.05;
+  CHECK_FALSE(machine->Step(&f.state, &cs, &event));
+  f.state.time = 0.1;
+  REQUIRE(machine->Step(&f.state, &cs, &event));
+  CHECK(cs.cost == y);
+  CHECK(event.transition == f.library().costs[x].transitions[0].index);
+
+  // A cost whose transitions are all unpredicted plans its whole horizon in itself (y's return to x would fire
+  // 0.2 s after it was entered, within the horizon).
+  const IterationReport in_y = planner->Iterate(f.state, test::DefaultSnapshot(f.library(), y, 0.1));
+  for (int i = 0; i < planner->nominal().knots; i++) CHECK(planner->nominal().cost_index[i] == y);
+  CHECK(in_y.predicted_switch_knot == 0);
 }
 
 }  // namespace hmpc

@@ -33,7 +33,8 @@ bool CostMachine::Step(State* state, CostState* cost_state, CostSwitch* event) {
   std::copy(cost_state->parameters.begin(), cost_state->parameters.end(), d->userdata + kUserdataParameters);
   mj_forward(model_, d);
 
-  const FiredTransition fired = FireFirstTransition(model_, d, library_, ids_.data(), cost_state, condition_.data());
+  const FiredTransition fired =
+      FireFirstTransition(model_, d, library_, ids_.data(), TransitionScope::kRunTime, cost_state, condition_.data());
   if (fired.position < 0) return false;
   const TransitionDefinition& t = cost.transitions[fired.position];
   if (!t.alterations.empty()) {

@@ -49,6 +49,9 @@ struct TransitionDefinition {
   bool below = true;      ///< fires when measure < threshold (true) or measure > threshold (false)
   double threshold = 0;
   double dwell = 0;       ///< seconds the current cost must have been active before the transition may fire
+  /// False (spec: `predict: false`): only the run-time cost machine takes this transition; the planner's
+  /// rollouts skip it and keep the cost, so a plan never sees the cost on its other side (a fall exit).
+  bool predicted = true;
   std::vector<AlterationDefinition> alterations;
   std::string origin;     ///< the class that declared the transition
 };
@@ -112,7 +115,7 @@ using AlterationFunction = void (*)(const mjModel* m, mjData* d, const ResidualC
 
 /// Bumped whenever BehaviorLibrary or the function signatures change, so that a shared library compiled
 /// against another layout is refused rather than misread.
-constexpr int kBehaviorAbiVersion = 1;
+constexpr int kBehaviorAbiVersion = 2;
 
 /// A set of costs over one residual vector and one parameter vector, for one robot model.
 struct BehaviorLibrary {

@@ -23,11 +23,15 @@ struct FiredTransition {
   double time_in_cost = 0;  ///< seconds the cost had been active when it fired
 };
 
+/// Where FireFirstTransition runs: the run-time cost machine takes every transition; a rollout of the planner
+/// skips those that are not predicted (TransitionDefinition::predicted).
+enum class TransitionScope { kRunTime, kRollout };
+
 /// Algorithm II's step: tries the transitions of cost_state->cost in the order declared, on `d` (after
 /// mj_forward, at state time d->time); the first that fires applies its alterations (to cost_state->parameters
 /// and to d->mocap_pos / d->mocap_quat), switches cost_state->cost and sets entered_time to d->time. `ids` are
 /// the library's resolved objects; `condition` has room for library.max_condition_dim values. Never allocates.
 FiredTransition FireFirstTransition(const mjModel* m, mjData* d, const BehaviorLibrary& library, const int* ids,
-                                    CostState* cost_state, double* condition);
+                                    TransitionScope scope, CostState* cost_state, double* condition);
 
 }  // namespace hmpc

@@ -98,6 +98,11 @@ IlqgPlanner::IlqgPlanner(const mjModel* model, const BehaviorLibrary& library, c
       residual_address_(ResidualAddress(model)),
       pool_(options.threads),
       mu_(options.mu_initial) {
+  for (const CostDefinition& cost : library.costs) {
+    bool any = false;
+    for (const TransitionDefinition& t : cost.transitions) any = any || t.predicted;
+    predicts_.push_back(options.predict_transitions && any);
+  }
   std::string unused;
   KnotSteps(options.schedule, &steps_, &unused);
   for (double h : steps_) {
@@ -204,8 +209,7 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
     // The knot's cost tries its transitions on this knot's state (the first knot's were tried by the agent on
     // the same state). mj_step is mj_checkPos, mj_checkVel, mj_forward, mj_checkAcc, mj_Euler: the forward
     // pass is split off so that the conditions see it, and rerun only for the residual when a cost switched.
-    const CostDefinition& knot_cost = library_.costs[cs.cost];
-    const bool try_transitions = options_.predict_transitions && i > 0 && !knot_cost.transitions.empty();
+    const bool try_transitions = i > 0 && predicts_[cs.cost];
     if (try_transitions || terminal) {
       if (!terminal) {
         mj_checkPos(m, d);
@@ -214,7 +218,8 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
       m->opt.timestep = terminal ? substep_.back() : substep_[i];
       mj_forward(m, d);
       if (!terminal) mj_checkAcc(m, d);
-      if (try_transitions && FireFirstTransition(m, d, library_, ids_.data(), &cs, worker.condition.data()).position >= 0) {
+      if (try_transitions && FireFirstTransition(m, d, library_, ids_.data(), TransitionScope::kRollout, &cs,
+                                                 worker.condition.data()).position >= 0) {
         SetUserdata(cs, d);
         mj_sensorAcc(m, d);  // the residual is an acceleration-stage sensor
       }

@@ -152,6 +152,7 @@ class IlqgPlanner {
   const BehaviorLibrary& library_;
   const IlqgOptions options_;
   std::vector<int> ids_;
+  std::vector<char> predicts_;        // per cost: whether a rollout tries its transitions (any is predicted)
   std::vector<double> steps_;
   std::vector<int> substeps_;         // per interval: how many substeps
   std::vector<double> substep_;       // per interval: the substep (steps_[i] / substeps_[i])
