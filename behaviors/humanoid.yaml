@@ -42,13 +42,14 @@ residuals:
   # The swing foot's lift in a shuffle stance, 0 to 1 over the stance's 0.8 s: down, up from 0.1 s to 0.3 s,
   # down again from 0.6 s to 0.75 s.
   swing_lift: clamp(min((time_in_cost - 0.1) / 0.2, (0.75 - time_in_cost) / 0.15), 0, 1)
-  # The swing foot's lift in a walking step, 0 to 1 over the step's 0.6 s: up by 0.15 s, down from 0.4 s to
-  # 0.55 s, so that it lands before the stance state takes over.
-  step_lift: clamp(min(time_in_cost / 0.15, (0.55 - time_in_cost) / 0.15), 0, 1)
+  # The swing foot's lift in a walking step, 0 to 1 over the step's 0.5 s: up by 0.12 s, down from 0.33 s to
+  # 0.46 s, so that it lands before the stance state takes over. (0.6 s steps, the lift profile stretched,
+  # reached the goal at 18 of 20 seeds at 0.22-0.24 m/s; 0.5 s steps at 19 at 0.22-0.28 m/s: BENCHMARKS.md.)
+  step_lift: clamp(min(time_in_cost / 0.12, (0.46 - time_in_cost) / 0.13), 0, 1)
   # How far the capture point leads a step, as a fraction of the way from the stance foot to foot_target: 0 when
-  # the step starts, growing to 0.3 when the foot lands (0.6 s). The robot falls toward where its foot will land
-  # instead of stopping over the stance foot at every step (BENCHMARKS.md, eighth round).
-  step_lead: 0.3 * clamp(time_in_cost / 0.6, 0, 1)
+  # the step starts, growing to 0.3 when the step ends (0.5 s). The robot falls toward where its foot will land
+  # instead of stopping over the stance foot at every step (BENCHMARKS.md, eighth and ninth rounds).
+  step_lead: 0.3 * clamp(time_in_cost / 0.5, 0, 1)
   # The robot's left in the ground plane, from the torso's heading.
   lateral: cross([0, 0, 1], heading(torso))
   # Unit direction from the torso to the look-at target, in the ground plane.
@@ -251,7 +252,7 @@ classes:
         weight: 30
       swing_to_target: {residual: (right_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
     transitions:
-      - {to: right_stance, after: 0.6}
+      - {to: right_stance, after: 0.5}
 
   # A stance is double support: the capture point moves onto the foot that just landed, which stays on its
   # target (without `landed` the plan lands the foot short, where the transfer is cheaper), both feet down and
@@ -292,7 +293,7 @@ classes:
         weight: 30
       swing_to_target: {residual: (left_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
     transitions:
-      - {to: left_stance, after: 0.6}
+      - {to: left_stance, after: 0.5}
 
   left_stance:
     extends: walking

@@ -144,16 +144,17 @@ TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head targe
 }
 
 TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
-  // The walk scenario's lockstep models an iteration every 5 ms (this machine takes about 90 ms). Seeds 1-20
-  // reach the goal at 18, in 12.5-13.6 s; seeds 11 and 18 fall (BENCHMARKS.md, eighth round). This pins the
-  // first two, and their pace: at the goal within 14 s, where the costs before the step's lead took 16-17 s.
+  // The walk scenario's lockstep models an iteration every 5 ms (this machine takes about 90-120 ms). Seeds
+  // 1-20 reach the goal at 19, in 10.8-13.3 s; seed 11 falls (BENCHMARKS.md, ninth round). This pins the first
+  // two, and their pace: at the goal within 12 s (they take 11.0-11.1 s), where 0.6 s steps took 12.6-12.8 s
+  // and the costs before the step's lead 16-17 s.
   for (unsigned seed : {1u, 2u}) {
-    const ScenarioOutcome o = Run("walk", seed, 15);
+    const ScenarioOutcome o = Run("walk", seed, 13);
     INFO("seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
     CHECK_FALSE(o.result.fell);
     CHECK(o.measure.find("\"reached_goal\":true") != std::string::npos);
     CHECK(Field(o.measure, "goal_error_m") < 0.3);
-    CHECK(Field(o.measure, "time_to_goal_s") < 14);
+    CHECK(Field(o.measure, "time_to_goal_s") < 12);
     // The four-state cycle ran (many steps), and the last switch is the one to standing at the goal.
     REQUIRE(o.switches.size() >= 20);
     CHECK(o.last_switch_to == "stand");
