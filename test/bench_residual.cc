@@ -11,7 +11,6 @@
 #include <catch2/catch.hpp>
 
 #include "runtime/cost/residual_sensor.h"
-#include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/util/statistics.h"
 #include "test/reference/reference_stand_cost.h"
@@ -22,10 +21,8 @@ namespace hmpc {
 TEST_CASE("benchmark: generated against hand-written standing residual", "[.benchmark]") {
   const BehaviorLibrary& generated = test::CompiledLibrary("stand");
   const BehaviorLibrary& reference = test::ReferenceStandLibrary();
-  std::string path, error;
-  REQUIRE(ResolveModelPath(generated.robot_model, &path, &error));
-  UniqueModel m = LoadPlanningModel(path, generated, PlanningModelOptions(), &error);
-  REQUIRE(m);
+  UniqueModel m = test::LibraryPlanningModel(generated);
+  std::string error;
   UniqueData d(mj_makeData(m.get()));
   d->qpos[2] = 1.25;
   for (int j = 7; j < m->nq; j++) d->qpos[j] = 0.1 * std::sin(j);

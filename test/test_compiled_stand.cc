@@ -12,7 +12,6 @@
 
 #include "runtime/cost/cost_derivatives.h"
 #include "runtime/cost/residual_sensor.h"
-#include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/model/state.h"
 #include "runtime/sim/simulated_robot.h"
@@ -72,8 +71,8 @@ void RequireClose(const std::vector<double>& a, const std::vector<double>& b, co
 TEST_CASE("compiled stand.yaml equals the hand-written standing cost on many states", "[compiler][golden]") {
   const BehaviorLibrary& reference = test::ReferenceStandLibrary();
   const BehaviorLibrary& compiled = test::CompiledLibrary("stand");
-  std::string path, error;
-  REQUIRE(ResolveModelPath(compiled.robot_model, &path, &error));
+  const std::string path = test::RobotModelPath(compiled);
+  std::string error;
 
   // The same terms, norms and weights, whatever the row layout.
   const CostDefinition& ref_cost = reference.costs[0];

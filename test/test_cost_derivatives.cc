@@ -7,7 +7,6 @@
 
 #include "runtime/cost/cost_derivatives.h"
 #include "runtime/cost/residual_sensor.h"
-#include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/sim/simulated_robot.h"
 #include "test/test_models.h"
@@ -83,11 +82,9 @@ TEST_CASE("cost derivatives match finite differences for linear residuals", "[co
 
 TEST_CASE("residual Jacobians from mjd_transitionFD equal finite differences of the stand residual", "[cost]") {
   const BehaviorLibrary& library = test::CompiledLibrary("stand");
-  std::string path, error;
-  REQUIRE(ResolveModelPath(library.robot_model, &path, &error));
-  UniqueModel m = LoadPlanningModel(path, library, PlanningModelOptions(), &error);
-  INFO(error);
-  REQUIRE(m);
+  const std::string path = test::RobotModelPath(library);
+  UniqueModel m = test::LibraryPlanningModel(library);
+  std::string error;
   std::vector<int> ids;
   REQUIRE(ResolveObjects(m.get(), library, &ids, &error));
   BindResidual(m.get(), library, ids);

@@ -19,7 +19,6 @@
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/planner/ilqg/ilqg_planner.h"
 #include "runtime/cost/behavior_loader.h"
-#include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
 #include "test/test_models.h"
 
@@ -210,10 +209,8 @@ TEST_CASE("cost machine: the first transition that fires wins, with its alterati
 
 TEST_CASE("humanoid: every cost on its feet hands a fallen robot over to getting up", "[machine]") {
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
-  std::string model_path, error;
-  REQUIRE(ResolveModelPath(library.robot_model, &model_path, &error));
-  UniqueModel model = LoadPlanningModel(model_path, library, PlanningModelOptions(), &error);
-  REQUIRE(model);
+  const UniqueModel model = test::LibraryPlanningModel(library);
+  std::string error;
   std::unique_ptr<CostMachine> machine = CostMachine::Create(model.get(), library, &error);
   REQUIRE(machine);
   State state;

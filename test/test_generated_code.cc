@@ -18,7 +18,6 @@
 #include "runtime/cost/behavior_loader.h"
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/cost/transition_condition.h"
-#include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
 #include "test/test_models.h"
 
@@ -326,10 +325,8 @@ TEST_CASE("a behavior compiled to a shared library equals the compiled-in one", 
     CHECK(shared.residual != builtin.residual);
     REQUIRE(shared.residual_dim == builtin.residual_dim);
 
-    std::string model_path;
-    REQUIRE(ResolveModelPath(builtin.robot_model, &model_path, &error));
-    UniqueModel m1 = LoadPlanningModel(model_path, builtin, PlanningModelOptions(), &error);
-    UniqueModel m2 = LoadPlanningModel(model_path, shared, PlanningModelOptions(), &error);
+    UniqueModel m1 = test::LibraryPlanningModel(builtin);
+    UniqueModel m2 = test::LibraryPlanningModel(shared);
     std::vector<int> ids;
     REQUIRE(ResolveObjects(m1.get(), builtin, &ids, &error));
     BindResidual(m1.get(), builtin, ids);

@@ -13,6 +13,7 @@
 #include <catch2/catch.hpp>
 
 #include "runtime/cost/compiled_behaviors.h"
+#include "runtime/model/model_search_path.h"
 
 namespace hmpc {
 namespace test {
@@ -147,6 +148,20 @@ const BehaviorLibrary& CompiledLibrary(const std::string& name) {
   }
   FAIL("no compiled-in behavior library '" << name << "'");
   throw std::logic_error("unreachable");
+}
+
+std::string RobotModelPath(const BehaviorLibrary& library) {
+  std::string path, error;
+  if (!ResolveModelPath(library.robot_model, &path, &error)) FAIL(error);
+  return path;
+}
+
+UniqueModel LibraryPlanningModel(const BehaviorLibrary& library) {
+  std::string error;
+  UniqueModel model = LoadPlanningModel(RobotModelPath(library), library, PlanningModelOptions(), &error);
+  INFO(error);
+  REQUIRE(model);
+  return model;
 }
 
 }  // namespace test

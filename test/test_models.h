@@ -5,6 +5,7 @@
 
 #include "runtime/cost/behavior_library.h"
 #include "runtime/cost/cost_snapshot.h"
+#include "runtime/model/robot_models.h"
 
 namespace hmpc {
 namespace test {
@@ -27,6 +28,12 @@ CostSnapshot DefaultSnapshot(const BehaviorLibrary& library, int cost, double en
 
 /// The library compiled into the program from behaviors/NAME.yaml; fails the test when there is none.
 const BehaviorLibrary& CompiledLibrary(const std::string& name);
+
+/// The file of `library`'s robot model, found on the model search path; fails the test when there is none.
+std::string RobotModelPath(const BehaviorLibrary& library);
+
+/// `library`'s planning model (default PlanningModelOptions); fails the test when it does not load.
+UniqueModel LibraryPlanningModel(const BehaviorLibrary& library);
 
 }  // namespace test
 }  // namespace hmpc
