@@ -144,7 +144,7 @@ TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head targe
 }
 
 TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
-  // The walk scenario's lockstep models an iteration every 5 ms (this machine takes about 90-120 ms). Seeds
+  // The walk scenario's lockstep models an iteration every 5 ms (this machine takes 94-167 ms). Seeds
   // 1-20 reach the goal at 19, in 10.8-13.3 s; seed 11 falls (BENCHMARKS.md, ninth round). This pins the first
   // two, and their pace: at the goal within 12 s (they take 11.0-11.1 s), where 0.6 s steps took 12.6-12.8 s
   // and the costs before the step's lead 16-17 s.
