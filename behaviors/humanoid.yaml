@@ -4,6 +4,7 @@
 #     standing (V-B.1) ........ stand
 #     single_support (V-B.2) .. l_stance <-> r_stance (the in-place shuffle, every 800 ms)
 #       walking (V-B.3) ....... walk -> left_stance -> right_step -> right_stance -> left_step -> left_stance ...
+#                                 a stance near the goal -> halt -> stand
 #     getting_up (V-C.1) ...... all_fours -> kneel -> crouch -> stand
 #
 # Sizes: Atlas stood its pelvis at about 0.9 m and its torso at 1.2 m; this humanoid's torso stands at 1.28 m with
@@ -44,12 +45,13 @@ residuals:
   swing_lift: clamp(min((time_in_cost - 0.1) / 0.2, (0.75 - time_in_cost) / 0.15), 0, 1)
   # The swing foot's lift in a walking step, 0 to 1 over the step's 0.5 s: up by 0.12 s, down from 0.33 s to
   # 0.46 s, so that it lands before the stance state takes over. (0.6 s steps, the lift profile stretched,
-  # reached the goal at 18 of 20 seeds at 0.22-0.24 m/s; 0.5 s steps at 19 at 0.22-0.28 m/s: BENCHMARKS.md.)
+  # reached the goal at 18 of 20 seeds at 0.22-0.24 m/s; 0.5 s steps at 19 at 0.22-0.28 m/s; 0.4 s steps fell
+  # at 2 of 4 seeds: BENCHMARKS.md, tenth round.)
   step_lift: clamp(min(time_in_cost / 0.12, (0.46 - time_in_cost) / 0.13), 0, 1)
   # How far the capture point leads a step, as a fraction of the way from the stance foot to foot_target: 0 when
-  # the step starts, growing to 0.3 when the step ends (0.5 s). The robot falls toward where its foot will land
-  # instead of stopping over the stance foot at every step (BENCHMARKS.md, eighth and ninth rounds).
-  step_lead: 0.3 * clamp(time_in_cost / 0.5, 0, 1)
+  # the step starts, growing to 0.38 when the step ends (0.5 s). The robot falls toward where its foot will land
+  # instead of stopping over the stance foot at every step (BENCHMARKS.md, eighth to tenth rounds).
+  step_lead: 0.38 * clamp(time_in_cost / 0.5, 0, 1)
   # The robot's left in the ground plane, from the torso's heading.
   lateral: cross([0, 0, 1], heading(torso))
   # Unit direction from the torso to the look-at target, in the ground plane.
@@ -256,9 +258,10 @@ classes:
 
   # A stance is double support: the capture point moves onto the foot that just landed, which stays on its
   # target (without `landed` the plan lands the foot short, where the transfer is cheaper), both feet down and
-  # still. It hands over to the next step when the capture point is over the new stance foot, at most 0.4 s,
-  # and to standing once the centre of mass is within 0.3 m of the goal. Only a stance stops the walk: from a
-  # step, `stand` took the robot with a foot in the air and it staggered on (BENCHMARKS.md, sixth round).
+  # still. It hands over to the next step when the capture point is over the new stance foot (after 0.05 s at
+  # least, 0.4 s at most), and to `halt` once the centre of mass is within 0.3 m of the goal. Only a stance stops
+  # the walk: from a step, `stand` took the robot with a foot in the air and it staggered on (BENCHMARKS.md,
+  # sixth round).
   right_stance:
     extends: walking
     description: Both feet down; the centre of mass moves onto the right foot.
@@ -268,11 +271,11 @@ classes:
       feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
       feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
     transitions:
-      - to: stand
+      - to: halt
         when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
       - to: left_step
         when: {residual: (capture_point - right_foot_centre).xy, norm: l2, below: 0.04}
-        after: 0.1
+        after: 0.05
         alter:
           foot_target: right_foot_centre + step_length * heading(torso) + step_width * lateral
       - to: left_step
@@ -304,17 +307,36 @@ classes:
       feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
       feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
     transitions:
-      - to: stand
+      - to: halt
         when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
       - to: right_step
         when: {residual: (capture_point - left_foot_centre).xy, norm: l2, below: 0.04}
-        after: 0.1
+        after: 0.05
         alter:
           foot_target: left_foot_centre + step_length * heading(torso) - step_width * lateral
       - to: right_step
         after: 0.4
         alter:
           foot_target: left_foot_centre + step_length * heading(torso) - step_width * lateral
+
+  # The walk ends on both feet: the capture point comes over their midpoint while both stay down and still, and
+  # only then does `stand` take over. `stand` holds no foot still, and handed a robot still moving at 0.4 m/s it
+  # swung a foot 0.35 m aside and fell (BENCHMARKS.md, tenth round). It hands over when the capture point is
+  # within 3 cm of the midpoint, once 0.3 s have passed, or after 1.5 s in any case. No heading term: at the goal
+  # the direction to it turns fast as the robot passes it.
+  halt:
+    extends: walking
+    description: Stop the walk on both feet, then hand over to standing.
+    remove: [heading_to_goal]
+    terms:
+      settle: {residual: (capture_point - feet_midpoint).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
+      feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
+    transitions:
+      - to: stand
+        when: {residual: (capture_point - feet_midpoint).xy, norm: l2, below: 0.03}
+        after: 0.3
+      - {to: stand, after: 1.5}
 
   # Walking starts here: a weight transfer onto the left foot, then the cycle. That first left_stance holds the
   # left foot on foot_target's default (the origin, where the scenarios start the robot, 4 cm from the left

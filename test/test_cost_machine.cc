@@ -217,7 +217,7 @@ TEST_CASE("humanoid: every cost on its feet hands a fallen robot over to getting
   state.Allocate(model.get());
   const int lying = library.CostIndex("lying");
   for (const char* name : {"stand", "l_stance", "r_stance", "walk", "right_step", "right_stance", "left_step",
-                           "left_stance"}) {
+                           "left_stance", "halt"}) {
     INFO(name);
     CostState cs;
     cs.cost = library.CostIndex(name);

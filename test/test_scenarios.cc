@@ -144,20 +144,21 @@ TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head targe
 }
 
 TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
-  // The walk scenario's lockstep models an iteration every 5 ms (this machine takes 94-167 ms). Seeds
-  // 1-20 reach the goal at 19, in 10.8-13.3 s; seed 11 falls (BENCHMARKS.md, ninth round). This pins the first
-  // two, and their pace: at the goal within 12 s (they take 11.0-11.1 s), where 0.6 s steps took 12.6-12.8 s
-  // and the costs before the step's lead 16-17 s.
+  // The walk scenario's lockstep models an iteration every 5 ms (this machine takes 98-111 ms). Seeds 1-20
+  // reach the goal at 17, in 10.0-10.8 s; 14, 18 and 20 fall (BENCHMARKS.md, tenth round). This pins the first
+  // two, and their pace: at the goal within 11 s (they take 10.1-10.4 s), where the ninth round's costs took
+  // 11.0-11.1 s, 0.6 s steps 12.6-12.8 s and the costs before the step's lead 16-17 s.
   for (unsigned seed : {1u, 2u}) {
     const ScenarioOutcome o = Run("walk", seed, 13);
     INFO("seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
     CHECK_FALSE(o.result.fell);
     CHECK(o.measure.find("\"reached_goal\":true") != std::string::npos);
     CHECK(Field(o.measure, "goal_error_m") < 0.3);
-    CHECK(Field(o.measure, "time_to_goal_s") < 12);
-    // The four-state cycle ran (many steps), and the last switch is the one to standing at the goal.
+    CHECK(Field(o.measure, "time_to_goal_s") < 11);
+    // The four-state cycle ran (many steps), and the walk ended through `halt` (both feet still) into standing.
     REQUIRE(o.switches.size() >= 20);
     CHECK(o.last_switch_to == "stand");
+    CHECK(o.switches.back().from == test::CompiledLibrary("humanoid").CostIndex("halt"));
   }
 }
 
