@@ -27,10 +27,12 @@ find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra)
-# The planner's dense algebra (Eigen) runs about twice as fast with the build machine's vector units. Builds are
-# made where they run (the scripts and CI build from source), so this is on by default; turn it off to build a
-# binary for another x86-64 machine. Never -ffast-math: the derivative tests pin exact arithmetic.
-option(HMPC_NATIVE_ARCH "Compile for the build machine's processor (-march=native)" ON)
+# The planner's dense algebra (Eigen) runs about twice as fast with the build machine's vector units, but it is
+# off by default: on an AMD EPYC (AVX2, FMA) a -march=native build let the humanoid fall in `hmpc run stand`
+# at every seed and push the tests try (MuJoCo warned of unstable accelerations), where the baseline x86-64 build
+# stands (BENCHMARKS.md, tenth round; the cause is not yet found). Turn it on for the benchmarks' figures on a
+# machine where the closed-loop tests pass with it. Never -ffast-math: the derivative tests pin exact arithmetic.
+option(HMPC_NATIVE_ARCH "Compile for the build machine's processor (-march=native)" OFF)
 if(HMPC_NATIVE_ARCH)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native HMPC_HAS_MARCH_NATIVE)
