@@ -320,10 +320,10 @@ classes:
           foot_target: left_foot_centre + step_length * heading(torso) - step_width * lateral
 
   # The walk ends on both feet: the capture point comes over their midpoint while both stay down and still, and
-  # only then does `stand` take over. `stand` holds no foot still, and handed a robot still moving at 0.4 m/s it
-  # swung a foot 0.35 m aside and fell (BENCHMARKS.md, tenth round). It hands over when the capture point is
-  # within 3 cm of the midpoint, once 0.3 s have passed, or after 1.5 s in any case. No heading term: at the goal
-  # the direction to it turns fast as the robot passes it.
+  # only then does `stand` take over. `stand` holds no foot still, and handed a robot still moving at walking
+  # speed it swung a foot 0.35 m aside and fell (BENCHMARKS.md, tenth round). It hands over when the capture point
+  # is within 3 cm of the midpoint, once 0.3 s have passed, or after 1.5 s in any case. No heading term: at the
+  # goal the direction to it turns fast as the robot passes it.
   halt:
     extends: walking
     description: Stop the walk on both feet, then hand over to standing.
