@@ -1,8 +1,8 @@
 // The scenarios of hmpc run, in lockstep, judged by physical outcome: the robot does not fall and the
 // scenario's measure is within its bound (turn: heading error under 10 degrees; reach: hand within 5 cm; the
 // shuffle: 6 alternating single-support phases in 6 s; shuffle-turn: 40 degrees toward a target 90 degrees to
-// the side at two of six seeds; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within 0.3 m, in 14 s;
-// get-up: the stages it reaches, as it does not stand up yet), at two seeds each; the shuffle's costs alternate
+// the side at two of six seeds; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within
+// 0.3 m, in 14 s; get-up: the stages it reaches, as it does not stand up yet), at two seeds each; the shuffle's costs alternate
 // every 800 ms through the cost machine.
 #include <string>
 
@@ -158,8 +158,9 @@ TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head targe
 }
 
 TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
-  // The walk scenario's lockstep models an iteration every 5 ms (this machine takes 98-111 ms). Seeds 1-20
-  // reach the goal at 17, in 10.0-10.8 s; 14, 18 and 20 fall (BENCHMARKS.md, tenth round). This pins the first
+  // The walk scenario's lockstep models an iteration every 5 ms (this machine's native build takes 98-111 ms).
+  // With that build, seeds 1-20 reach the goal at 17, in 10.0-10.8 s; 14, 18 and 20 fall (BENCHMARKS.md, tenth
+  // round; the baseline build's 20 seeds are not measured yet, its seeds 1-2 pass this test). This pins the first
   // two, and their pace: at the goal within 11 s (they take 10.1-10.4 s), where the ninth round's costs took
   // 11.0-11.1 s, 0.6 s steps 12.6-12.8 s and the costs before the step's lead 16-17 s.
   for (unsigned seed : {1u, 2u}) {
