@@ -27,11 +27,11 @@ find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra)
-# The planner's dense algebra (Eigen) runs about twice as fast with the build machine's vector units, but it is
-# off by default: on an AMD EPYC (AVX2, FMA) a -march=native build let the humanoid fall in `hmpc run stand`
-# at every seed and push the tests try (MuJoCo warned of unstable accelerations), where the baseline x86-64 build
-# stands (BENCHMARKS.md, tenth round; the cause is not yet found). Turn it on for the benchmarks' figures on a
-# machine where the closed-loop tests pass with it. Never -ffast-math: the derivative tests pin exact arithmetic.
+# -march=native is off by default: it makes the planner's iteration no faster at its default settings on this
+# project's AMD EPYC (about 10 % faster with 10 ms dynamics), and a build for the baseline x86-64 computes the
+# same bits wherever it runs, which the lockstep tests' pinned seeds rely on. (A native build that fell standing
+# was the stand's fragile planner settings, not a defect of the build: BENCHMARKS.md, eleventh round.) Never
+# -ffast-math: the derivative tests pin exact arithmetic.
 option(HMPC_NATIVE_ARCH "Compile for the build machine's processor (-march=native)" OFF)
 if(HMPC_NATIVE_ARCH)
   include(CheckCXXCompilerFlag)

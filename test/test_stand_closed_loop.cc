@@ -4,6 +4,7 @@
 
 #include "runtime/sim/closed_loop.h"
 #include "runtime/sim/closed_loop_system.h"
+#include "runtime/sim/scenario.h"
 #include "test/test_models.h"
 
 namespace hmpc {
@@ -21,6 +22,7 @@ Outcome Stand(unsigned seed, double seconds, const std::vector<Push>& pushes) {
   std::string error;
   ClosedLoopSystemOptions options;
   options.planner.threads = 2;
+  ApplyScenarioPlanner(*FindScenario("stand"), &options.planner);
   std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(test::CompiledLibrary("stand"), options, &error);
   INFO(error);
   REQUIRE(system);

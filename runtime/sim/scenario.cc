@@ -49,6 +49,12 @@ std::vector<Scenario> MakeScenarios() {
   stand.library = "stand";
   stand.seconds = 10;
   stand.pushes = true;
+  // 10 ms dynamics and every knot differentiated: with the defaults (a knot's step integrated at once, every
+  // other knot's derivatives interpolated) 6 of seeds 1-20 fell under the default pushes on an AMD EPYC, with
+  // either change alone 2, with both none, at about twice the defaults' time per iteration (BENCHMARKS.md,
+  // eleventh round). The other standing scenarios (turn, reach) plan the same way.
+  stand.planner.max_substep = 0.01;
+  stand.planner.fd_stride = 1;
   all.push_back(stand);
 
   Scenario shuffle;
@@ -101,6 +107,7 @@ std::vector<Scenario> MakeScenarios() {
   turn.start_cost = "stand";
   turn.seconds = 8;
   turn.measure = Scenario::Measure::kTurn;
+  turn.planner = stand.planner;
   turn.target = {0, 5, 1.4};
   // The torso turns toward the target; face_forward (torso, pelvis and feet aligned) is lifted so that the body
   // may twist: with it at 0.5, one seed of three fell (BENCHMARKS.md).
@@ -115,6 +122,7 @@ std::vector<Scenario> MakeScenarios() {
   reach.start_cost = "stand";
   reach.seconds = 5;
   reach.measure = Scenario::Measure::kReach;
+  reach.planner = stand.planner;
   reach.target = {0.45, -0.15, 1.2};
   reach.commands = {SetParameter("right_hand_target", reach.target), SetWeight("stand", "right_hand_reach", 10)};
   all.push_back(reach);

@@ -30,7 +30,8 @@ struct Scenario {
   std::vector<AgentCommand> commands;
   std::vector<double> target;  ///< the target the measure refers to (goal, look-at point, hand target)
   /// Planner settings the scenario needs beyond IlqgOptions' defaults (0 keeps the default). Single support
-  /// held only with 10 ms dynamics and more optimization per cycle (BENCHMARKS.md, the shuffle's second round).
+  /// held only with 10 ms dynamics and more optimization per cycle (BENCHMARKS.md, the shuffle's second round);
+  /// standing under pushes at every seed only with 10 ms dynamics and every knot differentiated (eleventh round).
   struct PlannerSettings {
     double max_substep = 0;
     int fd_stride = 0;
