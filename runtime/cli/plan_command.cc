@@ -187,12 +187,9 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
     });
   }
   const IlqgOptions& po = options.planner;
-  std::printf(
-      "hmpc plan: behaviors %s (hash %s), scenario %s, %d threads, %d knots over %g s, substep %g s, fd stride %d, "
-      "sweeps %d, line-search batch %d, prediction %s\n",
-      library.name.c_str(), library.content_hash.c_str(), scenario->name.c_str(), agent.planner().threads(),
-      po.schedule.knots, po.schedule.horizon, po.max_substep, po.fd_stride, po.sweeps, po.line_search_batch,
-      po.predict_transitions ? "on" : "off");
+  std::printf("hmpc plan: behaviors %s (hash %s), scenario %s, %d threads, %d knots over %g s, %s\n",
+              library.name.c_str(), library.content_hash.c_str(), scenario->name.c_str(), agent.planner().threads(),
+              po.schedule.knots, po.schedule.horizon, DescribeTuning(po).c_str());
   std::fflush(stdout);
 
   // Per-term costs at the planned-from state, from the library's residual function on a data of our own.

@@ -77,4 +77,14 @@ const std::vector<std::string>& PlannerFlags() {
   return flags;
 }
 
+std::string DescribeTuning(const IlqgOptions& options) {
+  char substep[32] = "none";  // 0: one Euler step per knot interval
+  if (options.max_substep > 0) std::snprintf(substep, sizeof(substep), "%g s", options.max_substep);
+  char line[160];
+  std::snprintf(line, sizeof(line), "substep %s, fd stride %d, sweeps %d, line-search batch %d, prediction %s",
+                substep, options.fd_stride, options.sweeps, options.line_search_batch,
+                options.predict_transitions ? "on" : "off");
+  return line;
+}
+
 }  // namespace hmpc

@@ -32,6 +32,10 @@ class PlannerFlagValues {
   bool no_predict_ = false;
 };
 
+/// The settings the tuning flags set beyond threads and knots, as commands print them: "substep 0.01 s, fd stride
+/// 1, sweeps 1, line-search batch 0, prediction on" ("substep none" for one Euler step per knot interval).
+std::string DescribeTuning(const IlqgOptions& options);
+
 /// The flags PlannerFlagValues takes: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps,
 /// --ls-batch, --no-predict.
 const std::vector<std::string>& PlannerFlags();

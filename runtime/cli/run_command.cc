@@ -183,6 +183,16 @@ int RunCommand(const std::vector<std::string>& args) {
                scenario.c_str(), loop.mode == ClosedLoopOptions::Mode::kLockstep ? "lockstep" : "realtime",
                loop.seconds, seed, system->agent->planner().threads(), system_options.planner.schedule.knots,
                system_options.planner.schedule.horizon, system->robot_path.c_str());
+  std::fprintf(out, "hmpc run %s: planner %s", scenario.c_str(), DescribeTuning(system_options.planner).c_str());
+  if (loop.mode == ClosedLoopOptions::Mode::kLockstep) {
+    if (loop.measured_plan_time) {
+      std::fprintf(out, "; an iteration takes its measured time\n");
+    } else {
+      std::fprintf(out, "; an iteration takes %g ms of sim time\n", loop.lockstep_plan_time * 1000);
+    }
+  } else {
+    std::fprintf(out, "\n");
+  }
   for (const Push& p : pushes) {
     const double n = std::hypot(p.dx, p.dy);
     std::fprintf(out, "  push scheduled: %.0f N for %.2f s at t=%.2f s toward (%.2f, %.2f)\n", p.force, p.duration,
