@@ -217,17 +217,24 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
   const long warmup_iterations = 20;
   auto next_heartbeat = std::chrono::steady_clock::now();
   auto next_paused_status = next_heartbeat;
+  // An operator command's answer: printed (flushed: a planner killed later must not lose it from a log's
+  // buffer), and published on the status channel with the latest status.
+  auto answer = [&](const CommandResult& r) {
+    std::printf("hmpc plan: command %lu %s: %s\n", r.id, r.accepted ? "accepted" : "REFUSED", r.message.c_str());
+    std::fflush(stdout);
+    status.command_id = static_cast<int64_t>(r.id);
+    status.command_accepted = r.accepted;
+    status.command_message = r.message;
+    status.paused = inbox.paused();
+    status.utime = NowMicros();
+    lcm->publish(kStatusChannel, &status);
+  };
   while (!g_stop_requested.load()) {
+    // What the inbox answers itself (pause, resume, an unknown kind) is answered at once, not after the next
+    // iteration, which a slow plan (a fallen robot's contacts) may take long to finish.
+    for (const CommandResult& r : inbox.TakeLocalResults()) answer(r);
     if (inbox.paused() || !inbox.Latest(&from)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      for (const CommandResult& r : inbox.TakeLocalResults()) {
-        status.command_id = static_cast<int64_t>(r.id);
-        status.command_accepted = r.accepted;
-        status.command_message = r.message;
-        status.paused = inbox.paused();
-        status.utime = NowMicros();
-        lcm->publish(kStatusChannel, &status);
-      }
       // Paused, the planner still says so five times a second.
       const auto now = std::chrono::steady_clock::now();
       if (inbox.paused() && now >= next_paused_status) {
@@ -306,15 +313,8 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
                     library.costs[s.to].name.c_str(), s.reason.c_str());
       status.last_switch = line;
     }
-    std::vector<CommandResult> results = agent.TakeCommandResults();
-    for (const CommandResult& r : inbox.TakeLocalResults()) results.push_back(r);
-    for (const CommandResult& r : results) {
-      std::printf("hmpc plan: command %lu %s: %s\n", r.id, r.accepted ? "accepted" : "REFUSED", r.message.c_str());
-      status.command_id = static_cast<int64_t>(r.id);
-      status.command_accepted = r.accepted;
-      status.command_message = r.message;
-      lcm->publish(kStatusChannel, &status);
-    }
+    const std::vector<CommandResult> results = agent.TakeCommandResults();
+    for (const CommandResult& r : results) answer(r);
     if (results.empty()) lcm->publish(kStatusChannel, &status);
 
     const auto now = std::chrono::steady_clock::now();

@@ -15,7 +15,11 @@ check() {  # check FILE PATTERN WHAT
 
 "$hmpc" control > "$work/control.log" 2>&1 &
 control=$!
-nice -n 10 "$hmpc" plan > "$work/plan1.log" 2>&1 &
+# The planner runs at the planner's default settings, faster than the stand scenario's 10 ms dynamics: what this
+# test reads from its log (the malformed count) comes with its once-a-second heartbeat, after an iteration, and
+# the planner is killed 1.3 s after the faults.
+fast=(--substep 0 --fd-stride 2)
+nice -n 10 "$hmpc" plan "${fast[@]}" > "$work/plan1.log" 2>&1 &
 plan=$!
 sleep 0.5
 "$hmpc" sim --seconds 9 > "$work/sim.log" 2>&1 &
@@ -31,7 +35,7 @@ sleep 0.7
 kill -9 "$plan"
 wait "$plan" 2>/dev/null
 sleep 0.3
-nice -n 10 "$hmpc" plan > "$work/plan2.log" 2>&1 &
+nice -n 10 "$hmpc" plan "${fast[@]}" > "$work/plan2.log" 2>&1 &
 plan=$!
 wait "$sim"
 sim_status=$?
@@ -59,7 +63,7 @@ awk '/policy stale/{f=1} f && /following the policy/{print; exit}' "$work/contro
 check "$work/recovered" "following the policy" "the restarted planner's policies take over"
 # The answers to the cost commands (101-104) depend on the planner iterating before it is killed, which a fallen
 # robot's contacts can slow to a crawl on the wall clock; operator.sh pins them in lockstep. The unknown kind is
-# answered at once.
+# answered at once, before the planner's next iteration.
 check "$work/plan1.log" "command 105 REFUSED: unknown command kind 42" "planner refuses an unknown kind"
 check "$work/plan1.log" "[1-9][0-9]* malformed" "planner counts malformed messages"
 check "$work/sim.log" "did not fall|FELL" "the sim reports its outcome"
