@@ -2,6 +2,8 @@
 // reason when wrong; policy hand-over and its lag.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "runtime/agent/mpc_agent.h"
 #include "runtime/model/robot_models.h"
 #include "test/test_models.h"
@@ -15,7 +17,7 @@ struct PendulumAgent {
   State state;
 };
 
-PendulumAgent MakeAgent() {
+PendulumAgent MakeAgent(bool plan_ahead = true) {
   PendulumAgent p;
   std::string error;
   PlanningModelOptions planning;
@@ -26,6 +28,7 @@ PendulumAgent MakeAgent() {
   options.schedule.knots = 11;
   options.schedule.horizon = 0.5;
   options.threads = 1;
+  options.plan_ahead = plan_ahead;
   p.agent = MpcAgent::Create(p.model.get(), test::PendulumLibrary(), options, &error);
   INFO(error);
   REQUIRE(p.agent);
@@ -117,6 +120,74 @@ TEST_CASE("policy thread sees a policy only once published and records its lag",
   const std::vector<double> lags = agent.PolicyLags();
   REQUIRE(lags.size() == 1);
   CHECK(lags[0] == Approx(0.025));
+}
+
+TEST_CASE("agent plans from the state its newest policy predicts for when the next policy arrives", "[agent]") {
+  PendulumAgent p = MakeAgent();
+  MpcAgent& agent = *p.agent;
+  agent.PublishState(p.state);
+  for (int i = 0; i < 3; i++) REQUIRE(agent.PlanIteration());
+  // No lag measured yet: the plan starts at the estimate.
+  CHECK(agent.PlanAhead() == 0);
+  CHECK(agent.LastIteration().report.cost_before > 0);
+  CHECK(agent.planner().policy().time[0] == p.state.time);
+
+  // The lag the controller measured; the mean of the last four is the lead.
+  agent.ReportPolicyLag(0.02);
+  agent.ReportPolicyLag(0.04);
+  CHECK(agent.PlanAhead() == Approx(0.03));
+
+  // What the robot does meanwhile: the newest policy, with its feedback, in the planning model's 10 ms steps
+  // (the schedule's first step; no substeps are set), from the estimate.
+  const LinearFeedbackPolicy previous = agent.planner().policy();
+  UniqueModel m = CopyModel(p.model.get());
+  UniqueData d(mj_makeData(m.get()));
+  m->opt.timestep = 0.01;
+  p.state.ToData(d.get());
+  PolicyEvaluator evaluator(m.get());
+  for (int k = 0; k < 3; k++) {
+    evaluator.Evaluate(previous, d->time, d->qpos, d->qvel, d->act, d->ctrl);
+    mj_step(m.get(), d.get());
+  }
+  REQUIRE(agent.PlanIteration());
+  const LinearFeedbackPolicy& next = agent.planner().policy();
+  CHECK(next.time[0] == Approx(0.03));
+  CHECK(next.qpos[0] == Approx(d->qpos[0]).epsilon(1e-12));
+  CHECK(next.qvel[0] == Approx(d->qvel[0]).epsilon(1e-12));
+  CHECK(next.qpos[0] != p.state.qpos[0]);  // the pendulum swung on meanwhile
+  const IterationRecord record = agent.LastIteration();
+  CHECK(record.plan_time == p.state.time);  // the estimate's time, so that lags measure the whole delay
+  CHECK(record.plan_ahead == Approx(0.03));
+
+  // The policy thread measures its lag from the estimate, not from the predicted start.
+  agent.PublishPolicy();
+  State later = p.state;
+  later.time = 0.05;
+  double u = 0;
+  agent.ComputeControl(later, &u);
+  CHECK(agent.PolicyLags().back() == Approx(0.05));
+
+  // The lead stays within [0, a quarter of the horizon].
+  for (int i = 0; i < 4; i++) agent.ReportPolicyLag(10);
+  CHECK(agent.PlanAhead() == Approx(0.125));
+  for (int i = 0; i < 4; i++) agent.ReportPolicyLag(-1);
+  CHECK(agent.PlanAhead() == 0);
+
+  // An explicit start time (replay) overrides the measured lag.
+  REQUIRE(agent.PlanIterationFrom(0.01));
+  CHECK(agent.planner().policy().time[0] == 0.01);
+}
+
+TEST_CASE("agent without plan-ahead plans from the estimate whatever the lag", "[agent]") {
+  PendulumAgent p = MakeAgent(false);
+  MpcAgent& agent = *p.agent;
+  agent.PublishState(p.state);
+  REQUIRE(agent.PlanIteration());
+  agent.ReportPolicyLag(0.03);
+  CHECK(agent.PlanAhead() == 0);
+  REQUIRE(agent.PlanIteration());
+  CHECK(agent.planner().policy().time[0] == p.state.time);
+  CHECK(agent.planner().policy().qpos[0] == p.state.qpos[0]);
 }
 
 }  // namespace

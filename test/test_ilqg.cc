@@ -52,6 +52,10 @@ OfflineResult Optimize(const char* xml, const BehaviorLibrary& library, const st
   // The regularization floor is scaled for the humanoid's costs; these small problems want a smaller one.
   options.mu_min = 1e-6;
   options.mu_initial = 1e-4;
+  // Offline, one problem is solved again and again: a line search that finds nothing must change the next step
+  // (raise mu as far as it takes), or it repeats forever. The MPC defaults keep mu instead, for a state that
+  // moves on.
+  options.mu_line_search_max = options.mu_max;
   std::unique_ptr<IlqgPlanner> planner = IlqgPlanner::Create(model.get(), library, options, &error);
   INFO(error);
   REQUIRE(planner);

@@ -36,6 +36,7 @@ void RequireSame(const IlqgOptions& a, const IlqgOptions& b) {
   CHECK(a.sweeps == b.sweeps);
   CHECK(a.line_search_batch == b.line_search_batch);
   CHECK(a.predict_transitions == b.predict_transitions);
+  CHECK(a.plan_ahead == b.plan_ahead);
 }
 
 }  // namespace
@@ -66,7 +67,7 @@ TEST_CASE("planner flags handed on as arguments give the same settings", "[cli]"
   CHECK(none.ToArguments().empty());
   const PlannerFlagValues all = ParseAll({"--threads", "1", "--knots", "20", "--horizon", "0.7", "--fd-stride", "3",
                                           "--substep", "0.0123456789", "--sweeps", "6", "--ls-batch", "2",
-                                          "--no-predict"});
+                                          "--no-predict", "--no-plan-ahead"});
   const PlannerFlagValues again = ParseAll(all.ToArguments());
   for (const char* scenario : {"stand", "walk"}) {
     INFO(scenario);
@@ -74,6 +75,8 @@ TEST_CASE("planner flags handed on as arguments give the same settings", "[cli]"
   }
   CHECK(Effective("walk", again).max_substep == 0.0123456789);
   CHECK(Effective("walk", again).schedule.horizon == 0.7);
+  CHECK_FALSE(Effective("walk", again).plan_ahead);
+  CHECK(Effective("walk", none).plan_ahead);
 }
 
 TEST_CASE("a planner flag out of range or without its value is a usage error naming it", "[cli]") {

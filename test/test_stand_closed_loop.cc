@@ -18,7 +18,7 @@ struct Outcome {
   std::vector<double> final_qpos;
 };
 
-Outcome Stand(unsigned seed, double seconds, const std::vector<Push>& pushes) {
+Outcome Stand(unsigned seed, double seconds, const std::vector<Push>& pushes, double plan_time = 0.02) {
   std::string error;
   ClosedLoopSystemOptions options;
   options.planner.threads = 2;
@@ -31,6 +31,7 @@ Outcome Stand(unsigned seed, double seconds, const std::vector<Push>& pushes) {
   ClosedLoopOptions loop;
   loop.mode = ClosedLoopOptions::Mode::kLockstep;
   loop.seconds = seconds;
+  loop.lockstep_plan_time = plan_time;
   Outcome outcome;
   outcome.result = RunClosedLoop(*system->agent, *system->robot, loop, nullptr);
   const mjData* d = system->robot->data();
@@ -57,6 +58,19 @@ TEST_CASE("humanoid stands 10 s in lockstep without falling, pushed every 2 s", 
     CHECK(o.result.sim_seconds == Approx(10));
     CHECK(o.result.min_torso_height > 1.1);
     CHECK(o.result.iterations == 500);  // one iteration per 20 ms of virtual planning time
+  }
+}
+
+TEST_CASE("humanoid stands 10 s, pushed every 2 s, when each plan takes 50 ms as in real time here",
+          "[closed_loop][stand]") {
+  // An iteration of the standing settings takes 45-55 ms of wall time on this 2-core machine, and the robot runs
+  // on the previous policy meanwhile; the agent plans ahead by that lag.
+  for (unsigned seed : {1u, 2u}) {
+    const Outcome o = Stand(seed, 10, DefaultPushSchedule(10, kPushForce, seed), 0.05);
+    INFO("seed " << seed << " lowest torso " << o.result.min_torso_height);
+    CHECK_FALSE(o.result.fell);
+    CHECK(o.result.min_torso_height > 1.1);
+    CHECK(o.result.iterations == 200);
   }
 }
 

@@ -40,6 +40,9 @@ MpcAgent::MpcAgent(const mjModel* planning_model, const BehaviorLibrary& library
       states_(EmptyState(planning_model)),
       policies_(EmptyPolicy(planning_model, planner_->options().schedule.knots)),
       evaluator_(planning_model),
+      predict_model_(CopyModel(planning_model)),
+      predict_data_(mj_makeData(predict_model_.get())),
+      predict_evaluator_(planning_model),
       lags_(new std::atomic<double>[kLagCapacity]) {
   for (const CostDefinition& cost : library.costs) {
     std::vector<double> w;
@@ -51,6 +54,7 @@ MpcAgent::MpcAgent(const mjModel* planning_model, const BehaviorLibrary& library
   cost_state_.cost = start < 0 ? 0 : start;
   active_cost_ = cost_state_.cost;
   planning_state_.Allocate(planning_model);
+  predicted_state_.Allocate(planning_model);
   // Mocap targets start where the model puts them.
   for (int b = 0; b < planning_model->nbody; b++) {
     const int id = planning_model->body_mocapid[b];
@@ -90,7 +94,53 @@ void MpcAgent::ComputeControl(const State& state, double* ctrl) {
                       state.act.data(), ctrl);
 }
 
-bool MpcAgent::PlanIteration() {
+bool MpcAgent::PlanIteration() { return PlanIterationAhead(PlanAhead(), 0); }
+
+bool MpcAgent::PlanIterationFrom(double start_time) { return PlanIterationAhead(-1, start_time); }
+
+double MpcAgent::PlanAhead() const {
+  if (!planner_->options().plan_ahead) return 0;
+  const size_t count = lag_count_.load(std::memory_order_acquire);
+  const size_t n = std::min<size_t>(count, 4);
+  if (n == 0) return 0;
+  double sum = 0;
+  for (size_t i = count - n; i < count; i++) sum += lags_[i % kLagCapacity].load(std::memory_order_relaxed);
+  return std::min(std::max(sum / n, 0.0), 0.25 * planner_->options().schedule.horizon);
+}
+
+void MpcAgent::ReportPolicyLag(double lag) {
+  const size_t slot = lag_count_.load(std::memory_order_relaxed);
+  lags_[slot % kLagCapacity].store(lag, std::memory_order_relaxed);
+  lag_count_.store(slot + 1, std::memory_order_release);
+}
+
+void MpcAgent::PredictState(const State& from, double start_time, State* out) {
+  const LinearFeedbackPolicy& policy = planner_->policy();
+  *out = from;  // equal sizes: no allocation
+  // The lead from the two times, so that a replay given the logged start time steps exactly as the planner did.
+  const double lead = start_time - from.time;
+  if (!(lead > 0) || policy.knots == 0) return;
+  // The robot runs the newest policy until the next one arrives; roll it out in the planning model's steps.
+  const IlqgOptions& options = planner_->options();
+  const double longest = options.max_substep > 0 ? options.max_substep : options.schedule.first_step;
+  const int steps = std::max(1, static_cast<int>(std::ceil(lead / longest - 1e-9)));
+  mjModel* m = predict_model_.get();
+  mjData* d = predict_data_.get();
+  m->opt.timestep = lead / steps;
+  from.ToData(d);
+  mju_zero(d->qacc_warmstart, m->nv);  // no history: the same estimate always predicts the same state
+  for (int k = 0; k < steps; k++) {
+    predict_evaluator_.Evaluate(policy, d->time, d->qpos, d->qvel, d->act, d->ctrl);
+    mj_step(m, d);
+  }
+  out->FromData(d);
+  out->time = start_time;  // exact, whatever the steps' rounding
+  // A prediction that blew up (a contact the soft planning model mispredicts) is worth less than the estimate.
+  if (!out->IsFinite()) *out = from;
+}
+
+// With lead >= 0 the start is the estimate's time plus lead, else start_time.
+bool MpcAgent::PlanIterationAhead(double lead, double start_time) {
   if (!have_state_.load(std::memory_order_acquire)) return false;
   // The planner's own copy of the newest state: Fetch keeps the previous one if nothing new arrived.
   states_.Fetch();
@@ -125,14 +175,18 @@ bool MpcAgent::PlanIteration() {
     snapshot.parameters = cost_state_.parameters;
     snapshot.cost_entered_time = cost_state_.entered_time;
   }
+  PredictState(state, lead >= 0 ? state.time + lead : start_time, &predicted_state_);
   IterationRecord record;
-  record.report = planner_->Iterate(state, snapshot);
+  record.report = planner_->Iterate(predicted_state_, snapshot);
   record.plan_time = state.time;
+  record.plan_ahead = predicted_state_.time - state.time;
   record.cost_index = snapshot.cost_index;
   record.sequence = planner_->policy().sequence;
 
   // Copy into the policy hand-over's write slot: the vectors have equal sizes, so assignment reuses their storage.
+  // Its plan time is the estimate's, so that the lag the policy thread measures is the whole delay.
   policies_.write_buffer() = planner_->policy();
+  policies_.write_buffer().plan_time = state.time;
   pending_ = true;
 
   std::lock_guard<std::mutex> lock(mutex_);

@@ -14,6 +14,7 @@
 #include "runtime/agent/cost_machine.h"
 #include "runtime/cost/behavior_library.h"
 #include "runtime/cost/cost_snapshot.h"
+#include "runtime/model/robot_models.h"
 #include "runtime/model/state.h"
 #include "runtime/planner/ilqg/ilqg_planner.h"
 #include "runtime/policy/linear_feedback_policy.h"
@@ -27,6 +28,7 @@ struct IterationRecord {
   double plan_time = 0;   ///< state time the iteration planned from
   int cost_index = 0;
   unsigned long sequence = 0;
+  double plan_ahead = 0;  ///< seconds the planned-from state was predicted ahead of plan_time
 };
 
 /// Owns the planner and the hand-over of states and policies between the two threads.
@@ -54,6 +56,15 @@ class MpcAgent {
   /// one); then one planning iteration, warm-started from the last whatever the cost. The new policy stays
   /// pending until PublishPolicy. Returns false when no state has been published yet.
   bool PlanIteration();
+  /// The same, planning from the estimate predicted up to state time `start_time` whatever the measured lag
+  /// (replay: a logged policy's first knot time); a time not after the estimate's plans from the estimate.
+  bool PlanIterationFrom(double start_time);
+  /// How far ahead the next iteration plans: with IlqgOptions::plan_ahead, the mean of the last policy lags
+  /// (the policy thread's, or those ReportPolicyLag gave), within [0, a quarter of the horizon]; else 0.
+  double PlanAhead() const;
+  /// Records a policy lag measured elsewhere (a planner whose policies a controller in another process runs).
+  /// Planning thread only, and not in a process whose policy thread calls ComputeControl.
+  void ReportPolicyLag(double lag);
   /// Hands the pending policy to the policy thread.
   void PublishPolicy();
   /// Runs PlanIteration + PublishPolicy in a loop on a thread of its own until StopPlanningThread.
@@ -75,7 +86,8 @@ class MpcAgent {
   std::vector<double> Parameters() const;
   /// Seconds the active cost has been active at state time `time`.
   double TimeInCost(double time) const;
-  /// The state the last iteration planned from (planning thread only).
+  /// The estimate the last iteration planned from (planning thread only); with plan-ahead the planner started
+  /// from this state predicted IterationRecord::plan_ahead seconds later.
   const State& planning_state() const { return planning_state_; }
 
   const BehaviorLibrary& library() const { return library_; }
@@ -91,6 +103,8 @@ class MpcAgent {
   MpcAgent(const mjModel* planning_model, const BehaviorLibrary& library, std::unique_ptr<IlqgPlanner> planner,
            std::unique_ptr<CostMachine> machine);
   void ApplyCommands(double time, bool transition_fired);
+  bool PlanIterationAhead(double lead, double start_time);
+  void PredictState(const State& from, double start_time, State* out);
   CommandResult Apply(const AgentCommand& command, double time);
 
   const mjModel* model_;
@@ -107,6 +121,11 @@ class MpcAgent {
   // The state a cycle plans from: the newest estimate, with the mocap targets the agent owns (the operator's and
   // the alterations'), which the estimate does not carry.
   State planning_state_;
+  // The state predicted plan_ahead seconds past the estimate, and what predicts it (the planning thread's).
+  State predicted_state_;
+  UniqueModel predict_model_;
+  UniqueData predict_data_;
+  PolicyEvaluator predict_evaluator_;
   std::vector<double> mocap_pos_, mocap_quat_;
 
   // Cost state, owned by the planning thread; guarded by mutex_ for readers on other threads.

@@ -257,7 +257,9 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
       last_parameters = parameters;
     }
     const CostDefinition& cost = library.costs[record.cost_index];
-    from = agent.planning_state();  // exactly the state the iteration planned from
+    // The estimate the iteration planned from; the plan itself starts at the policy's first knot, that state
+    // rolled ahead by the lead (time[0] - plan_time), which is how hmpc replay reproduces it.
+    from = agent.planning_state();
     FillPolicyMessage(agent.planner().policy(), from, {library.content_hash, parameter_version, cost.name},
                       NowMicros(), &policy_msg);
     policy_msg.plan_time = record.plan_time;
@@ -304,6 +306,8 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
     State newest = from;
     inbox.Latest(&newest);
     status.policy_lag_ms = 1000 * (newest.time - record.plan_time);
+    // The controller runs in another process: this age is the lag the next iteration plans ahead by.
+    agent.ReportPolicyLag(newest.time - record.plan_time);
     const std::vector<CostSwitch> switches = agent.Switches();
     status.switch_count = static_cast<int32_t>(switches.size());
     if (!switches.empty()) {

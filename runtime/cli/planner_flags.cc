@@ -36,6 +36,8 @@ bool PlannerFlagValues::Parse(const std::string& flag, ArgumentCursor& cursor) {
     line_search_batch_ = Integer(flag, cursor, R::line_search_batch);
   } else if (flag == "--no-predict") {
     no_predict_ = true;
+  } else if (flag == "--no-plan-ahead") {
+    no_plan_ahead_ = true;
   } else {
     return false;
   }
@@ -51,6 +53,7 @@ void PlannerFlagValues::ApplyTo(IlqgOptions* options) const {
   if (sweeps_) options->sweeps = *sweeps_;
   if (line_search_batch_) options->line_search_batch = *line_search_batch_;
   if (no_predict_) options->predict_transitions = false;
+  if (no_plan_ahead_) options->plan_ahead = false;
 }
 
 std::vector<std::string> PlannerFlagValues::ToArguments() const {
@@ -68,12 +71,14 @@ std::vector<std::string> PlannerFlagValues::ToArguments() const {
   if (sweeps_) out.insert(out.end(), {"--sweeps", std::to_string(*sweeps_)});
   if (line_search_batch_) out.insert(out.end(), {"--ls-batch", std::to_string(*line_search_batch_)});
   if (no_predict_) out.push_back("--no-predict");
+  if (no_plan_ahead_) out.push_back("--no-plan-ahead");
   return out;
 }
 
 const std::vector<std::string>& PlannerFlags() {
   static const std::vector<std::string> flags = {"--threads", "--knots",  "--horizon",  "--fd-stride",
-                                                 "--substep", "--sweeps", "--ls-batch", "--no-predict"};
+                                                 "--substep", "--sweeps", "--ls-batch", "--no-predict",
+                                                 "--no-plan-ahead"};
   return flags;
 }
 
@@ -81,9 +86,10 @@ std::string DescribeTuning(const IlqgOptions& options) {
   char substep[32] = "none";  // 0: one Euler step per knot interval
   if (options.max_substep > 0) std::snprintf(substep, sizeof(substep), "%g s", options.max_substep);
   char line[160];
-  std::snprintf(line, sizeof(line), "substep %s, fd stride %d, sweeps %d, line-search batch %d, prediction %s",
-                substep, options.fd_stride, options.sweeps, options.line_search_batch,
-                options.predict_transitions ? "on" : "off");
+  std::snprintf(line, sizeof(line),
+                "substep %s, fd stride %d, sweeps %d, line-search batch %d, prediction %s, plan ahead %s", substep,
+                options.fd_stride, options.sweeps, options.line_search_batch,
+                options.predict_transitions ? "on" : "off", options.plan_ahead ? "on" : "off");
   return line;
 }
 

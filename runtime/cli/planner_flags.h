@@ -30,14 +30,16 @@ class PlannerFlagValues {
   std::optional<int> threads_, knots_, fd_stride_, sweeps_, line_search_batch_;
   std::optional<double> horizon_, max_substep_;
   bool no_predict_ = false;
+  bool no_plan_ahead_ = false;
 };
 
 /// The settings the tuning flags set beyond threads and knots, as commands print them: "substep 0.01 s, fd stride
-/// 1, sweeps 1, line-search batch 0, prediction on" ("substep none" for one Euler step per knot interval).
+/// 1, sweeps 1, line-search batch 0, prediction on, plan ahead on" ("substep none" for one Euler step per knot
+/// interval).
 std::string DescribeTuning(const IlqgOptions& options);
 
 /// The flags PlannerFlagValues takes: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps,
-/// --ls-batch, --no-predict.
+/// --ls-batch, --no-predict, --no-plan-ahead.
 const std::vector<std::string>& PlannerFlags();
 
 }  // namespace hmpc

@@ -144,7 +144,7 @@ int ReplayCommand(const std::vector<std::string>& args) {
   }
   // As hmpc plan does: 20 iterations from the first state before the first published policy.
   agent.PublishState(state);
-  for (int i = 0; i < 20; i++) agent.PlanIteration();
+  for (int i = 0; i < 20; i++) agent.PlanIterationFrom(state.time);
 
   std::vector<double> control_diff, reference_diff;
   std::vector<std::string> differing;
@@ -172,7 +172,8 @@ int ReplayCommand(const std::vector<std::string>& args) {
     std::copy(logged.plan_qpos.begin(), logged.plan_qpos.end(), state.qpos.begin());
     std::copy(logged.plan_qvel.begin(), logged.plan_qvel.end(), state.qvel.begin());
     agent.PublishState(state);
-    agent.PlanIteration();
+    // The planner planned from the logged state rolled ahead to the policy's first knot.
+    agent.PlanIterationFrom(logged.knots > 0 ? logged.time[0] : logged.plan_time);
     const LinearFeedbackPolicy& replayed = agent.planner().policy();
     double du = 0, dq = 0;
     for (int i = 0; i < m->nu; i++) du = std::max(du, std::fabs(replayed.ctrl[i] - logged.ctrl[i]));

@@ -19,7 +19,7 @@ struct LinearFeedbackPolicy {
   int knots = 0;
   int nq = 0, nv = 0, na = 0, nu = 0, ndx = 0;
   std::vector<double> time, qpos, qvel, act, ctrl, feedback, qpos_step;
-  double plan_time = 0;   ///< time of the state the policy was planned from
+  double plan_time = 0;   ///< time of the state estimate it was planned from (time[0] may be later: plan-ahead)
   uint64_t sequence = 0;  ///< increases with every policy a planner publishes
   int cost_index = 0;     ///< the cost it was planned for
 

@@ -74,7 +74,6 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
   ClosedLoopResult result;
   Ticker ticker(agent, robot, options, &result);
   const double dt = robot.model()->opt.timestep;
-  const auto wall_start = Clock::now();
 
   // Warm-up: plan from the initial state while the robot waits, so the first policy is a good one and every
   // buffer of the hot path has been touched.
@@ -84,6 +83,8 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
     agent.PublishPolicy();
   }
   const size_t warmup_records = agent.IterationRecords().size();
+  // The clock starts with the closed loop: the real-time factor does not count the warm-up.
+  const auto wall_start = Clock::now();
   double next_report = robot.time() + options.progress_interval;
   const double end = robot.time() + options.seconds;
 

@@ -46,7 +46,7 @@ struct ClosedLoopResult {
   bool fell = false;
   bool diverged = false;
   double sim_seconds = 0;
-  double wall_seconds = 0;
+  double wall_seconds = 0;  ///< of the closed loop, the warm-up not counted
   int iterations = 0;
   double min_torso_height = 0;
   std::vector<double> iteration_ms;

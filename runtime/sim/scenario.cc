@@ -52,9 +52,12 @@ std::vector<Scenario> MakeScenarios() {
   // 10 ms dynamics and every knot differentiated: with the defaults (a knot's step integrated at once, every
   // other knot's derivatives interpolated) 6 of seeds 1-20 fell under the default pushes on an AMD EPYC, with
   // either change alone 2, with both none, at about twice the defaults' time per iteration (BENCHMARKS.md,
-  // eleventh round). The other standing scenarios (turn, reach) plan the same way.
+  // eleventh round). Line-search steps two at a time: most iterations take one of the first two, so an
+  // iteration costs 20 % less, which is what standing in real time needs here (twelfth round). The other
+  // standing scenarios (turn, reach) plan the same way.
   stand.planner.max_substep = 0.01;
   stand.planner.fd_stride = 1;
+  stand.planner.line_search_batch = 2;
   all.push_back(stand);
 
   Scenario shuffle;

@@ -43,15 +43,15 @@ expect 0 '"pushes":\[\{"force_n":50,"time_s":0.1,' -- "$hmpc" run stand --push 5
 # them on to plan.
 expect 2 "run: --knots expects an integer in \[3, 200\], got '1'" -- "$hmpc" run stand --knots 1
 expect 2 "bench: --knots expects an integer in \[3, 200\], got '1'" -- "$hmpc" bench plan --knots 1
-expect 2 "bench: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --passes" -- \
+expect 2 "bench: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --no-plan-ahead, --passes" -- \
   "$hmpc" bench plan --sweep 2
 expect 2 "up: --sweeps expects an integer in \[1, 20\], got '0'" -- "$hmpc" up --sweeps 0
-expect 2 "plan: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --url" -- \
+expect 2 "plan: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --no-plan-ahead, --url" -- \
   "$hmpc" plan --sweep 2
 expect 0 "hmpc plan: behaviors humanoid .*scenario shuffle, 2 threads, 16 knots over 0.5 s, substep 0.01 s, fd stride 1, sweeps 2, line-search batch 0, prediction on" -- \
   "$hmpc" up --in-process --lockstep --seconds 0.1 --scenario shuffle --sweeps 2
 # run prints the planner settings it plans with: the scenario's, the flags over them.
-expect 0 "hmpc run stand: planner substep 0.01 s, fd stride 1, sweeps 1, line-search batch 0, prediction on; an iteration takes 20 ms of sim time" -- \
+expect 0 "hmpc run stand: planner substep 0.01 s, fd stride 1, sweeps 1, line-search batch 2, prediction on, plan ahead on; an iteration takes 20 ms of sim time" -- \
   "$hmpc" run stand --seconds 0.02
 expect 0 "hmpc run walk: planner substep none, fd stride 2, sweeps 5, .*; an iteration takes 5 ms of sim time" -- \
   "$hmpc" run walk --seconds 0.01 --substep 0 --fd-stride 2

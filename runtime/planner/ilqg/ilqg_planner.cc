@@ -143,6 +143,7 @@ IlqgPlanner::IlqgPlanner(const mjModel* model, const BehaviorLibrary& library, c
                        (i - options.fd_exact_knots + 1) % options.fd_stride == 0 || i == T - 1;
     if (exact) fd_knots_.push_back(i);
   }
+  sources_.reserve(fd_knots_.size());
 }
 
 IlqgPlanner::~IlqgPlanner() {
@@ -292,7 +293,21 @@ void IlqgPlanner::FiniteDifference(Worker& worker, int i) {
 }
 
 
-void IlqgPlanner::InterpolateSkippedKnots() {
+bool IlqgPlanner::DerivativesJumped(int i) const {
+  if (i == nominal_.knots - 1) return false;  // the terminal knot has no dynamics Jacobians
+  const double limit = options_.fd_jump_limit;
+  const double* A = A_.data() + static_cast<size_t>(i) * ndx_ * ndx_;
+  const double* B = B_.data() + static_cast<size_t>(i) * ndx_ * nu_;
+  for (int k = 0; k < ndx_ * ndx_; k++) {
+    if (!(std::fabs(A[k]) <= limit)) return true;
+  }
+  for (int k = 0; k < ndx_ * nu_; k++) {
+    if (!(std::fabs(B[k]) <= limit)) return true;
+  }
+  return false;
+}
+
+int IlqgPlanner::InterpolateSkippedKnots() {
   const int T = nominal_.knots;
   auto blend = [](std::vector<double>& v, size_t size, int a, int b, int i, double w) {
     const double* va = v.data() + a * size;
@@ -300,8 +315,31 @@ void IlqgPlanner::InterpolateSkippedKnots() {
     double* vi = v.data() + i * size;
     for (size_t k = 0; k < size; k++) vi[k] = (1 - w) * va[k] + w * vb[k];
   };
-  for (size_t k = 0; k + 1 < fd_knots_.size(); k++) {
-    const int a = fd_knots_[k], b = fd_knots_[k + 1];
+  // The knots whose finite differences can be trusted; the others are filled in from them.
+  sources_.clear();
+  for (int i : fd_knots_) {
+    if (!DerivativesJumped(i)) sources_.push_back(i);
+  }
+  const int jumped = static_cast<int>(fd_knots_.size() - sources_.size());
+  if (sources_.empty()) return jumped;
+  // Before the first trusted knot and after the last, the nearest one's derivatives hold.
+  for (int i = 0; i < sources_.front(); i++) {
+    blend(A_, static_cast<size_t>(ndx_) * ndx_, sources_.front(), sources_.front(), i, 0.0);
+    blend(B_, static_cast<size_t>(ndx_) * nu_, sources_.front(), sources_.front(), i, 0.0);
+    blend(C_, static_cast<size_t>(nr_) * ndx_, sources_.front(), sources_.front(), i, 0.0);
+    blend(D_, static_cast<size_t>(nr_) * nu_, sources_.front(), sources_.front(), i, 0.0);
+  }
+  for (int i = sources_.back() + 1; i < T; i++) {
+    const int last = sources_.back();
+    if (i < T - 1) {
+      blend(A_, static_cast<size_t>(ndx_) * ndx_, last, last, i, 0.0);
+      blend(B_, static_cast<size_t>(ndx_) * nu_, last, last, i, 0.0);
+      blend(D_, static_cast<size_t>(nr_) * nu_, last, last, i, 0.0);
+    }
+    blend(C_, static_cast<size_t>(nr_) * ndx_, last, last, i, 0.0);
+  }
+  for (size_t k = 0; k + 1 < sources_.size(); k++) {
+    const int a = sources_[k], b = sources_[k + 1];
     // The terminal knot has no A, B, D: interpolate those towards the last knot that has them.
     const int b_dynamics = b == T - 1 ? a : b;
     for (int i = a + 1; i < b; i++) {
@@ -313,6 +351,7 @@ void IlqgPlanner::InterpolateSkippedKnots() {
       blend(D_, static_cast<size_t>(nr_) * nu_, a, b_dynamics, i, wd);
     }
   }
+  return jumped;
 }
 
 void IlqgPlanner::CostDerivativesAt(Worker& worker, int i, const CostSnapshot& snapshot) {
@@ -380,7 +419,7 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   phase = std::chrono::steady_clock::now();
   pool_.ParallelFor(static_cast<int>(fd_knots_.size()),
                     [&](int k, int worker) { FiniteDifference(*workers_[worker], fd_knots_[k]); });
-  InterpolateSkippedKnots();
+  report.jumped_knots = InterpolateSkippedKnots();
   pool_.ParallelFor(T, [&](int knot, int worker) { CostDerivativesAt(*workers_[worker], knot, snapshot); });
   report.derivatives_ms = MillisecondsSince(phase);
 
@@ -481,7 +520,10 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
       std::swap(nominal_, candidates_[best]);
       mu_ = std::max(options_.mu_min, mu_ * options_.mu_decrease);
     } else {
-      mu_ = std::min(options_.mu_max, std::max(options_.mu_min, mu_ * options_.mu_increase));
+      // No step improved: the quadratic model was poor, or the plan has converged on a state that moves on
+      // next iteration. A larger mu shortens the next steps but also weakens the policy's gains, so a failed
+      // line search raises it only up to mu_line_search_max.
+      mu_ = std::max(mu_, std::min(options_.mu_line_search_max, mu_ * options_.mu_increase));
       report.line_search_ms += MillisecondsSince(phase);
       break;
     }

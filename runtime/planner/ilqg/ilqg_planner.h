@@ -31,6 +31,12 @@ struct IlqgOptions {
   /// never reaches, cost half as much). fd_stride 1 differentiates every knot.
   int fd_exact_knots = 3;
   int fd_stride = 2;
+  /// A knot whose dynamics Jacobians (A, B, over the whole knot interval) have an entry larger than this, or
+  /// one not finite, has differenced across a contact or joint limit that switched inside the perturbation;
+  /// its derivatives are interpolated from the trusted knots around it, as a skipped knot's are. Ordinary
+  /// knots of the standing humanoid peak at a few hundred; switched ones reach 1e6 to 1e12 once substeps are
+  /// composed, and a single such knot makes every backward pass fail (BENCHMARKS.md, twelfth round).
+  double fd_jump_limit = 1e4;
   /// Line-search step sizes, rolled out in parallel. A step is acceptable when its actual cost reduction is
   /// at least min_reduction_ratio times the reduction the backward pass expected for it; the cheapest
   /// acceptable one is taken.
@@ -50,6 +56,10 @@ struct IlqgOptions {
   double mu_increase = 4;
   double mu_decrease = 0.5;
   int max_regularization_attempts = 12;
+  /// A failed line search raises mu no higher than this; only a backward pass that fails raises it further.
+  /// Without the bound, the warm-up (one state replanned until nothing improves) drove mu to mu_max, and the
+  /// first second of control ran on weak gains (BENCHMARKS.md, twelfth round).
+  double mu_line_search_max = 1;
   /// Besides the open-loop shift of the previous controls, roll the warm start out with the previous policy's
   /// feedback and keep the cheaper of the two. Feedback alone is not safe: gains made for one knot grid, applied
   /// on a grid shifted by the policy lag with explicit integration at the long late steps, can blow up.
@@ -74,6 +84,10 @@ struct IlqgOptions {
   /// reuse the first's dynamics and residual Jacobians and recompute only the cost derivatives at the new
   /// nominal, so a sweep costs a line search, not the finite differences.
   int sweeps = 1;
+  /// Used by MpcAgent, which owns the timing: plan from the state predicted for when the policy takes over
+  /// (the newest estimate rolled forward by the policy lag measured so far, under the policy the robot runs
+  /// meanwhile), so that the policy's first and finest knots lie ahead of the robot instead of behind it.
+  bool plan_ahead = true;
 };
 
 /// What one iteration did and how long each phase took.
@@ -94,6 +108,7 @@ struct IterationReport {
   bool warm_start_feedback = false;  ///< the warm start with the previous policy's feedback was the cheaper
   int predicted_switch_knot = 0;     ///< first knot of the followed trajectory in another cost; 0 for none
   int predicted_cost = -1;           ///< the cost at the last knot of the followed trajectory
+  int jumped_knots = 0;              ///< differentiated knots whose Jacobians exceeded fd_jump_limit
 };
 
 /// One planning model, one behavior library, a thread pool, and the warm start between iterations.
@@ -144,7 +159,10 @@ class IlqgPlanner {
   void Rollout(Worker& worker, const State& state, const CostSnapshot& snapshot, ControlLaw control,
                Trajectory* trajectory) const;
   void FiniteDifference(Worker& worker, int knot);
-  void InterpolateSkippedKnots();
+  /// Fills in the derivatives of the knots between trusted differentiated knots (skipped by fd_stride, or
+  /// jumped); returns how many differentiated knots jumped.
+  int InterpolateSkippedKnots();
+  bool DerivativesJumped(int knot) const;
   void CostDerivativesAt(Worker& worker, int knot, const CostSnapshot& snapshot);
   void SaveCostState(const CostState& cost_state, const mjData* d, int knot, Trajectory* trajectory) const;
 
@@ -172,6 +190,7 @@ class IlqgPlanner {
   std::vector<double> A_, B_, lx_, lu_, lxx_, luu_, lux_;
   std::vector<double> C_, D_;  // residual Jacobians, knots x nr x ndx and knots x nr x nu
   std::vector<int> fd_knots_;  // the knots differentiated by finite differences, ascending
+  std::vector<int> sources_;   // of those, the ones whose derivatives did not jump (reserved: fd_knots_' size)
   uint64_t sequence_ = 0;
 };
 
