@@ -85,9 +85,7 @@ void MpcAgent::ComputeControl(const State& state, double* ctrl) {
     const LinearFeedbackPolicy& p = policies_.read_buffer();
     if (p.sequence != last_sequence_) {
       last_sequence_ = p.sequence;
-      const size_t slot = lag_count_.load(std::memory_order_relaxed);
-      lags_[slot % kLagCapacity].store(state.time - p.plan_time, std::memory_order_relaxed);
-      lag_count_.store(slot + 1, std::memory_order_release);
+      ReportPolicyLag(state.time - p.plan_time);
     }
   }
   evaluator_.Evaluate(policies_.read_buffer(), state.time, state.qpos.data(), state.qvel.data(),
@@ -108,6 +106,7 @@ double MpcAgent::PlanAhead() const {
   return std::min(std::max(sum / n, 0.0), 0.25 * planner_->options().schedule.horizon);
 }
 
+// One writer: the policy thread (ComputeControl), or the planning thread where policies run elsewhere.
 void MpcAgent::ReportPolicyLag(double lag) {
   const size_t slot = lag_count_.load(std::memory_order_relaxed);
   lags_[slot % kLagCapacity].store(lag, std::memory_order_relaxed);

@@ -322,21 +322,13 @@ int IlqgPlanner::InterpolateSkippedKnots() {
   }
   const int jumped = static_cast<int>(fd_knots_.size() - sources_.size());
   if (sources_.empty()) return jumped;
-  // Before the first trusted knot and after the last, the nearest one's derivatives hold.
+  // Before the first trusted knot its derivatives hold. The last is always the terminal knot, which has no
+  // dynamics Jacobians to jump and is always differentiated.
   for (int i = 0; i < sources_.front(); i++) {
     blend(A_, static_cast<size_t>(ndx_) * ndx_, sources_.front(), sources_.front(), i, 0.0);
     blend(B_, static_cast<size_t>(ndx_) * nu_, sources_.front(), sources_.front(), i, 0.0);
     blend(C_, static_cast<size_t>(nr_) * ndx_, sources_.front(), sources_.front(), i, 0.0);
     blend(D_, static_cast<size_t>(nr_) * nu_, sources_.front(), sources_.front(), i, 0.0);
-  }
-  for (int i = sources_.back() + 1; i < T; i++) {
-    const int last = sources_.back();
-    if (i < T - 1) {
-      blend(A_, static_cast<size_t>(ndx_) * ndx_, last, last, i, 0.0);
-      blend(B_, static_cast<size_t>(ndx_) * nu_, last, last, i, 0.0);
-      blend(D_, static_cast<size_t>(nr_) * nu_, last, last, i, 0.0);
-    }
-    blend(C_, static_cast<size_t>(nr_) * ndx_, last, last, i, 0.0);
   }
   for (size_t k = 0; k + 1 < sources_.size(); k++) {
     const int a = sources_[k], b = sources_[k + 1];
