@@ -92,9 +92,9 @@ void MpcAgent::ComputeControl(const State& state, double* ctrl) {
                       state.act.data(), ctrl);
 }
 
-bool MpcAgent::PlanIteration() { return PlanIterationAhead(PlanAhead(), 0); }
+bool MpcAgent::PlanIteration() { return PlanIterationStartingAt(std::nullopt); }
 
-bool MpcAgent::PlanIterationFrom(double start_time) { return PlanIterationAhead(-1, start_time); }
+bool MpcAgent::PlanIterationFrom(double start_time) { return PlanIterationStartingAt(start_time); }
 
 double MpcAgent::PlanAhead() const {
   if (!planner_->options().plan_ahead) return 0;
@@ -138,8 +138,7 @@ void MpcAgent::PredictState(const State& from, double start_time, State* out) {
   if (!out->IsFinite()) *out = from;
 }
 
-// With lead >= 0 the start is the estimate's time plus lead, else start_time.
-bool MpcAgent::PlanIterationAhead(double lead, double start_time) {
+bool MpcAgent::PlanIterationStartingAt(std::optional<double> start_time) {
   if (!have_state_.load(std::memory_order_acquire)) return false;
   // The planner's own copy of the newest state: Fetch keeps the previous one if nothing new arrived.
   states_.Fetch();
@@ -174,7 +173,8 @@ bool MpcAgent::PlanIterationAhead(double lead, double start_time) {
     snapshot.parameters = cost_state_.parameters;
     snapshot.cost_entered_time = cost_state_.entered_time;
   }
-  PredictState(state, lead >= 0 ? state.time + lead : start_time, &predicted_state_);
+  // The estimate's time is known only now, after the fetch.
+  PredictState(state, start_time ? *start_time : state.time + PlanAhead(), &predicted_state_);
   IterationRecord record;
   record.report = planner_->Iterate(predicted_state_, snapshot);
   record.plan_time = state.time;

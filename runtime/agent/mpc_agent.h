@@ -6,6 +6,7 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -103,7 +104,8 @@ class MpcAgent {
   MpcAgent(const mjModel* planning_model, const BehaviorLibrary& library, std::unique_ptr<IlqgPlanner> planner,
            std::unique_ptr<CostMachine> machine);
   void ApplyCommands(double time, bool transition_fired);
-  bool PlanIterationAhead(double lead, double start_time);
+  // Plans from the estimate predicted up to start_time, or by PlanAhead() past the estimate's time without one.
+  bool PlanIterationStartingAt(std::optional<double> start_time);
   void PredictState(const State& from, double start_time, State* out);
   CommandResult Apply(const AgentCommand& command, double time);
 
