@@ -257,6 +257,22 @@ class Compilation {
     return false;
   }
 
+  // `enabled_by` names a term of the cost that has the transition (for an inherited transition, of every cost
+  // that inherits it), so that the run-time test is one weight of the current cost.
+  bool ResolveEnablingTerm(const TransitionSpec& t, const CompiledCost& cost, const std::string& what, int* index) {
+    std::vector<std::string> names;
+    for (size_t k = 0; k < cost.terms.size(); k++) {
+      if (cost.terms[k].definition.name == t.enabled_by) {
+        *index = static_cast<int>(k);
+        return true;
+      }
+      names.push_back(cost.terms[k].definition.name);
+    }
+    d_->Error(t.enabled_by_location, what + ": enabled_by: '" + t.enabled_by + "' is not a term of cost '" + cost.name +
+                                         "'" + SuggestName(t.enabled_by, names));
+    return false;
+  }
+
   void CompileTransitions(const FlatCost& flat, int cost_index) {
     CompiledCost& cost = out_->costs[cost_index];
     for (const FlatTransition& f : flat.transitions) {
@@ -273,6 +289,7 @@ class Compilation {
       def.predicted = t.predict;
       def.origin = f.origin;
       bool ok = !t.to.empty() && ResolveCostName(t.to, t.to_location, what, &def.to_cost);
+      if (!t.enabled_by.empty()) ok = ResolveEnablingTerm(t, cost, what, &def.enabled_by_term) && ok;
       if (t.condition.present) {
         def.condition = t.condition.text;
         if (Check(t.condition, what + " condition", &c.condition)) {

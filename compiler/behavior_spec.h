@@ -60,6 +60,8 @@ struct TransitionSpec {
   double threshold = 0;
   double dwell = 0;
   bool predict = true;  ///< `predict: false`: the planner's rollouts do not take this transition
+  std::string enabled_by;  ///< `enabled_by: TERM`: tried only while that term of the cost weighs more than 0
+  SourceLocation enabled_by_location;
   std::vector<AlterationSpec> alterations;
 };
 

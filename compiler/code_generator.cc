@@ -636,6 +636,7 @@ class Generator {
                 Number(t.norm.parameter[0]) + ", " + Number(t.norm.parameter[1]) + ");\n";
         out_ += std::string("      t.below = ") + (t.below ? "true" : "false") + ";\n      t.threshold = " + Number(t.threshold) +
                 ";\n      t.dwell = " + Number(t.dwell) + ";\n      t.predicted = " + (t.predicted ? "true" : "false") +
+                ";\n      t.enabled_by_term = " + Int(t.enabled_by_term) +
                 ";\n      t.origin = " + Quote(t.origin) + ";\n";
         for (const AlterationDefinition& a : t.alterations) {
           out_ += "      t.alterations.push_back({" + Quote(a.target) + ", " + Quote(a.expression) + ", " + Int(a.dim) + "});\n";

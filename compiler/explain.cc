@@ -40,7 +40,11 @@ std::string DescribeNorm(const Norm& norm) {
   return s + ")";
 }
 
-std::string DescribeCondition(const TransitionDefinition& t) {
+std::string EnablingTermName(const CompiledCost& cost, const TransitionDefinition& t) {
+  return t.enabled_by_term >= 0 ? cost.terms[t.enabled_by_term].definition.name : std::string();
+}
+
+std::string DescribeCondition(const CompiledCost& cost, const TransitionDefinition& t) {
   std::string s;
   if (t.condition_dim > 0) {
     const std::string measure = t.measure == ConditionMeasure::kNorm ? DescribeNorm(t.norm) : MeasureWord(t.measure);
@@ -48,6 +52,7 @@ std::string DescribeCondition(const TransitionDefinition& t) {
   }
   if (t.dwell > 0) s += (s.empty() ? "" : ", ") + std::string("after ") + FormatNumber(t.dwell) + " s in the cost";
   if (!t.predicted) s += ", not predicted in the horizon";
+  if (t.enabled_by_term >= 0) s += ", while " + EnablingTermName(cost, t) + " weighs more than 0";
   return s;
 }
 
@@ -78,7 +83,7 @@ std::string ExplainCostText(const CompiledBehavior& b, int index) {
   int number = 1;
   for (const CompiledTransition& ct : cost.transitions) {
     const TransitionDefinition& t = ct.definition;
-    out += "  " + FormatNumber(number++) + ". to '" + b.costs[t.to_cost].name + "' when " + DescribeCondition(t) +
+    out += "  " + FormatNumber(number++) + ". to '" + b.costs[t.to_cost].name + "' when " + DescribeCondition(cost, t) +
            "  (from " + t.origin + ")\n";
     for (const AlterationDefinition& a : t.alterations) out += "       then " + a.target + " = " + a.expression + "\n";
   }
@@ -124,6 +129,7 @@ std::string ExplainCostJson(const CompiledBehavior& b, int index) {
         .Add("threshold", t.threshold)
         .Add("after_s", t.dwell)
         .Add("predicted", t.predicted)
+        .Add("enabled_by", EnablingTermName(cost, t))
         .Add("origin", t.origin)
         .AddRaw("alterations", alterations);
     transitions.push_back(o.str());

@@ -284,6 +284,11 @@ class SpecReader {
       const YAML::Node alter = r.Optional("alter");
       const YAML::Node predict = r.Optional("predict");
       if (predict.IsDefined()) ReadBool(source_, predict, what + " predict", d_, &t.predict);
+      const YAML::Node enabled_by = r.Optional("enabled_by");
+      if (enabled_by.IsDefined()) {
+        t.enabled_by_location = source_.Where(enabled_by);
+        ReadString(source_, enabled_by, what + " enabled_by", d_, &t.enabled_by);
+      }
       if (after.IsDefined() && ReadNumber(source_, after, what + " after", d_, &t.dwell) && t.dwell < 0) {
         d_->Error(source_.Where(after), what + ": 'after' is a time in seconds, it cannot be negative");
       }

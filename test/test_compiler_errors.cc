@@ -94,6 +94,13 @@ std::vector<ErrorCase> Cases() {
       {"predict that is not a boolean", h + stand_class + ok_term +
        "    transitions:\n      - {to: stand, after: 1, predict: sometimes}\n", 8, "sometimes",
        "predict: expected true or false, found the scalar 'sometimes'"},
+      {"enabled_by an unknown term", h + stand_class + ok_term +
+       "    transitions:\n      - {to: stand, after: 1, enabled_by: hieght}\n", 8, "hieght",
+       "enabled_by: 'hieght' is not a term of cost 'stand' (did you mean 'height'?)"},
+      {"enabled_by a term an inheriting cost lacks", h + "classes:\n  base:\n    abstract: true\n    transitions:\n"
+       "      - {to: stand, after: 1, enabled_by: height}\n  stand:\n    extends: base\n    terms:\n" + ok_term +
+       "  other:\n    extends: base\n    entry: true\n    terms:\n      effort: {residual: ctrl, norm: quadratic, weight: 1}\n",
+       7, "height", "enabled_by: 'height' is not a term of cost 'other'"},
       {"transition without condition", h + stand_class + ok_term + "    transitions:\n      - {to: stand}\n", 8, "{to",
        "needs 'when' (a condition), 'after' (seconds in the cost), or both"},
       {"threshold given twice", h + stand_class + ok_term +

@@ -58,6 +58,24 @@ classes:
         after: 0.1
 )";
 
+// a's first transition is enabled by its term `reach`, dormant at weight 0; its second fires on time alone.
+const char* const kEnabledSpec = R"(robot: pendulum.xml
+default_cost: a
+classes:
+  base:
+    abstract: true
+    terms:
+      effort: {residual: ctrl, norm: quadratic, weight: 0.01}
+      reach: {residual: sin(qpos(hinge)), norm: quadratic, weight: {value: 0, max: 10}, dormant: true}
+  a:
+    extends: base
+    transitions:
+      - {to: b, after: 0.05, enabled_by: reach}
+      - {to: c, after: 0.1}
+  b: {extends: base, entry: true}
+  c: {extends: base, entry: true}
+)";
+
 // Two costs that pull the pendulum to different angles; x hands over to y after 0.1 s and records where the
 // hinge was then in `target`, which y's term pulls toward; y hands back after 0.2 s.
 const char* const kHorizonSpec = R"(robot: pendulum.xml
@@ -124,6 +142,7 @@ struct MachineFixture {
     model = LoadPlanningModel(model_path, loaded->library(), PlanningModelOptions(), &error);
     REQUIRE(model);
     state.Allocate(model.get());
+    weights = loaded->library().DefaultWeights();
   }
   const BehaviorLibrary& library() const { return loaded->library(); }
   int Cost(const char* name) const { return library().CostIndex(name); }
@@ -144,6 +163,7 @@ struct MachineFixture {
   std::unique_ptr<LoadedBehaviorLibrary> loaded;
   UniqueModel model;
   State state;
+  std::vector<std::vector<double>> weights;  // the declared weights, [cost][term]
 };
 
 }  // namespace
@@ -161,12 +181,12 @@ TEST_CASE("cost machine: the first transition that fires wins, with its alterati
 
   // Neither condition holds yet.
   f.state.time = 0.005;
-  CHECK_FALSE(machine->Step(&f.state, &cs, &event));
+  CHECK_FALSE(machine->Step(&f.state, &cs, f.weights[cs.cost].data(), &event));
   CHECK(cs.cost == f.Cost("a"));
 
   // Only the second holds: it fires, without alterations.
   f.state.time = 0.02;
-  REQUIRE(machine->Step(&f.state, &cs, &event));
+  REQUIRE(machine->Step(&f.state, &cs, f.weights[cs.cost].data(), &event));
   CHECK(cs.cost == f.Cost("c"));
   CHECK(cs.entered_time == 0.02);
   CHECK(event.from == f.Cost("a"));
@@ -178,7 +198,7 @@ TEST_CASE("cost machine: the first transition that fires wins, with its alterati
   cs.cost = f.Cost("a");
   cs.entered_time = 0;
   f.state.time = 0.1;
-  REQUIRE(machine->Step(&f.state, &cs, &event));
+  REQUIRE(machine->Step(&f.state, &cs, f.weights[cs.cost].data(), &event));
   CHECK(cs.cost == f.Cost("b"));
   CHECK(event.reason.find("transition 1 of 'a'") != std::string::npos);
   CHECK(event.reason.find("p = qpos(hinge) + q") != std::string::npos);
@@ -187,9 +207,9 @@ TEST_CASE("cost machine: the first transition that fires wins, with its alterati
 
   // A dwell alone: b returns to a once 0.3 s have passed in b, not before.
   f.state.time = 0.1 + 0.29;
-  CHECK_FALSE(machine->Step(&f.state, &cs, &event));
+  CHECK_FALSE(machine->Step(&f.state, &cs, f.weights[cs.cost].data(), &event));
   f.state.time = 0.1 + 0.3;
-  REQUIRE(machine->Step(&f.state, &cs, &event));
+  REQUIRE(machine->Step(&f.state, &cs, f.weights[cs.cost].data(), &event));
   CHECK(cs.cost == f.Cost("a"));
   CHECK(event.reason.find("after 0.3 s") != std::string::npos);
 
@@ -197,14 +217,68 @@ TEST_CASE("cost machine: the first transition that fires wins, with its alterati
   cs.cost = f.Cost("c");
   cs.entered_time = 1;
   f.state.time = 1.05;
-  CHECK_FALSE(machine->Step(&f.state, &cs, &event));
+  CHECK_FALSE(machine->Step(&f.state, &cs, f.weights[cs.cost].data(), &event));
   f.state.time = 1.15;
   f.state.qpos[0] = 0.7;
-  CHECK_FALSE(machine->Step(&f.state, &cs, &event));  // the angle is too large
+  CHECK_FALSE(machine->Step(&f.state, &cs, f.weights[cs.cost].data(), &event));  // the angle is too large
   f.state.qpos[0] = -0.4;
-  REQUIRE(machine->Step(&f.state, &cs, &event));
+  REQUIRE(machine->Step(&f.state, &cs, f.weights[cs.cost].data(), &event));
   CHECK(cs.cost == f.Cost("a"));
   CHECK(event.reason.find("l2(qpos(hinge)) below 0.5 (0.4)") != std::string::npos);
+}
+
+TEST_CASE("cost machine: a transition enabled_by a term is tried only while that term weighs more than 0", "[machine]") {
+  MachineFixture f(kEnabledSpec, "enabled");
+  std::string error;
+  std::unique_ptr<CostMachine> machine = CostMachine::Create(f.model.get(), f.library(), &error);
+  REQUIRE(machine);
+  const int a = f.Cost("a");
+  const int reach = 1;
+  REQUIRE(f.library().costs[a].terms[reach].name == "reach");
+  REQUIRE(f.library().costs[a].transitions[0].enabled_by_term == reach);
+  CostState cs;
+  cs.parameters = f.library().DefaultParameters();
+  CostSwitch event;
+  for (const double weight : {0.0, 1e-9, 5.0}) {
+    INFO("weight " << weight);
+    std::vector<double> w = f.weights[a];
+    w[reach] = weight;
+    cs.cost = a;
+    cs.entered_time = 0;
+    f.state.time = 0.06;  // the first transition's dwell has passed, the second's not
+    if (weight == 0) {
+      CHECK_FALSE(machine->Step(&f.state, &cs, w.data(), &event));
+      f.state.time = 0.11;
+      REQUIRE(machine->Step(&f.state, &cs, w.data(), &event));
+      CHECK(cs.cost == f.Cost("c"));
+      CHECK(event.reason == "transition 2 of 'a': after 0.1 s");
+    } else {
+      REQUIRE(machine->Step(&f.state, &cs, w.data(), &event));
+      CHECK(cs.cost == f.Cost("b"));
+      CHECK(event.reason == "transition 1 of 'a': after 0.05 s (enabled by reach)");
+    }
+  }
+
+  // The planner's rollouts take the same transitions: over a horizon of 0.4 s from entering a, the nominal
+  // trajectory goes to c at 0.1 s when reach weighs 0, to b at 0.05 s when it weighs something.
+  std::unique_ptr<IlqgPlanner> planner = f.HorizonPlanner();
+  f.state.time = 0;
+  for (const double weight : {0.0, 5.0}) {
+    INFO("weight " << weight);
+    CostSnapshot snapshot = test::DefaultSnapshot(f.library(), a, 0);
+    snapshot.weights[a][reach] = weight;
+    planner->Reset();
+    planner->Iterate(f.state, snapshot);
+    const Trajectory& tr = planner->nominal();
+    int first = -1;
+    for (int i = 0; i < tr.knots && first < 0; i++) {
+      if (tr.cost_index[i] != a) first = i;
+    }
+    REQUIRE(first > 0);
+    CHECK(tr.cost_index[first] == (weight > 0 ? f.Cost("b") : f.Cost("c")));
+    CHECK(tr.time[first] >= (weight > 0 ? 0.05 : 0.1) - 1e-9);
+    CHECK(tr.time[first - 1] < (weight > 0 ? 0.05 : 0.1));
+  }
 }
 
 TEST_CASE("humanoid: every cost on its feet hands a fallen robot over to getting up", "[machine]") {
@@ -216,6 +290,7 @@ TEST_CASE("humanoid: every cost on its feet hands a fallen robot over to getting
   State state;
   state.Allocate(model.get());
   const int lying = library.CostIndex("lying");
+  const std::vector<std::vector<double>> weights = library.DefaultWeights();
   for (const char* name : {"stand", "l_stance", "r_stance", "walk", "right_step", "right_stance", "left_step",
                            "left_stance", "halt"}) {
     INFO(name);
@@ -231,10 +306,10 @@ TEST_CASE("humanoid: every cost on its feet hands a fallen robot over to getting
     cs.entered_time = 0;
     for (const double height : {1.15, 0.61}) {
       state.qpos[2] = height;
-      CHECK_FALSE(machine->Step(&state, &cs, &event));
+      CHECK_FALSE(machine->Step(&state, &cs, weights[cs.cost].data(), &event));
     }
     state.qpos[2] = 0.59;
-    REQUIRE(machine->Step(&state, &cs, &event));
+    REQUIRE(machine->Step(&state, &cs, weights[cs.cost].data(), &event));
     CHECK(cs.cost == lying);
     CHECK(event.reason.find("value(pos(torso).z) below 0.6 (0.59)") != std::string::npos);
   }
@@ -391,9 +466,9 @@ TEST_CASE("planner: a transition marked predict: false is taken by the cost mach
   cs.parameters = f.library().DefaultParameters();
   CostSwitch event;
   f.state.time = 0.05;
-  CHECK_FALSE(machine->Step(&f.state, &cs, &event));
+  CHECK_FALSE(machine->Step(&f.state, &cs, f.weights[cs.cost].data(), &event));
   f.state.time = 0.1;
-  REQUIRE(machine->Step(&f.state, &cs, &event));
+  REQUIRE(machine->Step(&f.state, &cs, f.weights[cs.cost].data(), &event));
   CHECK(cs.cost == y);
   CHECK(event.transition == f.library().costs[x].transitions[0].index);
 

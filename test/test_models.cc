@@ -135,10 +135,7 @@ CostSnapshot DefaultSnapshot(const BehaviorLibrary& library, int cost, double en
   snapshot.cost_index = cost;
   snapshot.cost_entered_time = entered;
   snapshot.parameters = library.DefaultParameters();
-  for (const CostDefinition& c : library.costs) {
-    snapshot.weights.emplace_back();
-    for (const TermDefinition& t : c.terms) snapshot.weights.back().push_back(t.weight);
-  }
+  snapshot.weights = library.DefaultWeights();
   return snapshot;
 }
 

@@ -22,7 +22,7 @@ CostMachine::CostMachine(const mjModel* m, const BehaviorLibrary& library, std::
       data_(mj_makeData(m)),
       condition_(std::max(1, library.max_condition_dim)) {}
 
-bool CostMachine::Step(State* state, CostState* cost_state, CostSwitch* event) {
+bool CostMachine::Step(State* state, CostState* cost_state, const double* weights, CostSwitch* event) {
   const CostDefinition& cost = library_.costs[cost_state->cost];
   if (cost.transitions.empty()) return false;
   const int from = cost_state->cost;
@@ -34,7 +34,7 @@ bool CostMachine::Step(State* state, CostState* cost_state, CostSwitch* event) {
   mj_forward(model_, d);
 
   const FiredTransition fired =
-      FireFirstTransition(model_, d, library_, ids_.data(), TransitionScope::kRunTime, cost_state, condition_.data());
+      FireFirstTransition(model_, d, library_, ids_.data(), TransitionScope::kRunTime, weights, cost_state, condition_.data());
   if (fired.position < 0) return false;
   const TransitionDefinition& t = cost.transitions[fired.position];
   if (!t.alterations.empty()) {
@@ -59,6 +59,7 @@ bool CostMachine::Step(State* state, CostState* cost_state, CostSwitch* event) {
   event->to = t.to_cost;
   event->transition = t.index;
   event->reason = reason;
+  if (t.enabled_by_term >= 0) event->reason += " (enabled by " + cost.terms[t.enabled_by_term].name + ")";
   for (const AlterationDefinition& a : t.alterations) event->reason += "; " + a.target + " = " + a.expression;
   return true;
 }

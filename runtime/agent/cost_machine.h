@@ -31,10 +31,11 @@ class CostMachine {
   static std::unique_ptr<CostMachine> Create(const mjModel* planning_model, const BehaviorLibrary& library,
                                              std::string* error);
 
-  /// Tries the transitions of cost_state->cost on `state`, in order. When one fires: applies its alterations
-  /// (to cost_state->parameters and to state->mocap_pos / mocap_quat), switches the cost, sets entered_time to
-  /// the state's time, fills `event`, and returns true. Otherwise changes nothing and returns false.
-  bool Step(State* state, CostState* cost_state, CostSwitch* event);
+  /// Tries the transitions of cost_state->cost on `state`, in order; `weights` are that cost's term weights
+  /// (one a term), which enable the transitions declared `enabled_by` a term. When one fires: applies its
+  /// alterations (to cost_state->parameters and to state->mocap_pos / mocap_quat), switches the cost, sets
+  /// entered_time to the state's time, fills `event`, and returns true. Otherwise changes nothing and returns false.
+  bool Step(State* state, CostState* cost_state, const double* weights, CostSwitch* event);
 
  private:
   CostMachine(const mjModel* m, const BehaviorLibrary& library, std::vector<int> ids);

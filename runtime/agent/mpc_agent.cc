@@ -44,11 +44,7 @@ MpcAgent::MpcAgent(const mjModel* planning_model, const BehaviorLibrary& library
       predict_data_(mj_makeData(predict_model_.get())),
       predict_evaluator_(planning_model),
       lags_(new std::atomic<double>[kLagCapacity]) {
-  for (const CostDefinition& cost : library.costs) {
-    std::vector<double> w;
-    for (const TermDefinition& t : cost.terms) w.push_back(t.weight);
-    weights_.push_back(w);
-  }
+  weights_ = library.DefaultWeights();
   cost_state_.parameters = library.DefaultParameters();
   const int start = library.default_cost.empty() ? 0 : library.CostIndex(library.default_cost);
   cost_state_.cost = start < 0 ? 0 : start;
@@ -155,7 +151,7 @@ bool MpcAgent::PlanIterationStartingAt(std::optional<double> start_time) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     CostSwitch event;
-    if (machine_->Step(&state, &cost_state_, &event)) {
+    if (machine_->Step(&state, &cost_state_, weights_[cost_state_.cost].data(), &event)) {
       switched = true;
       active_cost_ = cost_state_.cost;
       std::copy(state.mocap_pos.begin(), state.mocap_pos.end(), mocap_pos_.begin());

@@ -24,6 +24,15 @@ std::vector<double> BehaviorLibrary::DefaultParameters() const {
   return values;
 }
 
+std::vector<std::vector<double>> BehaviorLibrary::DefaultWeights() const {
+  std::vector<std::vector<double>> weights;
+  for (const CostDefinition& cost : costs) {
+    weights.emplace_back();
+    for (const TermDefinition& t : cost.terms) weights.back().push_back(t.weight);
+  }
+  return weights;
+}
+
 bool BehaviorLibrary::Validate(std::string* why) const {
   if (!residual) {
     *why = "behavior library '" + name + "' has no residual function";
@@ -65,6 +74,10 @@ bool BehaviorLibrary::Validate(std::string* why) const {
       seen[t.index] = true;
       if (t.from_cost != static_cast<int>(c) || t.to_cost < 0 || t.to_cost >= static_cast<int>(costs.size())) {
         *why = where + "from/to cost index is wrong";
+        return false;
+      }
+      if (t.enabled_by_term < -1 || t.enabled_by_term >= static_cast<int>(costs[c].terms.size())) {
+        *why = where + "enabled_by term index " + std::to_string(t.enabled_by_term) + " is not a term of the cost";
         return false;
       }
       if (t.condition_dim < 0 || t.condition_dim > max_condition_dim ||

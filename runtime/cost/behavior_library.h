@@ -52,6 +52,10 @@ struct TransitionDefinition {
   /// False (spec: `predict: false`): only the run-time cost machine takes this transition; the planner's
   /// rollouts skip it and keep the cost, so a plan never sees the cost on its other side (a fall exit).
   bool predicted = true;
+  /// The index, in the from-cost's terms, of the term whose weight enables this transition (spec: `enabled_by`):
+  /// it is tried only while that weight is above 0, so that an operator's subtask can bring a switch about
+  /// (standing + an out-of-reach hand target steps toward it). -1: always tried.
+  int enabled_by_term = -1;
   std::vector<AlterationDefinition> alterations;
   std::string origin;     ///< the class that declared the transition
 };
@@ -115,7 +119,7 @@ using AlterationFunction = void (*)(const mjModel* m, mjData* d, const ResidualC
 
 /// Bumped whenever BehaviorLibrary or the function signatures change, so that a shared library compiled
 /// against another layout is refused rather than misread.
-constexpr int kBehaviorAbiVersion = 2;
+constexpr int kBehaviorAbiVersion = 3;
 
 /// A set of costs over one residual vector and one parameter vector, for one robot model.
 struct BehaviorLibrary {
@@ -142,6 +146,8 @@ struct BehaviorLibrary {
   int ParameterIndex(const std::string& name) const;
   /// The default parameter vector.
   std::vector<double> DefaultParameters() const;
+  /// The declared weights: [c][k] is the weight of term k of cost c.
+  std::vector<std::vector<double>> DefaultWeights() const;
   /// Checks internal consistency (slices inside the residual, valid norms, ...); false and why on failure.
   bool Validate(std::string* why) const;
 };

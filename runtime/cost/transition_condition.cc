@@ -32,7 +32,8 @@ bool TransitionFires(const TransitionDefinition& transition, double measure, dou
 }
 
 FiredTransition FireFirstTransition(const mjModel* m, mjData* d, const BehaviorLibrary& library, const int* ids,
-                                    TransitionScope scope, CostState* cost_state, double* condition) {
+                                    TransitionScope scope, const double* weights, CostState* cost_state,
+                                    double* condition) {
   FiredTransition fired;
   const CostDefinition& cost = library.costs[cost_state->cost];
   const double time_in_cost = d->time - cost_state->entered_time;
@@ -44,6 +45,7 @@ FiredTransition FireFirstTransition(const mjModel* m, mjData* d, const BehaviorL
   for (size_t k = 0; k < cost.transitions.size(); k++) {
     const TransitionDefinition& t = cost.transitions[k];
     if (time_in_cost < t.dwell || (scope == TransitionScope::kRollout && !t.predicted)) continue;
+    if (t.enabled_by_term >= 0 && !(weights[t.enabled_by_term] > 0)) continue;
     double measure = 0;
     if (t.condition_dim > 0) {
       library.condition(m, d, context, t.index, condition);

@@ -29,9 +29,12 @@ enum class TransitionScope { kRunTime, kRollout };
 
 /// Algorithm II's step: tries the transitions of cost_state->cost in the order declared, on `d` (after
 /// mj_forward, at state time d->time); the first that fires applies its alterations (to cost_state->parameters
-/// and to d->mocap_pos / d->mocap_quat), switches cost_state->cost and sets entered_time to d->time. `ids` are
-/// the library's resolved objects; `condition` has room for library.max_condition_dim values. Never allocates.
+/// and to d->mocap_pos / d->mocap_quat), switches cost_state->cost and sets entered_time to d->time. A
+/// transition `enabled_by` a term is tried only while `weights` (the cost's term weights, one a term) give that
+/// term more than 0. `ids` are the library's resolved objects; `condition` has room for
+/// library.max_condition_dim values. Never allocates.
 FiredTransition FireFirstTransition(const mjModel* m, mjData* d, const BehaviorLibrary& library, const int* ids,
-                                    TransitionScope scope, CostState* cost_state, double* condition);
+                                    TransitionScope scope, const double* weights, CostState* cost_state,
+                                    double* condition);
 
 }  // namespace hmpc

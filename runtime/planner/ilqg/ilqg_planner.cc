@@ -219,8 +219,9 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
       m->opt.timestep = terminal ? substep_.back() : substep_[i];
       mj_forward(m, d);
       if (!terminal) mj_checkAcc(m, d);
-      if (try_transitions && FireFirstTransition(m, d, library_, ids_.data(), TransitionScope::kRollout, &cs,
-                                                 worker.condition.data()).position >= 0) {
+      if (try_transitions && FireFirstTransition(m, d, library_, ids_.data(), TransitionScope::kRollout,
+                                                 snapshot.weights[cs.cost].data(), &cs, worker.condition.data())
+                                         .position >= 0) {
         SetUserdata(cs, d);
         mj_sensorAcc(m, d);  // the residual is an acceleration-stage sensor
       }
