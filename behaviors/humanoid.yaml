@@ -1,7 +1,7 @@
 # The seed's behaviors (section V) for MuJoCo's humanoid, as the class hierarchy of section IV-B:
 #
 #   common (V-A regularizers, V-D subtasks at weight 0)
-#     standing (V-B.1) ........ stand
+#     standing (V-B.1) ........ stand (-> the walking cycle while a hand target is out of reach)
 #     single_support (V-B.2) .. l_stance <-> r_stance (the in-place shuffle, every 800 ms)
 #       walking (V-B.3) ....... walk -> left_stance -> right_step -> right_stance -> left_step -> left_stance ...
 #                                 a stance near the goal -> halt -> stand
@@ -24,7 +24,7 @@ parameters:
   right_hand_direction: {value: [1, 0, 0], type: vector}
   left_hand_direction: {value: [1, 0, 0], type: vector}
   goal: {value: [3, 0, 0], type: position, unit: m, description: where walking ends}
-  step_length: {value: 0.2, unit: m, min: 0, max: 0.5, description: how far ahead of the stance foot a step lands}
+  step_length: {value: 0.24, unit: m, min: 0, max: 0.5, description: how far ahead of the stance foot a step lands}
   step_width: {value: 0.15, unit: m, min: 0.05, max: 0.4, description: how far beside the stance foot a step lands}
   step_clearance: {value: 0.08, unit: m, min: 0, max: 0.3, description: swing foot height in a step}
   walk_height: {value: 1.15, unit: m, min: 0.5, max: 1.6, description: torso height when walking}
@@ -43,15 +43,16 @@ residuals:
   # The swing foot's lift in a shuffle stance, 0 to 1 over the stance's 0.8 s: down, up from 0.1 s to 0.3 s,
   # down again from 0.6 s to 0.75 s.
   swing_lift: clamp(min((time_in_cost - 0.1) / 0.2, (0.75 - time_in_cost) / 0.15), 0, 1)
-  # The swing foot's lift in a walking step, 0 to 1 over the step's 0.5 s: up by 0.12 s, down from 0.33 s to
-  # 0.46 s, so that it lands before the stance state takes over. (0.6 s steps, the lift profile stretched,
-  # reached the goal at 18 of 20 seeds at 0.22-0.24 m/s; 0.5 s steps at 19 at 0.22-0.28 m/s; 0.4 s steps fell
-  # at 2 of 4 seeds: BENCHMARKS.md, tenth round.)
-  step_lift: clamp(min(time_in_cost / 0.12, (0.46 - time_in_cost) / 0.13), 0, 1)
+  # The swing foot's lift in a walking step, 0 to 1 over the step's 0.4 s: up by 0.096 s, down from 0.264 s to
+  # 0.368 s, so that it lands before the stance state takes over. (0.6 s steps reached the goal at 18 of 20
+  # seeds at 0.22-0.24 m/s; 0.5 s steps at 20 of 20 at 0.28-0.32 m/s with the twelfth round's planner; 0.4 s
+  # steps fell at 2 of 4 seeds before that planner and reach it at 20 of 20 with it, at 0.38-0.44 m/s:
+  # BENCHMARKS.md, tenth and fourteenth rounds.)
+  step_lift: clamp(min(time_in_cost / 0.096, (0.368 - time_in_cost) / 0.104), 0, 1)
   # How far the capture point leads a step, as a fraction of the way from the stance foot to foot_target: 0 when
-  # the step starts, growing to 0.38 when the step ends (0.5 s). The robot falls toward where its foot will land
+  # the step starts, growing to 0.38 when the step ends (0.4 s). The robot falls toward where its foot will land
   # instead of stopping over the stance foot at every step (BENCHMARKS.md, eighth to tenth rounds).
-  step_lead: 0.38 * clamp(time_in_cost / 0.5, 0, 1)
+  step_lead: 0.38 * clamp(time_in_cost / 0.4, 0, 1)
   # The robot's left in the ground plane, from the torso's heading.
   lateral: cross([0, 0, 1], heading(torso))
   # Unit direction from the torso to the look-at target, in the ground plane.
@@ -152,9 +153,28 @@ classes:
         norm: {type: smooth_abs, a: 0.1}
         weight: 5
 
+  # Standing + hand reach (V-D): a hand target out of reach forces steps toward it. While the operator weighs a
+  # hand's reach and its target is more than 0.65 m from the centre of mass in the ground plane (shoulder to
+  # hand is 0.62 m, the shoulder 0.17 m beside the torso), `stand` hands over to the walking cycle with the goal
+  # 0.15 m past the target; the walk halts with the centre of mass within 0.3 m of the goal, about 0.15 m short
+  # of the target, and `stand` takes over again with the target in reach (with the goal at the target itself
+  # the hand ended 7.6 cm off at one seed of two). The first left_stance holds the left foot where it is.
+  # Standing alone never steps: the standing costs have no term that makes a step pay (BENCHMARKS.md, fourth
+  # and fourteenth rounds).
   stand:
     extends: standing
-    description: Stand still and recover from pushes.
+    description: Stand still and recover from pushes; step toward a hand target out of reach.
+    transitions:
+      - to: left_stance
+        when: {residual: (right_hand_target - subtree_com(torso)).xy, norm: l2, above: 0.65}
+        enabled_by: right_hand_reach
+        after: 0.5
+        alter: {goal: "right_hand_target + 0.15 * normalize(right_hand_target - subtree_com(torso))", foot_target: left_foot_centre}
+      - to: left_stance
+        when: {residual: (left_hand_target - subtree_com(torso)).xy, norm: l2, above: 0.65}
+        enabled_by: left_hand_reach
+        after: 0.5
+        alter: {goal: "left_hand_target + 0.15 * normalize(left_hand_target - subtree_com(torso))", foot_target: left_foot_centre}
 
   single_support:
     extends: upright
@@ -254,14 +274,15 @@ classes:
         weight: 30
       swing_to_target: {residual: (right_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
     transitions:
-      - {to: right_stance, after: 0.5}
+      - {to: right_stance, after: 0.4}
 
   # A stance is double support: the capture point moves onto the foot that just landed, which stays on its
   # target (without `landed` the plan lands the foot short, where the transfer is cheaper), both feet down and
-  # still. It hands over to the next step when the capture point is over the new stance foot (after 0.05 s at
-  # least, 0.4 s at most), and to `halt` once the centre of mass is within 0.3 m of the goal. Only a stance stops
-  # the walk: from a step, `stand` took the robot with a foot in the air and it staggered on (BENCHMARKS.md,
-  # sixth round).
+  # still. It hands over to the next step when the capture point is over the new stance foot (after 0.02 s at
+  # least, 0.4 s at most; after 0.4 s steps the capture point is there almost at once, and a 0.05 s minimum
+  # walked up to 6 % slower: BENCHMARKS.md, fourteenth round), and to `halt` once the centre of mass is within
+  # 0.3 m of the goal. Only a stance stops the walk: from a step, `stand` took the robot with a foot in the air
+  # and it staggered on (BENCHMARKS.md, sixth round).
   right_stance:
     extends: walking
     description: Both feet down; the centre of mass moves onto the right foot.
@@ -275,7 +296,7 @@ classes:
         when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
       - to: left_step
         when: {residual: (capture_point - right_foot_centre).xy, norm: l2, below: 0.04}
-        after: 0.05
+        after: 0.02
         alter:
           foot_target: right_foot_centre + step_length * heading(torso) + step_width * lateral
       - to: left_step
@@ -296,7 +317,7 @@ classes:
         weight: 30
       swing_to_target: {residual: (left_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
     transitions:
-      - {to: left_stance, after: 0.5}
+      - {to: left_stance, after: 0.4}
 
   left_stance:
     extends: walking
@@ -311,7 +332,7 @@ classes:
         when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
       - to: right_step
         when: {residual: (capture_point - left_foot_centre).xy, norm: l2, below: 0.04}
-        after: 0.05
+        after: 0.02
         alter:
           foot_target: left_foot_centre + step_length * heading(torso) - step_width * lateral
       - to: right_step

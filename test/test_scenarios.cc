@@ -1,8 +1,9 @@
 // The scenarios of hmpc run, in lockstep, judged by physical outcome: the robot does not fall and the
-// scenario's measure is within its bound (turn: heading error under 10 degrees; reach: hand within 5 cm; the
+// scenario's measure is within its bound (turn: heading error under 10 degrees; reach: hand within 5 cm, and
+// reach-far the same after stepping toward a target out of reach; the
 // shuffle: 6 alternating single-support phases in 6 s; shuffle-turn: 40 degrees toward a target 90 degrees to
 // the side at two of six seeds; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within
-// 0.3 m, in 14 s; get-up: the stages it reaches, as it does not stand up yet), at two seeds each; the shuffle's costs alternate
+// 0.3 m, at 0.4 m/s; get-up: the stages it reaches, as it does not stand up yet), at two seeds each; the shuffle's costs alternate
 // every 800 ms through the cost machine.
 #include <string>
 
@@ -114,6 +115,27 @@ TEST_CASE("reach: standing with right-hand reach puts the hand on a target in fr
     INFO("seed " << seed << ": " << o.measure);
     CHECK_FALSE(o.result.fell);
     CHECK(Field(o.measure, "hand_error_m") < 0.05);
+    CHECK(o.switches.empty());  // in reach: `stand` does not step
+  }
+}
+
+TEST_CASE("reach-far: standing with hand reach steps toward a target out of reach, then reaches it",
+          "[closed_loop][scenario]") {
+  // The seed's "stand + hand reach forces a step": the target is 1 m ahead and the arm 0.62 m from shoulder to
+  // hand, so a hand within 5 cm of it has stepped. Seeds 1-2 take six steps and stand again at 3.4 s, the
+  // hand 3.3 and 2.8 cm off at 6 s (BENCHMARKS.md, fourteenth round).
+  const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
+  for (unsigned seed : {1u, 2u}) {
+    const ScenarioOutcome o = Run("reach-far", seed, 6);
+    INFO("seed " << seed << ": " << o.measure);
+    CHECK_FALSE(o.result.fell);
+    CHECK(Field(o.measure, "hand_error_m") < 0.05);
+    REQUIRE(o.switches.size() >= 4);
+    CHECK(o.switches.front().from == library.CostIndex("stand"));
+    CHECK(o.switches.front().to == library.CostIndex("left_stance"));
+    CHECK(o.switches.front().reason.find("(enabled by right_hand_reach)") != std::string::npos);
+    CHECK(o.switches.back().from == library.CostIndex("halt"));
+    CHECK(o.last_switch_to == "stand");
   }
 }
 
@@ -165,18 +187,19 @@ TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head targe
 }
 
 TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
-  // The walk scenario's lockstep models an iteration every 5 ms (this machine's native build takes 98-111 ms).
-  // With that build, seeds 1-20 reach the goal at 17, in 10.0-10.8 s; 14, 18 and 20 fall (BENCHMARKS.md, tenth
-  // round; the baseline build's 20 seeds are not measured yet, its seeds 1-2 pass this test). This pins the first
-  // two, and their pace: at the goal within 11 s (they take 10.1-10.4 s), where the ninth round's costs took
-  // 11.0-11.1 s, 0.6 s steps 12.6-12.8 s and the costs before the step's lead 16-17 s.
+  // The walk scenario's lockstep models an iteration every 5 ms (this machine's baseline build takes 115-135 ms).
+  // With 0.4 s steps of 0.24 m, seeds 1-20 reach the goal without a fall at 0.38-0.44 m/s, 15 of them at 0.4 m/s
+  // or more (BENCHMARKS.md, fourteenth round). This pins the
+  // first two, and the issue's pace: 3 m in under 7.5 s, 0.4 m/s (they take 6.88 and 6.97 s, and stand from
+  // 7.2-7.5 s), where 0.5 s steps of 0.2 m took 10.1-10.4 s, the ninth round's costs 11.0-11.1 s and the costs
+  // before the step's lead 16-17 s.
   for (unsigned seed : {1u, 2u}) {
-    const ScenarioOutcome o = Run("walk", seed, 13);
+    const ScenarioOutcome o = Run("walk", seed, 10);
     INFO("seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
     CHECK_FALSE(o.result.fell);
     CHECK(o.measure.find("\"reached_goal\":true") != std::string::npos);
     CHECK(Field(o.measure, "goal_error_m") < 0.3);
-    CHECK(Field(o.measure, "time_to_goal_s") < 11);
+    CHECK(Field(o.measure, "time_to_goal_s") < 7.5);
     // The four-state cycle ran (many steps), and the walk ended through `halt` (both feet still) into standing.
     REQUIRE(o.switches.size() >= 20);
     CHECK(o.last_switch_to == "stand");

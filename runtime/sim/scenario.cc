@@ -9,6 +9,9 @@
 namespace hmpc {
 namespace {
 
+// The stretch of a walk over which its sustained speed is measured: metres of progress toward the goal.
+constexpr double kCruiseFrom = 0.5, kCruiseTo = 2.5;
+
 AgentCommand SetWeight(const std::string& cost, const std::string& term, double weight) {
   AgentCommand c;
   c.kind = AgentCommand::Kind::kSetWeight;
@@ -130,6 +133,19 @@ std::vector<Scenario> MakeScenarios() {
   reach.commands = {SetParameter("right_hand_target", reach.target), SetWeight("stand", "right_hand_reach", 10)};
   all.push_back(reach);
 
+  // The seed's combination "stand + hand reach forces a step toward a target out of reach": `stand` hands over
+  // to the walking cycle while the target is more than 0.65 m from the centre of mass, and the steps are single
+  // support, so this plans as `walk` does.
+  Scenario reach_far = reach;
+  reach_far.name = "reach-far";
+  reach_far.description = "standing with right-hand reach to a target 1 m ahead, out of reach: step toward it";
+  reach_far.seconds = 6;
+  reach_far.planner = walk.planner;
+  reach_far.target = {1.0, -0.15, 1.2};
+  reach_far.commands = {SetParameter("right_hand_target", reach_far.target),
+                        SetWeight("stand", "right_hand_reach", 10)};
+  all.push_back(reach_far);
+
   Scenario back;
   back.name = "getup-back";
   back.description = "get up from lying on the back: roll over, all fours, kneel, crouch, stand";
@@ -206,6 +222,11 @@ void ScenarioObserver::Observe(const mjData* d) {
           d->xpos[3 * torso_ + 2] >= fall_height_) {
         goal_time_ = elapsed;
       }
+      if (d->xpos[3 * torso_ + 2] >= fall_height_) {
+        const double progress = Progress();
+        if (cruise_start_time_ < 0 && progress >= kCruiseFrom) cruise_start_time_ = elapsed;
+        if (cruise_end_time_ < 0 && progress >= kCruiseTo) cruise_end_time_ = elapsed;
+      }
       break;
     case Scenario::Measure::kTurn: {
       const double* R = d->xmat + 9 * torso_;
@@ -260,6 +281,9 @@ JsonObject ScenarioObserver::Report() const {
       const double distance = std::hypot(last_xy_[0] - start_xy_[0], last_xy_[1] - start_xy_[1]);
       o.Add("distance_m", distance).Add("reached_goal", goal_time_ >= 0);
       if (goal_time_ >= 0) o.Add("time_to_goal_s", goal_time_).Add("speed_m_s", std::hypot(scenario_.target[0] - start_xy_[0], scenario_.target[1] - start_xy_[1]) / goal_time_);
+      if (cruise_start_time_ >= 0 && cruise_end_time_ > cruise_start_time_) {
+        o.Add("sustained_speed_m_s", (kCruiseTo - kCruiseFrom) / (cruise_end_time_ - cruise_start_time_));
+      }
       o.Add("goal_error_m", std::hypot(last_xy_[0] - scenario_.target[0], last_xy_[1] - scenario_.target[1]));
       break;
     }
