@@ -49,6 +49,10 @@ residuals:
   # steps fell at 2 of 4 seeds before that planner and reach it at 20 of 20 with it, at 0.38-0.44 m/s:
   # BENCHMARKS.md, tenth and fourteenth rounds.)
   step_lift: clamp(min(time_in_cost / 0.096, (0.368 - time_in_cost) / 0.104), 0, 1)
+  # The landing's share of a walking step, 0 to 1 from 0.25 s to 0.35 s: the touchdown term's weight. Held to the
+  # target over the whole step alone, the foot landed 5-9 cm short of it (the early error, with the foot behind
+  # the stance foot, dominates that term; landing short is cheap) (BENCHMARKS.md, fifteenth round).
+  landing_phase: clamp((time_in_cost - 0.25) / 0.1, 0, 1)
   # How far the capture point leads a step, as a fraction of the way from the stance foot to foot_target: 0 when
   # the step starts, growing to 0.38 when the step ends (0.4 s). The robot falls toward where its foot will land
   # instead of stopping over the stance foot at every step (BENCHMARKS.md, eighth to tenth rounds).
@@ -156,9 +160,10 @@ classes:
   # Standing + hand reach (V-D): a hand target out of reach forces steps toward it. While the operator weighs a
   # hand's reach and its target is more than 0.65 m from the centre of mass in the ground plane (shoulder to
   # hand is 0.62 m, the shoulder 0.17 m beside the torso), `stand` hands over to the walking cycle with the goal
-  # 0.15 m past the target; the walk halts with the centre of mass within 0.3 m of the goal, about 0.15 m short
-  # of the target, and `stand` takes over again with the target in reach (with the goal at the target itself
-  # the hand ended 7.6 cm off at one seed of two). The first left_stance holds the left foot where it is.
+  # at the target; the walk halts with the centre of mass within 0.3 m of it, and `stand` takes over again with
+  # the target in reach. Since the steps land on their targets (fifteenth round) the walk ends nearer its goal:
+  # with the goal 0.15 m past the target the feet straddled it and the hand ended 13 cm off at one seed of two,
+  # 0.1 m short of it 9 cm. The first left_stance holds the left foot where it is.
   # Standing alone never steps: the standing costs have no term that makes a step pay (BENCHMARKS.md, fourth
   # and fourteenth rounds).
   stand:
@@ -169,12 +174,12 @@ classes:
         when: {residual: (right_hand_target - subtree_com(torso)).xy, norm: l2, above: 0.65}
         enabled_by: right_hand_reach
         after: 0.5
-        alter: {goal: "right_hand_target + 0.15 * normalize(right_hand_target - subtree_com(torso))", foot_target: left_foot_centre}
+        alter: {goal: "right_hand_target", foot_target: left_foot_centre}
       - to: left_stance
         when: {residual: (left_hand_target - subtree_com(torso)).xy, norm: l2, above: 0.65}
         enabled_by: left_hand_reach
         after: 0.5
-        alter: {goal: "left_hand_target + 0.15 * normalize(left_hand_target - subtree_com(torso))", foot_target: left_foot_centre}
+        alter: {goal: "left_hand_target", foot_target: left_foot_centre}
 
   single_support:
     extends: upright
@@ -260,7 +265,9 @@ classes:
 
   # A step is a shuffle stance whose swing foot goes to foot_target: the capture point held over the stance foot
   # and drawn step_lead of the way toward the target, the stance foot down and still, the swing foot lifted by a
-  # profile that lands it before the step ends.
+  # profile that lands it before the step ends, and held firmly on the target as it lands. With that pull the
+  # lift's weight is 50: at 30 the plan slid the foot along the ground to its target instead of lifting it in
+  # 30 of 296 steps over 20 seeds, and 3 seeds stumbled on from there (BENCHMARKS.md, fifteenth round).
   right_step:
     extends: walking
     description: Left foot carries the robot; the right foot swings to foot_target and lands there.
@@ -271,8 +278,9 @@ classes:
       swing_height:
         residual: right_foot_centre.z - left_foot_centre.z - step_lift * step_clearance
         norm: {type: smooth_abs, a: 0.05}
-        weight: 30
+        weight: 50
       swing_to_target: {residual: (right_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
+      touchdown: {residual: "landing_phase * (right_foot_centre - foot_target).xy", norm: {type: smooth_abs, a: 0.03}, weight: 100}
     transitions:
       - {to: right_stance, after: 0.4}
 
@@ -314,8 +322,9 @@ classes:
       swing_height:
         residual: left_foot_centre.z - right_foot_centre.z - step_lift * step_clearance
         norm: {type: smooth_abs, a: 0.05}
-        weight: 30
+        weight: 50
       swing_to_target: {residual: (left_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
+      touchdown: {residual: "landing_phase * (left_foot_centre - foot_target).xy", norm: {type: smooth_abs, a: 0.03}, weight: 100}
     transitions:
       - {to: left_stance, after: 0.4}
 

@@ -122,8 +122,8 @@ TEST_CASE("reach: standing with right-hand reach puts the hand on a target in fr
 TEST_CASE("reach-far: standing with hand reach steps toward a target out of reach, then reaches it",
           "[closed_loop][scenario]") {
   // The seed's "stand + hand reach forces a step": the target is 1 m ahead and the arm 0.62 m from shoulder to
-  // hand, so a hand within 5 cm of it has stepped. Seeds 1-2 take six steps and stand again at 3.4 s, the
-  // hand 3.3 and 2.8 cm off at 6 s (BENCHMARKS.md, fourteenth round).
+  // hand, so a hand within 5 cm of it has stepped. Seeds 1-2 take five steps and stand again at 2.96 and
+  // 3.02 s, the hand 3.4 and 3.1 cm off at 6 s (BENCHMARKS.md, fifteenth round).
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   for (unsigned seed : {1u, 2u}) {
     const ScenarioOutcome o = Run("reach-far", seed, 6);
@@ -187,12 +187,12 @@ TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head targe
 }
 
 TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
-  // The walk scenario's lockstep models an iteration every 5 ms (this machine's baseline build takes 115-135 ms).
-  // With 0.4 s steps of 0.24 m, seeds 1-20 reach the goal without a fall at 0.38-0.44 m/s, 15 of them at 0.4 m/s
-  // or more (BENCHMARKS.md, fourteenth round). This pins the
-  // first two, and the issue's pace: 3 m in under 7.5 s, 0.4 m/s (they take 6.88 and 6.97 s, and stand from
-  // 7.2-7.5 s), where 0.5 s steps of 0.2 m took 10.1-10.4 s, the ninth round's costs 11.0-11.1 s and the costs
-  // before the step's lead 16-17 s.
+  // The walk scenario's lockstep models an iteration every 5 ms (this machine's baseline build takes about 100 ms).
+  // With 0.4 s steps of 0.24 m that land on their targets, 19 of seeds 1-20 reach the goal at 0.42-0.47 m/s and
+  // seed 19 falls after a stumble (BENCHMARKS.md, fifteenth round). This pins the first two, and the issue's
+  // pace: 3 m in under 7.5 s, 0.4 m/s (they take 6.58 and 6.36 s), where steps that landed short took 6.88 and
+  // 6.97 s, 0.5 s steps of 0.2 m 10.1-10.4 s, the ninth round's costs 11.0-11.1 s and the costs before the
+  // step's lead 16-17 s.
   for (unsigned seed : {1u, 2u}) {
     const ScenarioOutcome o = Run("walk", seed, 10);
     INFO("seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
