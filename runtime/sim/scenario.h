@@ -86,8 +86,8 @@ class ScenarioObserver {
   double last_xy_[2] = {0, 0};
   double last_time_ = 0;
   double goal_time_ = -1;
-  // When the progress toward the goal first passed 0.5 m and 2.5 m: the sustained speed is the walk's between
-  // them, without the start from standing and the halt.
+  // When the progress toward the goal first passed kCruiseFrom and kCruiseTo (scenario.cc): the sustained speed
+  // is the walk's between them, without the start from standing and the halt.
   double cruise_start_time_ = -1, cruise_end_time_ = -1;
   double heading_error_deg_ = 0;
   double hand_error_ = 0;
