@@ -160,10 +160,12 @@ classes:
   # Standing + hand reach (V-D): a hand target out of reach forces steps toward it. While the operator weighs a
   # hand's reach and its target is more than 0.65 m from the centre of mass in the ground plane (shoulder to
   # hand is 0.62 m, the shoulder 0.17 m beside the torso), `stand` hands over to the walking cycle with the goal
-  # at the target; the walk halts with the centre of mass within 0.3 m of it, and `stand` takes over again with
-  # the target in reach. Since the steps land on their targets (fifteenth round) the walk ends nearer its goal:
-  # with the goal 0.15 m past the target the feet straddled it and the hand ended 13 cm off at one seed of two,
-  # 0.1 m short of it 9 cm. The first left_stance holds the left foot where it is.
+  # 0.4 m short of the target, on the line from the centre of mass; the walk halts with the centre of mass within
+  # 0.3 m of the goal, and `stand` takes over again with the target in reach. With the goal at the target the
+  # walk carried the body almost under it (6 cm at one seed) and the hand ended 2.3-6.7 cm off at seeds 1-4;
+  # 0.4 m short, 0.3-5.2 mm at seeds 1-8, as when the target starts in reach; 0.3 m short, one of 8 seeds fell
+  # in `halt` (BENCHMARKS.md, sixteenth round).
+  # The first left_stance holds the left foot where it is.
   # Standing alone never steps: the standing costs have no term that makes a step pay (BENCHMARKS.md, fourth
   # and fourteenth rounds).
   stand:
@@ -174,12 +176,12 @@ classes:
         when: {residual: (right_hand_target - subtree_com(torso)).xy, norm: l2, above: 0.65}
         enabled_by: right_hand_reach
         after: 0.5
-        alter: {goal: "right_hand_target", foot_target: left_foot_centre}
+        alter: {goal: "right_hand_target - 0.4 * normalize(right_hand_target - subtree_com(torso))", foot_target: left_foot_centre}
       - to: left_stance
         when: {residual: (left_hand_target - subtree_com(torso)).xy, norm: l2, above: 0.65}
         enabled_by: left_hand_reach
         after: 0.5
-        alter: {goal: "left_hand_target", foot_target: left_foot_centre}
+        alter: {goal: "left_hand_target - 0.4 * normalize(left_hand_target - subtree_com(torso))", foot_target: left_foot_centre}
 
   single_support:
     extends: upright
@@ -268,6 +270,10 @@ classes:
   # profile that lands it before the step ends, and held firmly on the target as it lands. With that pull the
   # lift's weight is 50: at 30 the plan slid the foot along the ground to its target instead of lifting it in
   # 30 of 296 steps over 20 seeds, and 3 seeds stumbled on from there (BENCHMARKS.md, fifteenth round).
+  # `feet_flat` keeps the stance foot's sole level and levels the swing foot's as it lands (its z axis upright;
+  # the `upright` class asks this at weight 10 together with the torso's). Without it 15 of 281 steps over 20
+  # seeds landed on a toe or an edge, and the one fall of those seeds began with two such landings; with it 4 of
+  # 289, and none fell (BENCHMARKS.md, sixteenth round). The stances and `halt` keep both soles level the same way.
   right_step:
     extends: walking
     description: Left foot carries the robot; the right foot swings to foot_target and lands there.
@@ -281,6 +287,7 @@ classes:
         weight: 50
       swing_to_target: {residual: (right_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
       touchdown: {residual: "landing_phase * (right_foot_centre - foot_target).xy", norm: {type: smooth_abs, a: 0.03}, weight: 100}
+      feet_flat: {residual: "[axis_z(left_foot).xy, landing_phase * axis_z(right_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
       - {to: right_stance, after: 0.4}
 
@@ -299,6 +306,7 @@ classes:
       landed: {residual: (right_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
       feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
       feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
+      feet_flat: {residual: "[axis_z(right_foot).xy, axis_z(left_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
       - to: halt
         when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
@@ -325,6 +333,7 @@ classes:
         weight: 50
       swing_to_target: {residual: (left_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
       touchdown: {residual: "landing_phase * (left_foot_centre - foot_target).xy", norm: {type: smooth_abs, a: 0.03}, weight: 100}
+      feet_flat: {residual: "[axis_z(right_foot).xy, landing_phase * axis_z(left_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
       - {to: left_stance, after: 0.4}
 
@@ -336,6 +345,7 @@ classes:
       landed: {residual: (left_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
       feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
       feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
+      feet_flat: {residual: "[axis_z(right_foot).xy, axis_z(left_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
       - to: halt
         when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
@@ -362,6 +372,7 @@ classes:
       settle: {residual: (capture_point - feet_midpoint).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
       feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
       feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
+      feet_flat: {residual: "[axis_z(right_foot).xy, axis_z(left_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
       - to: stand
         when: {residual: (capture_point - feet_midpoint).xy, norm: l2, below: 0.03}

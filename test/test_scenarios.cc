@@ -122,14 +122,16 @@ TEST_CASE("reach: standing with right-hand reach puts the hand on a target in fr
 TEST_CASE("reach-far: standing with hand reach steps toward a target out of reach, then reaches it",
           "[closed_loop][scenario]") {
   // The seed's "stand + hand reach forces a step": the target is 1 m ahead and the arm 0.62 m from shoulder to
-  // hand, so a hand within 5 cm of it has stepped. Seeds 1-2 take five steps and stand again at 2.96 and
-  // 3.02 s, the hand 3.4 and 3.1 cm off at 6 s (BENCHMARKS.md, fifteenth round).
+  // hand, so a hand within 5 cm of it (the issue's bound) has stepped. With the walking goal 0.4 m short of the
+  // target, seeds 1-8 take three steps, stand again at 2.09-2.15 s and end with the hand 0.3-5.2 mm off, as when
+  // the target starts in reach; with the goal at the target the body ended nearly under it and the hand 2.3-6.7 cm
+  // off (BENCHMARKS.md, sixteenth round). The bound here is 2 cm, to catch that.
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   for (unsigned seed : {1u, 2u}) {
     const ScenarioOutcome o = Run("reach-far", seed, 6);
     INFO("seed " << seed << ": " << o.measure);
     CHECK_FALSE(o.result.fell);
-    CHECK(Field(o.measure, "hand_error_m") < 0.05);
+    CHECK(Field(o.measure, "hand_error_m") < 0.02);
     REQUIRE(o.switches.size() >= 4);
     CHECK(o.switches.front().from == library.CostIndex("stand"));
     CHECK(o.switches.front().to == library.CostIndex("left_stance"));
@@ -188,9 +190,9 @@ TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head targe
 
 TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
   // The walk scenario's lockstep models an iteration every 5 ms (this machine's baseline build takes about 100 ms).
-  // With 0.4 s steps of 0.24 m that land on their targets, 19 of seeds 1-20 reach the goal at 0.42-0.47 m/s and
-  // seed 19 falls after a stumble (BENCHMARKS.md, fifteenth round). This pins the first two, and the issue's
-  // pace: 3 m in under 7.5 s, 0.4 m/s (they take 6.58 and 6.36 s), where steps that landed short took 6.88 and
+  // With 0.4 s steps of 0.24 m that land on their targets with level soles, all of seeds 1-20 reach the goal at
+  // 0.42-0.47 m/s and none falls (BENCHMARKS.md, sixteenth round). This pins the first two, and the issue's
+  // pace: 3 m in under 7.5 s, 0.4 m/s (they take 6.53 and 6.63 s), where steps that landed short took 6.88 and
   // 6.97 s, 0.5 s steps of 0.2 m 10.1-10.4 s, the ninth round's costs 11.0-11.1 s and the costs before the
   // step's lead 16-17 s.
   for (unsigned seed : {1u, 2u}) {
