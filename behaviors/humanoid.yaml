@@ -5,7 +5,7 @@
 #     single_support (V-B.2) .. l_stance <-> r_stance (the in-place shuffle, every 800 ms)
 #       walking (V-B.3) ....... walk -> left_stance -> right_step -> right_stance -> left_step -> left_stance ...
 #                                 a stance near the goal -> halt -> stand
-#     getting_up (V-C.1) ...... all_fours -> kneel -> crouch -> stand
+#     getting_up (V-C.1) ...... all_fours -> kneel (a bear stance) -> crouch (a squat) -> stand
 #
 # Sizes: Atlas stood its pelvis at about 0.9 m and its torso at 1.2 m; this humanoid's torso stands at 1.28 m with
 # straight legs, its feet 0.2 m apart. The seed's numbers are kept where they are relative (the 10 cm swing-foot
@@ -411,31 +411,38 @@ classes:
         when: {residual: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08, pos(torso).z - 0.55]", norm: max_abs, below: 0.08}
         after: 0.5
 
+  # The seed's kneel and crouch, as this robot manages them. Kneeling upright (torso over the knees at 0.8 m) it
+  # toppled sideways or stalled on its knees, and from there no plan brought the feet under it (BENCHMARKS.md,
+  # third to sixth rounds). So `kneel` is a bear stance, hands and feet down with the pelvis up, which it reaches
+  # from all fours within 0.5 s from the front, and `crouch` a squat that rises from it with the capture point
+  # over the feet; `stand` takes over only with the centre of mass within 6 cm of the feet as well (handed over on
+  # the capture point alone, `stand` took a robot whose centre of mass was still ahead of its feet, and it fell
+  # forward). The get-up scenarios plan an iteration every 5 ms of robot time for this (sixteenth round).
   kneel:
     extends: getting_up
-    description: Torso up over the knees.
+    description: Bear stance, hands and feet on the ground, pelvis up.
     terms:
-      knees_down: {residual: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08]", norm: {type: smooth_abs, a: 0.05}, weight: 20}
-      torso_upright: {residual: "axis_z(torso) - [0, 0, 1]", norm: {type: smooth_abs, a: 0.1}, weight: 20}
-      torso_height: {residual: pos(torso).z - 0.8, norm: {type: smooth_abs, a: 0.1}, weight: 40}
-      com_over_knees: {residual: (subtree_com(torso) - 0.5 * (pos(right_shin) + pos(left_shin))).xy, norm: {type: smooth_abs, a: 0.1}, weight: 20}
+      hands_down: {residual: "[pos(right_hand).z - 0.05, pos(left_hand).z - 0.05]", norm: {type: smooth_abs, a: 0.05}, weight: 20}
+      feet_down: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
+      pelvis_height: {residual: pos(pelvis).z - 0.75, norm: {type: smooth_abs, a: 0.1}, weight: 40}
+      feet_apart: {residual: "dot(left_foot_centre - right_foot_centre, axis_y(torso)) - 0.2", norm: {type: smooth_abs, a: 0.05}, weight: 10}
     transitions:
       - to: crouch
-        when: {residual: pos(torso).z - 0.8, norm: l2, below: 0.08}
-        after: 0.5
+        when: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03, pos(pelvis).z - 0.75]", norm: max_abs, below: 0.08}
+        after: 0.3
 
   crouch:
     extends: getting_up
-    description: Feet under the body, knees bent.
+    description: Squat, feet down, centre of mass over them, torso upright.
     terms:
       feet_down: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
-      com_over_feet: {residual: (subtree_com(torso) - feet_midpoint).xy, norm: {type: smooth_abs, a: 0.05}, weight: 40}
+      capture_over_feet: {residual: (capture_point - feet_midpoint).xy, norm: {type: smooth_abs, a: 0.05}, weight: 40}
       torso_upright: {residual: "axis_z(torso) - [0, 0, 1]", norm: {type: smooth_abs, a: 0.1}, weight: 20}
       torso_height: {residual: pos(torso).z - 0.9, norm: {type: smooth_abs, a: 0.1}, weight: 30}
     transitions:
       - to: stand
-        when: {residual: "[(subtree_com(torso) - feet_midpoint).xy, pos(torso).z - 0.9]", norm: max_abs, below: 0.08}
-        after: 0.5
+        when: {residual: "[(capture_point - feet_midpoint).xy, 1.33 * (subtree_com(torso) - feet_midpoint).xy]", norm: max_abs, below: 0.08}
+        after: 0.3
 
   # Lying costs: where get-up starts, chosen by which side is down.
   lying:

@@ -154,6 +154,9 @@ std::vector<Scenario> MakeScenarios() {
   back.seconds = 10;
   back.start = Scenario::Start::kLyingOnBack;
   back.measure = Scenario::Measure::kGetUp;
+  // An iteration every 5 ms of robot time, the default settings otherwise: with 20 ms no seed of 1-3 from either
+  // side got past the bear stance; with 5 ms two of three stand from the front (BENCHMARKS.md, sixteenth round).
+  back.planner.lockstep_plan_time = 0.005;
   all.push_back(back);
 
   Scenario front = back;
