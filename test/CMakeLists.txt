@@ -9,8 +9,9 @@ target_sources(hmpc_tests PRIVATE ${CMAKE_SOURCE_DIR}/runtime/cli/planner_flags.
 target_link_libraries(hmpc_tests PRIVATE hmpc_runtime hmpc_compiler hmpc_behaviors Catch2::Catch2)
 target_include_directories(hmpc_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(hmpc_tests PRIVATE HMPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# One ctest entry per Catch2 test case, so `ctest` reports each by name.
-catch_discover_tests(hmpc_tests)
+# One ctest entry per Catch2 test case, so `ctest` reports each by name. An entry that runs no test fails
+# (`--warn NoTests`): a test name CMake splits (a ';' in it) would otherwise pass in CI without running.
+catch_discover_tests(hmpc_tests EXTRA_ARGS --warn NoTests)
 
 # The JSON Schema of the behavior format agrees with the loader (python3-jsonschema, python3-yaml).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -209,7 +209,7 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
   }
 }
 
-TEST_CASE("get-up: from the front the humanoid stands up through all fours, kneel and crouch; from the back it rolls over",
+TEST_CASE("get-up: from the front the humanoid stands up through all fours, kneel and crouch, and from the back it rolls over",
           "[closed_loop][scenario]") {
   // With a bear stance for `kneel`, a squat for `crouch` and an iteration every 5 ms of robot time, seeds 1 and 3
   // from the front stand up in 1.9 and 2.1 s and are standing at 10 s (seed 2 stays in the squat); from the back
