@@ -31,7 +31,15 @@ sleep 2.5
 "$inject" commands
 sleep 0.3
 "$inject" delayed-policy
+# The planner dies once the controller follows its policies again past the delayed one (so that the death
+# gives a fallback of its own) and its heartbeat has reported the malformed messages: a fixed 0.7 s was once
+# too short for a planner iteration under CI's load, and the two fallbacks merged into one. 0.7 s to 4 s.
 sleep 0.7
+for _ in $(seq 33); do
+  awk '/policy stale/{f=1} f && /following the policy/{found=1} END{exit !found}' "$work/control.log" &&
+    grep -qE "[1-9][0-9]* malformed" "$work/plan1.log" && break
+  sleep 0.1
+done
 kill -9 "$plan"
 wait "$plan" 2>/dev/null
 sleep 0.3
@@ -59,7 +67,9 @@ check "$work/control.log" "FALLBACK -- policy stale: holding the last policy's f
 # is newer, so the controller follows it again; later the planner's death gives the second fallback.
 stale=$(grep -c "FALLBACK -- policy stale" "$work/control.log")
 [ "$stale" -ge 2 ] && echo "ok: a delayed policy and the planner's death each give a fallback ($stale)" || { echo "FAIL: $stale stale fallbacks (want 2)"; failures=$((failures + 1)); }
-awk '/policy stale/{f=1} f && /following the policy/{print; exit}' "$work/control.log" > "$work/recovered"
+# The first "following" after the last fallback: the restarted planner's.
+awk '/policy stale/{f=1; line=""} f && /following the policy/ && line == "" {line=$0} END{if (line != "") print line}' \
+  "$work/control.log" > "$work/recovered"
 check "$work/recovered" "following the policy" "the restarted planner's policies take over"
 # The answers to the cost commands (101-104) depend on the planner iterating before it is killed, which a fallen
 # robot's contacts can slow to a crawl on the wall clock; operator.sh pins them in lockstep. The unknown kind is
