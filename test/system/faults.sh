@@ -67,9 +67,7 @@ check "$work/control.log" "FALLBACK -- policy stale: holding the last policy's f
 # is newer, so the controller follows it again; later the planner's death gives the second fallback.
 stale=$(grep -c "FALLBACK -- policy stale" "$work/control.log")
 [ "$stale" -ge 2 ] && echo "ok: a delayed policy and the planner's death each give a fallback ($stale)" || { echo "FAIL: $stale stale fallbacks (want 2)"; failures=$((failures + 1)); }
-# The first "following" after the last fallback: the restarted planner's.
-awk '/policy stale/{f=1; line=""} f && /following the policy/ && line == "" {line=$0} END{if (line != "") print line}' \
-  "$work/control.log" > "$work/recovered"
+awk '/policy stale/{f=1} f && /following the policy/{print; exit}' "$work/control.log" > "$work/recovered"
 check "$work/recovered" "following the policy" "the restarted planner's policies take over"
 # The answers to the cost commands (101-104) depend on the planner iterating before it is killed, which a fallen
 # robot's contacts can slow to a crawl on the wall clock; operator.sh pins them in lockstep. The unknown kind is
