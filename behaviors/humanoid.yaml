@@ -417,7 +417,8 @@ classes:
   # from all fours within 0.5 s from the front, and `crouch` a squat that rises from it with the capture point
   # over the feet; `stand` takes over only with the centre of mass within 6 cm of the feet as well (handed over on
   # the capture point alone, `stand` took a robot whose centre of mass was still ahead of its feet, and it fell
-  # forward). The get-up scenarios plan an iteration every 5 ms of robot time for this (sixteenth round).
+  # forward). The get-up scenarios plan an iteration every 5 ms of robot time for this (sixteenth round), every
+  # knot differentiated (seventeenth round).
   kneel:
     extends: getting_up
     description: Bear stance, hands and feet on the ground, pelvis up.

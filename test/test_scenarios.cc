@@ -209,13 +209,14 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
   }
 }
 
-TEST_CASE("get-up: from the front the humanoid stands up through all fours, kneel and crouch, and from the back it rolls over",
+TEST_CASE("get-up: from the front the humanoid stands up through all fours, kneel and crouch, and from the back it rolls over onto all fours and into the bear stance",
           "[closed_loop][scenario]") {
-  // With a bear stance for `kneel`, a squat for `crouch` and an iteration every 5 ms of robot time, seeds 1 and 3
-  // from the front stand up in 1.9 and 2.1 s and are standing at 10 s (seed 2 stays in the squat); from the back
-  // seed 3 of 1-3 stands at 3.8 s and falls again, seeds 1-2 stall on all fours or in the bear stance
-  // (BENCHMARKS.md, sixteenth round). This pins the front's two, through the whole sequence, and the back's
-  // roll-over (the torso's forward axis turned down, which hands `lying` over to all fours; 0.87 and 3.58 s).
+  // With a bear stance for `kneel`, a squat for `crouch`, an iteration every 5 ms of robot time and every knot
+  // differentiated, 17 of seeds 1-20 from the front stand up (seeds 1 and 3 in 2.15 and 2.64 s) and 15 are
+  // standing at 10 s; from the back the roll-over and all fours take 0.5-1.4 s and the bear stance then stalls
+  // (BENCHMARKS.md, seventeenth round). This pins the front's two, through the whole sequence, and the back's
+  // roll-over (the torso's forward axis turned down, which hands `lying` over to all fours; 0.60 and 1.02 s) and
+  // its way on to the bear stance (1.10 and 1.52 s); 1 of 20 stands from the back.
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   for (unsigned seed : {1u, 3u}) {
     const ScenarioOutcome front = Run("getup-front", seed, 10);
@@ -230,9 +231,11 @@ TEST_CASE("get-up: from the front the humanoid stands up through all fours, knee
   for (unsigned seed : {1u, 2u}) {
     const ScenarioOutcome back = Run("getup-back", seed, 4);
     INFO("back, seed " << seed << ": " << back.measure);
-    REQUIRE(back.switches.size() >= 2);
+    REQUIRE(back.switches.size() >= 3);
     CHECK(back.switches[1].reason.find("transition 1 of 'lying'") == 0);
-    CHECK(back.switches[1].time < 4);
+    CHECK(back.switches[1].time < 2);
+    CHECK(library.costs[back.switches[2].to].name == "kneel");
+    CHECK(back.switches[2].time < 4);
   }
 }
 

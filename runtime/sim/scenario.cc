@@ -154,9 +154,13 @@ std::vector<Scenario> MakeScenarios() {
   back.seconds = 10;
   back.start = Scenario::Start::kLyingOnBack;
   back.measure = Scenario::Measure::kGetUp;
-  // An iteration every 5 ms of robot time, the default settings otherwise: with 20 ms no seed of 1-3 from either
-  // side got past the bear stance; with 5 ms two of three stand from the front (BENCHMARKS.md, sixteenth round).
+  // An iteration every 5 ms of robot time: with 20 ms no seed of 1-3 from either side got past the bear stance
+  // (BENCHMARKS.md, sixteenth round). Every knot differentiated and the line search two rollouts at a time, as
+  // `stand` plans: from the front 8 of seeds 1-12 stand at 8 s with them, 3 with the defaults; with 10 ms
+  // substeps as well, none (seventeenth round).
   back.planner.lockstep_plan_time = 0.005;
+  back.planner.fd_stride = 1;
+  back.planner.line_search_batch = 2;
   all.push_back(back);
 
   Scenario front = back;

@@ -12,7 +12,10 @@ StateTrace::StateTrace(const mjModel* m, double seconds, double interval)
       interval_(interval),
       torso_(mj_name2id(m, mjOBJ_BODY, "torso")),
       right_foot_(mj_name2id(m, mjOBJ_BODY, "right_foot")),
-      left_foot_(mj_name2id(m, mjOBJ_BODY, "left_foot")) {
+      left_foot_(mj_name2id(m, mjOBJ_BODY, "left_foot")),
+      limbs_{mj_name2id(m, mjOBJ_BODY, "pelvis"), mj_name2id(m, mjOBJ_BODY, "right_hand"),
+             mj_name2id(m, mjOBJ_BODY, "left_hand"), mj_name2id(m, mjOBJ_BODY, "right_shin"),
+             mj_name2id(m, mjOBJ_BODY, "left_shin")} {
   const size_t capacity = static_cast<size_t>(std::ceil(seconds / interval)) + 2;
   rows_.resize(capacity * kColumns);
   costs_.resize(capacity);
@@ -34,6 +37,11 @@ void StateTrace::Record(const mjData* d, int cost) {
   // Heading of the torso in the ground plane (degrees from +x).
   row[13] = std::atan2(d->xmat[9 * root + 3], d->xmat[9 * root + 0]) * 180 / M_PI;
   row[14] = d->ncon;
+  // How the torso lies: its up (z) and forward (x) axes' world z (1, 0 standing; 0, 1 on the back; 0, -1 on the
+  // front), then the heights of the bodies that a get-up puts down and lifts (0 for a body the model lacks).
+  row[15] = d->xmat[9 * root + 8];
+  row[16] = d->xmat[9 * root + 6];
+  for (int k = 0; k < kLimbs; k++) row[17 + k] = limbs_[k] >= 0 ? d->xpos[3 * limbs_[k] + 2] : 0;
   costs_[count_] = cost;
   count_++;
 }
@@ -45,7 +53,8 @@ bool StateTrace::Write(const std::string& path, const std::vector<std::string>& 
     return false;
   }
   std::fprintf(f, "time,cost,torso_z,com_x,com_y,com_z,right_foot_x,right_foot_y,right_foot_z,left_foot_x,left_foot_y,"
-                  "left_foot_z,right_foot_contact,left_foot_contact,heading_deg,contacts\n");
+                  "left_foot_z,right_foot_contact,left_foot_contact,heading_deg,contacts,torso_up_z,torso_forward_z,pelvis_z,"
+                  "right_hand_z,left_hand_z,right_shin_z,left_shin_z\n");
   for (size_t i = 0; i < count_; i++) {
     const double* row = rows_.data() + i * kColumns;
     const int c = costs_[i];

@@ -1,5 +1,6 @@
 // A trace of a closed-loop run for people and plots: every `interval` seconds of sim time, the active cost and
-// where the robot's body, centre of mass and feet are, and which feet touch the ground (TouchesGround).
+// where the robot's body, centre of mass and feet are, which feet touch the ground (TouchesGround), how the torso
+// lies, and the heights of the pelvis, hands and shins.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -19,11 +20,13 @@ class StateTrace {
   bool Write(const std::string& path, const std::vector<std::string>& cost_names, std::string* error) const;
 
  private:
-  static constexpr int kColumns = 15;
+  static constexpr int kLimbs = 5;  // pelvis, right and left hand, right and left shin
+  static constexpr int kColumns = 17 + kLimbs;
   const mjModel* model_;
   double interval_;
   double next_ = -1;
   int torso_, right_foot_, left_foot_;
+  int limbs_[kLimbs];
   std::vector<double> rows_;  // kColumns values per row
   std::vector<int> costs_;
   size_t count_ = 0;
