@@ -4,7 +4,8 @@
 // shuffle: 6 alternating single-support phases in 6 s; shuffle-turn: 40 degrees toward a target 90 degrees to
 // the side at two of six seeds; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within
 // 0.3 m, at 0.4 m/s; get-up: standing within 10 s from the front, the roll-over and the bear stance from the back,
-// which stands at 1 of 20 seeds), at two seeds each; the shuffle's costs alternate every 800 ms through the cost machine.
+// which stands at 1 of 20 seeds), at two seeds each; the shuffle's costs alternate every 800 ms through the cost
+// machine.
 #include <string>
 
 #include <catch2/catch.hpp>
