@@ -397,13 +397,17 @@ classes:
     terms:
       com_velocity: {residual: subtree_linvel(torso).xy, norm: quadratic, weight: 2}
 
+  # From the front `all_fours` is the push-up onto hands and knees, which lasts its 0.5 s dwell. Its spine term
+  # asks the torso's long axis vertical (upright or head-down), not level: that is what the front's 15 of 20
+  # stand with. A level spine (`axis_z(torso).z` -> 0) changed which front seeds stand and, from the back, left
+  # robots on all fours with the torso at 0.3-0.4 m or on a side (BENCHMARKS.md, eighteenth and nineteenth rounds).
   all_fours:
     extends: getting_up
-    description: Hands and knees on the ground, torso level above them.
+    description: Hands and knees on the ground, the torso pushed up to 0.55 m.
     terms:
       hands_down: {residual: "[pos(right_hand).z - 0.05, pos(left_hand).z - 0.05]", norm: {type: smooth_abs, a: 0.05}, weight: 20}
       knees_down: {residual: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08]", norm: {type: smooth_abs, a: 0.05}, weight: 20}
-      torso_level: {residual: axis_z(torso).xy, norm: {type: smooth_abs, a: 0.1}, weight: 10}
+      spine_vertical: {residual: axis_z(torso).xy, norm: {type: smooth_abs, a: 0.1}, weight: 10}
       face_down: {residual: axis_x(torso).z + 1, norm: {type: smooth_abs, a: 0.1}, weight: 0, dormant: true}
       torso_height: {residual: pos(torso).z - 0.55, norm: {type: smooth_abs, a: 0.1}, weight: 30}
     transitions:
@@ -418,7 +422,9 @@ classes:
   # over the feet; `stand` takes over only with the centre of mass within 6 cm of the feet as well (handed over on
   # the capture point alone, `stand` took a robot whose centre of mass was still ahead of its feet, and it fell
   # forward). The get-up scenarios plan an iteration every 5 ms of robot time for this (sixteenth round), every
-  # knot differentiated (seventeenth round).
+  # knot differentiated (seventeenth round). The hand-over to `stand` does not look at the torso's height: a
+  # squat that sat down meets it, and `stand`'s fall exit then starts the get-up again at `lying`. Asking the
+  # torso above 0.77 m as well cost the front 4 of 16 seeds (BENCHMARKS.md, eighteenth round).
   kneel:
     extends: getting_up
     description: Bear stance, hands and feet on the ground, pelvis up.
