@@ -16,8 +16,12 @@ StateTrace::StateTrace(const mjModel* m, double seconds, double interval)
       limbs_{mj_name2id(m, mjOBJ_BODY, "pelvis"), mj_name2id(m, mjOBJ_BODY, "right_hand"),
              mj_name2id(m, mjOBJ_BODY, "left_hand"), mj_name2id(m, mjOBJ_BODY, "right_shin"),
              mj_name2id(m, mjOBJ_BODY, "left_shin")} {
+  for (int j = 0; j < m->njnt; j++) {
+    if (m->jnt_type[j] == mjJNT_HINGE || m->jnt_type[j] == mjJNT_SLIDE) joints_.push_back(j);
+  }
+  columns_ = kFixedColumns + static_cast<int>(joints_.size());
   const size_t capacity = static_cast<size_t>(std::ceil(seconds / interval)) + 2;
-  rows_.resize(capacity * kColumns);
+  rows_.resize(capacity * columns_);
   costs_.resize(capacity);
 }
 
@@ -25,7 +29,7 @@ void StateTrace::Record(const mjData* d, int cost) {
   if (next_ >= 0 && d->time < next_ - 1e-9) return;
   if (count_ >= costs_.size()) return;
   next_ = (next_ < 0 ? d->time : next_) + interval_;
-  double* row = rows_.data() + count_ * kColumns;
+  double* row = rows_.data() + count_ * columns_;
   const int root = torso_ >= 0 ? torso_ : 1;
   row[0] = d->time;
   row[1] = d->xpos[3 * root + 2];
@@ -42,6 +46,7 @@ void StateTrace::Record(const mjData* d, int cost) {
   row[15] = d->xmat[9 * root + 8];
   row[16] = d->xmat[9 * root + 6];
   for (int k = 0; k < kLimbs; k++) row[17 + k] = limbs_[k] >= 0 ? d->xpos[3 * limbs_[k] + 2] : 0;
+  for (size_t k = 0; k < joints_.size(); k++) row[kFixedColumns + k] = d->qpos[model_->jnt_qposadr[joints_[k]]];
   costs_[count_] = cost;
   count_++;
 }
@@ -54,12 +59,21 @@ bool StateTrace::Write(const std::string& path, const std::vector<std::string>& 
   }
   std::fprintf(f, "time,cost,torso_z,com_x,com_y,com_z,right_foot_x,right_foot_y,right_foot_z,left_foot_x,left_foot_y,"
                   "left_foot_z,right_foot_contact,left_foot_contact,heading_deg,contacts,torso_up_z,torso_forward_z,pelvis_z,"
-                  "right_hand_z,left_hand_z,right_shin_z,left_shin_z\n");
+                  "right_hand_z,left_hand_z,right_shin_z,left_shin_z");
+  for (int j : joints_) {
+    const char* name = mj_id2name(model_, mjOBJ_JOINT, j);
+    if (name) {
+      std::fprintf(f, ",qpos_%s", name);
+    } else {
+      std::fprintf(f, ",qpos_joint%d", j);
+    }
+  }
+  std::fprintf(f, "\n");
   for (size_t i = 0; i < count_; i++) {
-    const double* row = rows_.data() + i * kColumns;
+    const double* row = rows_.data() + i * columns_;
     const int c = costs_[i];
     std::fprintf(f, "%.3f,%s", row[0], c >= 0 && c < static_cast<int>(cost_names.size()) ? cost_names[c].c_str() : "?");
-    for (int k = 1; k < kColumns; k++) std::fprintf(f, ",%.4f", row[k]);
+    for (int k = 1; k < columns_; k++) std::fprintf(f, ",%.4f", row[k]);
     std::fprintf(f, "\n");
   }
   const bool ok = std::fclose(f) == 0;

@@ -1,6 +1,7 @@
 // A trace of a closed-loop run for people and plots: every `interval` seconds of sim time, the active cost and
 // where the robot's body, centre of mass and feet are, which feet touch the ground (TouchesGround), how the torso
-// lies, and the heights of the pelvis, hands and shins.
+// lies, the heights of the pelvis, hands and shins, and every hinge and slide joint's angle (`qpos`), which is what
+// a pose is read and copied by.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -21,13 +22,15 @@ class StateTrace {
 
  private:
   static constexpr int kLimbs = 5;  // pelvis, right and left hand, right and left shin
-  static constexpr int kColumns = 17 + kLimbs;
+  static constexpr int kFixedColumns = 17 + kLimbs;
   const mjModel* model_;
   double interval_;
   double next_ = -1;
   int torso_, right_foot_, left_foot_;
   int limbs_[kLimbs];
-  std::vector<double> rows_;  // kColumns values per row
+  std::vector<int> joints_;   // the hinge and slide joints, in model order: one column each after the fixed ones
+  int columns_;               // kFixedColumns + joints_.size()
+  std::vector<double> rows_;  // columns_ values per row
   std::vector<int> costs_;
   size_t count_ = 0;
 };

@@ -1,0 +1,69 @@
+#include "runtime/sim/state_trace.h"
+
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "runtime/model/robot_models.h"
+#include "test/allocation_counter.h"
+#include "test/test_models.h"
+
+namespace hmpc {
+namespace {
+
+bool EndsWith(const std::string& text, const std::string& end) {
+  return text.size() >= end.size() && text.compare(text.size() - end.size(), end.size(), end) == 0;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST_CASE("state trace: a row every interval, with each hinge and slide joint's qpos by name", "[trace]") {
+  const std::string path = test::WriteTemporaryModel("trace_cartpole", test::kCartPoleXml);
+  char error[1000] = "";
+  UniqueModel model(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
+  REQUIRE(model);
+  UniqueData data(mj_makeData(model.get()));
+  StateTrace trace(model.get(), 0.05, 0.02);
+  const size_t before = test::AllocationCount();
+  for (int step = 0; step <= 5; step++) {
+    data->time = 0.01 * step;
+    data->qpos[0] = 0.1 * step;   // slider
+    data->qpos[1] = 0.3 - 0.2 * step;  // pole
+    mj_kinematics(model.get(), data.get());
+    trace.Record(data.get(), step < 3 ? 0 : 1);
+  }
+  CHECK(test::AllocationCount() == before);
+
+  const std::string csv = std::string(P_tmpdir) + "/hmpc_trace_test_" + std::to_string(getpid()) + ".csv";
+  std::string why;
+  REQUIRE(trace.Write(csv, {"first", "second"}, &why));
+  std::istringstream lines(ReadFile(csv));
+  std::string header, row;
+  std::getline(lines, header);
+  CHECK(header.rfind("time,cost,torso_z,", 0) == 0);
+  CHECK(EndsWith(header, ",left_shin_z,qpos_slider,qpos_pole"));
+  // Rows at 0, 0.02 and 0.04 s: each ends with the slider's and the pole's positions at that time.
+  std::getline(lines, row);
+  CHECK(row.rfind("0.000,first,", 0) == 0);
+  CHECK(EndsWith(row, ",0.0000,0.3000"));
+  std::getline(lines, row);
+  CHECK(row.rfind("0.020,first,", 0) == 0);
+  CHECK(EndsWith(row, ",0.2000,-0.1000"));
+  std::getline(lines, row);
+  CHECK(row.rfind("0.040,second,", 0) == 0);
+  CHECK(EndsWith(row, ",0.4000,-0.5000"));
+  CHECK_FALSE(std::getline(lines, row));
+  std::remove(csv.c_str());
+}
+
+}  // namespace
+}  // namespace hmpc
