@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -52,15 +53,14 @@ TEST_CASE("state trace: a row every interval, with each hinge and slide joint's 
   CHECK(header.rfind("time,cost,torso_z,", 0) == 0);
   CHECK(EndsWith(header, ",left_shin_z,qpos_slider,qpos_pole"));
   // Rows at 0, 0.02 and 0.04 s: each ends with the slider's and the pole's positions at that time.
-  std::getline(lines, row);
-  CHECK(row.rfind("0.000,first,", 0) == 0);
-  CHECK(EndsWith(row, ",0.0000,0.3000"));
-  std::getline(lines, row);
-  CHECK(row.rfind("0.020,first,", 0) == 0);
-  CHECK(EndsWith(row, ",0.2000,-0.1000"));
-  std::getline(lines, row);
-  CHECK(row.rfind("0.040,second,", 0) == 0);
-  CHECK(EndsWith(row, ",0.4000,-0.5000"));
+  const char* const expected[][2] = {{"0.000,first,", ",0.0000,0.3000"},
+                                     {"0.020,first,", ",0.2000,-0.1000"},
+                                     {"0.040,second,", ",0.4000,-0.5000"}};
+  for (const auto& e : expected) {
+    REQUIRE(std::getline(lines, row));
+    CHECK(row.rfind(e[0], 0) == 0);
+    CHECK(EndsWith(row, e[1]));
+  }
   CHECK_FALSE(std::getline(lines, row));
   std::remove(csv.c_str());
 }
