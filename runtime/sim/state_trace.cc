@@ -19,9 +19,8 @@ StateTrace::StateTrace(const mjModel* m, double seconds, double interval)
   for (int j = 0; j < m->njnt; j++) {
     if (m->jnt_type[j] == mjJNT_HINGE || m->jnt_type[j] == mjJNT_SLIDE) joints_.push_back(j);
   }
-  columns_ = kFixedColumns + static_cast<int>(joints_.size());
   const size_t capacity = static_cast<size_t>(std::ceil(seconds / interval)) + 2;
-  rows_.resize(capacity * columns_);
+  rows_.resize(capacity * Columns());
   costs_.resize(capacity);
 }
 
@@ -29,7 +28,7 @@ void StateTrace::Record(const mjData* d, int cost) {
   if (next_ >= 0 && d->time < next_ - 1e-9) return;
   if (count_ >= costs_.size()) return;
   next_ = (next_ < 0 ? d->time : next_) + interval_;
-  double* row = rows_.data() + count_ * columns_;
+  double* row = rows_.data() + count_ * Columns();
   const int root = torso_ >= 0 ? torso_ : 1;
   row[0] = d->time;
   row[1] = d->xpos[3 * root + 2];
@@ -70,10 +69,10 @@ bool StateTrace::Write(const std::string& path, const std::vector<std::string>& 
   }
   std::fprintf(f, "\n");
   for (size_t i = 0; i < count_; i++) {
-    const double* row = rows_.data() + i * columns_;
+    const double* row = rows_.data() + i * Columns();
     const int c = costs_[i];
     std::fprintf(f, "%.3f,%s", row[0], c >= 0 && c < static_cast<int>(cost_names.size()) ? cost_names[c].c_str() : "?");
-    for (int k = 1; k < columns_; k++) std::fprintf(f, ",%.4f", row[k]);
+    for (int k = 1; k < Columns(); k++) std::fprintf(f, ",%.4f", row[k]);
     std::fprintf(f, "\n");
   }
   const bool ok = std::fclose(f) == 0;

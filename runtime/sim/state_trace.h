@@ -23,14 +23,14 @@ class StateTrace {
  private:
   static constexpr int kLimbs = 5;  // pelvis, right and left hand, right and left shin
   static constexpr int kFixedColumns = 17 + kLimbs;
+  int Columns() const { return kFixedColumns + static_cast<int>(joints_.size()); }
   const mjModel* model_;
   double interval_;
   double next_ = -1;
   int torso_, right_foot_, left_foot_;
   int limbs_[kLimbs];
   std::vector<int> joints_;   // the hinge and slide joints, in model order: one column each after the fixed ones
-  int columns_;               // kFixedColumns + joints_.size()
-  std::vector<double> rows_;  // columns_ values per row
+  std::vector<double> rows_;  // Columns() values per row
   std::vector<int> costs_;
   size_t count_ = 0;
 };
