@@ -5,7 +5,12 @@
 #     single_support (V-B.2) .. l_stance <-> r_stance (the in-place shuffle, every 800 ms)
 #       walking (V-B.3) ....... walk -> left_stance -> right_step -> right_stance -> left_step -> left_stance ...
 #                                 a stance near the goal -> halt -> stand
-#     getting_up (V-C.1) ...... all_fours -> kneel (a bear stance) -> crouch (a squat) -> stand
+#     getting_up (V-C.1) ...... poses on_all_fours, bear_stance, squat; costs from the front:
+#                                 lying (face down) -> all_fours -> kneel (bear stance) -> crouch (squat) -> stand
+#                               from the back (the poses with the pelvis off the floor):
+#                                 lying (on the back) -> roll_over -> prone -> all_fours_from_back
+#                                 -> kneel_from_back -> crouch_from_back -> stand; stalled or on the back again:
+#                                 -> roll_over
 #
 # Sizes: Atlas stood its pelvis at about 0.9 m and its torso at 1.2 m; this humanoid's torso stands at 1.28 m with
 # straight legs, its feet 0.2 m apart. The seed's numbers are kept where they are relative (the 10 cm swing-foot
@@ -397,12 +402,16 @@ classes:
     terms:
       com_velocity: {residual: subtree_linvel(torso).xy, norm: quadratic, weight: 2}
 
+  # The three poses of a get-up, as classes: the front's costs and the back's extend the same poses and differ in
+  # what they add (BENCHMARKS.md, twenty-first round).
+  #
   # From the front `all_fours` is the push-up onto hands and knees, which lasts its 0.5 s dwell. Its spine term
   # asks the torso's long axis vertical (upright or head-down), not level: that is what the front's 15 of 20
   # stand with. A level spine (`axis_z(torso).z` -> 0) changed which front seeds stand and, from the back, left
   # robots on all fours with the torso at 0.3-0.4 m or on a side (BENCHMARKS.md, eighteenth and nineteenth rounds).
-  all_fours:
+  on_all_fours:
     extends: getting_up
+    abstract: true
     description: Hands and knees on the ground, the torso pushed up to 0.55 m.
     terms:
       hands_down: {residual: "[pos(right_hand).z - 0.05, pos(left_hand).z - 0.05]", norm: {type: smooth_abs, a: 0.05}, weight: 20}
@@ -410,55 +419,151 @@ classes:
       spine_vertical: {residual: axis_z(torso).xy, norm: {type: smooth_abs, a: 0.1}, weight: 10}
       face_down: {residual: axis_x(torso).z + 1, norm: {type: smooth_abs, a: 0.1}, weight: 0, dormant: true}
       torso_height: {residual: pos(torso).z - 0.55, norm: {type: smooth_abs, a: 0.1}, weight: 30}
-    transitions:
-      - to: kneel
-        when: {residual: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08, pos(torso).z - 0.55]", norm: max_abs, below: 0.08}
-        after: 0.5
 
   # The seed's kneel and crouch, as this robot manages them. Kneeling upright (torso over the knees at 0.8 m) it
   # toppled sideways or stalled on its knees, and from there no plan brought the feet under it (BENCHMARKS.md,
-  # third to sixth rounds). So `kneel` is a bear stance, hands and feet down with the pelvis up, which it reaches
-  # from all fours within 0.5 s from the front, and `crouch` a squat that rises from it with the capture point
-  # over the feet; `stand` takes over only with the centre of mass within 6 cm of the feet as well (handed over on
-  # the capture point alone, `stand` took a robot whose centre of mass was still ahead of its feet, and it fell
-  # forward). The get-up scenarios plan an iteration every 5 ms of robot time for this (sixteenth round), every
-  # knot differentiated (seventeenth round). The hand-over to `stand` does not look at the torso's height: a
-  # squat that sat down meets it, and `stand`'s fall exit then starts the get-up again at `lying`. Asking the
-  # torso above 0.77 m as well cost the front 4 of 16 seeds (BENCHMARKS.md, eighteenth round).
-  kneel:
+  # third to sixth rounds). So the kneel is a bear stance, hands and feet down with the pelvis up, which it
+  # reaches from all fours within 0.5 s from the front, and the crouch a squat that rises from it with the
+  # capture point over the feet.
+  bear_stance:
     extends: getting_up
+    abstract: true
     description: Bear stance, hands and feet on the ground, pelvis up.
     terms:
       hands_down: {residual: "[pos(right_hand).z - 0.05, pos(left_hand).z - 0.05]", norm: {type: smooth_abs, a: 0.05}, weight: 20}
       feet_down: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
       pelvis_height: {residual: pos(pelvis).z - 0.75, norm: {type: smooth_abs, a: 0.1}, weight: 40}
       feet_apart: {residual: "dot(left_foot_centre - right_foot_centre, axis_y(torso)) - 0.2", norm: {type: smooth_abs, a: 0.05}, weight: 10}
-    transitions:
-      - to: crouch
-        when: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03, pos(pelvis).z - 0.75]", norm: max_abs, below: 0.08}
-        after: 0.3
 
-  crouch:
+  squat:
     extends: getting_up
+    abstract: true
     description: Squat, feet down, centre of mass over them, torso upright.
     terms:
       feet_down: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
       capture_over_feet: {residual: (capture_point - feet_midpoint).xy, norm: {type: smooth_abs, a: 0.05}, weight: 40}
       torso_upright: {residual: "axis_z(torso) - [0, 0, 1]", norm: {type: smooth_abs, a: 0.1}, weight: 20}
       torso_height: {residual: pos(torso).z - 0.9, norm: {type: smooth_abs, a: 0.1}, weight: 30}
-    transitions:
-      - to: stand
-        when: {residual: "[(capture_point - feet_midpoint).xy, 1.33 * (subtree_com(torso) - feet_midpoint).xy]", norm: max_abs, below: 0.08}
-        after: 0.3
 
-  # Lying costs: where get-up starts, chosen by which side is down.
+  # Lying: where a get-up starts. Face down, the front's get-up follows at once; on the back, the back's.
   lying:
     extends: getting_up
     entry: true
-    description: The first cost of a get-up; it hands over to all_fours at once, turning a robot on its back.
+    description: The first cost of a get-up; face down it hands over to all_fours at once, on the back to roll_over.
     terms:
       # At weight 10, two of four seeds stayed on their backs for 10 s; at 30 all four roll over in 1.0-1.6 s.
       roll_over: {residual: axis_x(torso).z + 1, norm: {type: smooth_abs, a: 0.1}, weight: 30}
     transitions:
       - to: all_fours
         when: {residual: axis_x(torso).z + 1, norm: l2, below: 0.5}
+      - to: roll_over
+        when: {residual: axis_x(torso).z, norm: value, above: 0.5}
+
+  # The get-up from the front. The plan under `crouch` sees the switch to `stand` coming, so the whole squat
+  # depends on what that hand-over asks: `stand` takes over only with the centre of mass within 6 cm of the feet
+  # as well as the capture point (on the capture point alone it took a robot whose centre of mass was still ahead
+  # of its feet, and it fell forward). It does not look at the torso's height: a squat that sat down meets it, and
+  # `stand`'s fall exit then starts the get-up again at `lying`. Asking the torso above 0.77 m as well cost the
+  # front 4 of 16 seeds (BENCHMARKS.md, eighteenth round). The get-up scenarios plan an iteration every 5 ms of
+  # robot time for this (sixteenth round), every knot differentiated (seventeenth round).
+  all_fours:
+    extends: on_all_fours
+    description: Hands and knees on the ground, the torso pushed up to 0.55 m (from the front).
+    transitions:
+      - to: kneel
+        when: {residual: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08, pos(torso).z - 0.55]", norm: max_abs, below: 0.08}
+        after: 0.5
+
+  kneel:
+    extends: bear_stance
+    description: Bear stance, hands and feet on the ground, pelvis up (from the front).
+    transitions:
+      - to: crouch
+        when: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03, pos(pelvis).z - 0.75]", norm: max_abs, below: 0.08}
+        after: 0.3
+
+  crouch:
+    extends: squat
+    description: Squat, feet down, centre of mass over them, torso upright (from the front).
+    transitions:
+      - to: stand
+        when: {residual: "[(capture_point - feet_midpoint).xy, 1.33 * (subtree_com(torso) - feet_midpoint).xy]", norm: max_abs, below: 0.08}
+        after: 0.3
+
+  # The get-up from the back. The roll-over arrives moving, twisted, the legs crossed, where the front's starts
+  # still with the limbs in the model's reference pose; `prone` settles the first toward the second. On all fours
+  # and after, the bear stance and the squat entered from the back sat down (pelvis on the ground, feet ahead)
+  # where the front's do not, so the back's poses add a floor under the pelvis (one-sided, 0.35 m); the front's
+  # push-up and its hand-over to `stand` changed with it, so the front's poses do without (BENCHMARKS.md,
+  # nineteenth and twentieth rounds). A back get-up that stalls or lands on its back again starts over at
+  # `roll_over`: in a bear stance on its back nothing of these costs rolls it, and it lay still to the end.
+  roll_over:
+    extends: getting_up
+    description: On the back, roll over to face down.
+    terms:
+      turn_face_down: {residual: axis_x(torso).z + 1, norm: {type: smooth_abs, a: 0.1}, weight: 30}
+    transitions:
+      - to: prone
+        when: {residual: axis_x(torso).z + 1, norm: l2, below: 0.5}
+
+  prone:
+    extends: getting_up
+    description: After a roll-over, lie still face down with the limbs straight, as a get-up from the front starts.
+    terms:
+      face_down: {residual: "[axis_x(torso).z + 1, axis_x(pelvis).z + 1]", norm: {type: smooth_abs, a: 0.1}, weight: 30}
+      posture: {residual: "qpos[7:]", norm: {type: smooth_abs, a: 0.1}, weight: 5}
+      still: {residual: "qvel[0:6]", norm: quadratic, weight: 1}
+    transitions:
+      - to: all_fours_from_back
+        when: {residual: "[axis_x(torso).z + 1, axis_x(pelvis).z + 1, 0.3 * qvel[0:6]]", norm: max_abs, below: 0.2}
+        after: 0.3
+      - {to: all_fours_from_back, after: 1.5}
+
+  all_fours_from_back:
+    extends: on_all_fours
+    description: Hands and knees on the ground, the torso pushed up to 0.55 m, the pelvis off the floor (from the back).
+    terms:
+      pelvis_up: {residual: "min(pos(pelvis).z - 0.35, 0)", norm: {type: smooth_abs, a: 0.05}, weight: 30}
+    transitions:
+      - to: kneel_from_back
+        when: {residual: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08, pos(torso).z - 0.55]", norm: max_abs, below: 0.08}
+        after: 0.5
+      # From the back, all fours stalled in a pike with the head down (torso at 0.28 m) or lying propped on the
+      # hands; the bear stance is tried from there after 1.5 s in any case.
+      - {to: kneel_from_back, after: 1.5}
+      # On the back again (the torso's forward axis up) with the pelvis down: start over.
+      - to: roll_over
+        when: {residual: "min(axis_x(torso).z - 0.5, 0.3 - pos(pelvis).z)", norm: value, above: 0}
+        predict: false
+
+  kneel_from_back:
+    extends: bear_stance
+    description: Bear stance, hands and feet on the ground, the pelvis up (from the back).
+    terms:
+      pelvis_up: {residual: "min(pos(pelvis).z - 0.35, 0)", norm: {type: smooth_abs, a: 0.05}, weight: 30}
+    transitions:
+      - to: crouch_from_back
+        when: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03, pos(pelvis).z - 0.75]", norm: max_abs, below: 0.08}
+        after: 0.3
+      # A bear stance that has lasted 1.5 s with the head on the ground (torso under 0.4 m; the front's stands
+      # with it at 0.6 m) or the pelvis under 0.3 m has stalled or sat down: start over.
+      - to: roll_over
+        when: {residual: "min(pos(torso).z - 0.4, pos(pelvis).z - 0.3)", norm: value, below: 0}
+        after: 1.5
+        predict: false
+      - to: roll_over
+        when: {residual: "min(axis_x(torso).z - 0.5, 0.3 - pos(pelvis).z)", norm: value, above: 0}
+        predict: false
+
+  crouch_from_back:
+    extends: squat
+    description: Squat, feet down, centre of mass over them, torso upright, the pelvis off the floor (from the back).
+    terms:
+      pelvis_up: {residual: "min(pos(pelvis).z - 0.35, 0)", norm: {type: smooth_abs, a: 0.05}, weight: 30}
+    transitions:
+      - to: stand
+        when: {residual: "[(capture_point - feet_midpoint).xy, 1.33 * (subtree_com(torso) - feet_midpoint).xy]", norm: max_abs, below: 0.08}
+        after: 0.3
+      - to: roll_over
+        when: {residual: "min(axis_x(torso).z - 0.5, 0.3 - pos(pelvis).z)", norm: value, above: 0}
+        predict: false

@@ -4,6 +4,7 @@
 // the planner's horizon crosses the transitions the machine would take, except those marked `predict: false`.
 #include <mujoco/mujoco.h>
 
+#include <cmath>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
@@ -313,6 +314,77 @@ TEST_CASE("humanoid: every cost on its feet hands a fallen robot over to getting
     CHECK(cs.cost == lying);
     CHECK(event.reason.find("value(pos(torso).z) below 0.6 (0.59)") != std::string::npos);
   }
+}
+
+TEST_CASE("humanoid: lying hands over by the side that is down, and the back's get-up starts over where it stalls",
+          "[machine]") {
+  const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
+  const UniqueModel model = test::LibraryPlanningModel(library);
+  std::string error;
+  std::unique_ptr<CostMachine> machine = CostMachine::Create(model.get(), library, &error);
+  REQUIRE(machine);
+  const std::vector<std::vector<double>> weights = library.DefaultWeights();
+  State state;
+  state.Allocate(model.get());
+  // The model's reference pose turned a quarter about the world y axis (the torso, the root body, lies face down
+  // for +90 degrees, on its back for -90), its root at `height`, moving at `speed` along x, `seconds` after the
+  // cost was entered. Returns the cost the machine switches to (-1: none) and its reason.
+  CostSwitch event;
+  const auto step = [&](const char* cost, bool face_down, double height, double speed, double seconds) {
+    mju_copy(state.qpos.data(), model->qpos0, model->nq);
+    mju_zero(state.qvel.data(), model->nv);
+    const double half = (face_down ? 1 : -1) * M_PI / 4;
+    state.qpos[2] = height;
+    state.qpos[3] = std::cos(half);
+    state.qpos[4] = 0;
+    state.qpos[5] = std::sin(half);
+    state.qpos[6] = 0;
+    state.qvel[0] = speed;
+    state.time = 10 + seconds;
+    CostState cs;
+    cs.cost = library.CostIndex(cost);
+    REQUIRE(cs.cost >= 0);
+    cs.parameters = library.DefaultParameters();
+    cs.entered_time = 10;
+    event = CostSwitch{};
+    return machine->Step(&state, &cs, weights[cs.cost].data(), &event) ? cs.cost : -1;
+  };
+  const auto name = [&](int cost) { return cost < 0 ? std::string("(none)") : library.costs[cost].name; };
+  // `lying` is where every get-up starts (a scenario's, a fall's): face down the front's, on the back the back's.
+  CHECK(name(step("lying", true, 0.12, 0, 0.01)) == "all_fours");
+  CHECK(event.reason.find("transition 1 of 'lying'") == 0);
+  CHECK(name(step("lying", false, 0.12, 0, 0.01)) == "roll_over");
+  CHECK(event.reason.find("transition 2 of 'lying'") == 0);
+  CHECK(name(step("roll_over", false, 0.12, 0, 0.5)) == "(none)");
+  CHECK(name(step("roll_over", true, 0.12, 0, 0.5)) == "prone");
+  // `prone` hands over once still face down for 0.3 s, or after 1.5 s in any case.
+  CHECK(name(step("prone", true, 0.12, 0, 0.2)) == "(none)");
+  CHECK(name(step("prone", true, 0.12, 0, 0.31)) == "all_fours_from_back");
+  CHECK(event.reason.find("transition 1 of 'prone'") == 0);
+  CHECK(name(step("prone", true, 0.12, 1.0, 1.0)) == "(none)");
+  CHECK(name(step("prone", true, 0.12, 1.0, 1.51)) == "all_fours_from_back");
+  CHECK(event.reason.find("transition 2 of 'prone'") == 0);
+  // On the back again with the pelvis down, each pose of the back's get-up starts over; with the pelvis up (a
+  // bear stance tipping back, not yet down) it does not. The front's poses have no such exit.
+  for (const char* cost : {"all_fours_from_back", "kneel_from_back", "crouch_from_back"}) {
+    INFO(cost);
+    CHECK(name(step(cost, false, 0.12, 0, 0.05)) == "roll_over");
+    CHECK(name(step(cost, false, 0.5, 0, 0.05)) == "(none)");
+  }
+  for (const char* cost : {"all_fours", "kneel", "crouch"}) {
+    INFO(cost);
+    CHECK(name(step(cost, false, 0.12, 0, 0.05)) == "(none)");
+  }
+  // All fours tries the bear stance after 1.5 s whatever the pose; a bear stance with the torso under 0.4 m after
+  // 1.5 s starts over, its own transition before the exit on the back.
+  CHECK(name(step("all_fours_from_back", true, 0.12, 0, 1.49)) == "(none)");
+  CHECK(name(step("all_fours_from_back", true, 0.12, 0, 1.51)) == "kneel_from_back");
+  CHECK(event.reason.find("transition 2 of 'all_fours_from_back'") == 0);
+  CHECK(name(step("kneel_from_back", true, 0.12, 0, 1.49)) == "(none)");
+  CHECK(name(step("kneel_from_back", true, 0.12, 0, 1.51)) == "roll_over");
+  CHECK(event.reason.find("transition 2 of 'kneel_from_back'") == 0);
+  CHECK(name(step("kneel_from_back", false, 0.12, 0, 1.51)) == "roll_over");
+  CHECK(event.reason.find("transition 2 of 'kneel_from_back'") == 0);
 }
 
 TEST_CASE("agent: switches are recorded, weight changes wait a cycle after a transition, the warm start survives",

@@ -210,33 +210,42 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
   }
 }
 
-TEST_CASE("get-up: from the front the humanoid stands up through all fours, kneel and crouch, and from the back it rolls over onto all fours and into the bear stance",
+TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch, and from the back through a roll-over, prone and the back's poses, starting over where it stalls",
           "[closed_loop][scenario]") {
   // With a bear stance for `kneel`, a squat for `crouch`, an iteration every 5 ms of robot time and every knot
   // differentiated, 17 of seeds 1-20 from the front stand up (seeds 1 and 3 in 2.15 and 2.64 s) and 15 are
-  // standing at 10 s; from the back the roll-over and all fours take 0.5-1.4 s and the bear stance then stalls
-  // (BENCHMARKS.md, seventeenth round). This pins the front's two, through the whole sequence, and the back's
-  // roll-over (the torso's forward axis turned down, which hands `lying` over to all fours; 0.60 and 1.02 s) and
-  // its way on to the bear stance (1.10 and 1.52 s); 1 of 20 stands from the back.
+  // standing at 10 s (BENCHMARKS.md, seventeenth round). From the back, `roll_over`, `prone` and the poses with
+  // the pelvis off the floor, which start over at `roll_over` where they stall: 4 of seeds 1-20 stand up, 2 are
+  // standing at 10 s (twenty-first round). This pins the front's two and the back's two standing: seed 8 on its
+  // first try (up at 9.33 s), seed 13 after one start-over from a stalled bear stance (8.54 s).
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
+  const auto names = [&](const ScenarioOutcome& o) {
+    std::vector<std::string> sequence;
+    for (const CostSwitch& w : o.switches) sequence.push_back(library.costs[w.to].name);
+    return sequence;
+  };
   for (unsigned seed : {1u, 3u}) {
     const ScenarioOutcome front = Run("getup-front", seed, 10);
     INFO("front, seed " << seed << ": " << front.measure);
     CHECK(front.measure.find("\"stood_up\":true") != std::string::npos);
     CHECK(Field(front.measure, "time_to_stand_s") < 10);
     CHECK(front.measure.find("\"standing_at_end\":true") != std::string::npos);
-    std::vector<std::string> sequence;
-    for (const CostSwitch& w : front.switches) sequence.push_back(library.costs[w.to].name);
-    CHECK(sequence == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
+    CHECK(names(front) == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
   }
-  for (unsigned seed : {1u, 2u}) {
-    const ScenarioOutcome back = Run("getup-back", seed, 4);
+  const std::vector<std::string> back_try = {"roll_over", "prone", "all_fours_from_back", "kneel_from_back"};
+  for (unsigned seed : {8u, 13u}) {
+    const ScenarioOutcome back = Run("getup-back", seed, 10);
     INFO("back, seed " << seed << ": " << back.measure);
-    REQUIRE(back.switches.size() >= 3);
-    CHECK(back.switches[1].reason.find("transition 1 of 'lying'") == 0);
-    CHECK(back.switches[1].time < 2);
-    CHECK(library.costs[back.switches[2].to].name == "kneel");
-    CHECK(back.switches[2].time < 4);
+    CHECK(back.measure.find("\"stood_up\":true") != std::string::npos);
+    CHECK(Field(back.measure, "time_to_stand_s") < 10);
+    CHECK(back.measure.find("\"standing_at_end\":true") != std::string::npos);
+    std::vector<std::string> expected = {"lying"};
+    expected.insert(expected.end(), back_try.begin(), back_try.end());
+    if (seed == 13) expected.insert(expected.end(), back_try.begin(), back_try.end());
+    expected.insert(expected.end(), {"crouch_from_back", "stand"});
+    CHECK(names(back) == expected);
+    REQUIRE(back.switches.size() >= 2);
+    CHECK(back.switches[1].reason.find("transition 2 of 'lying'") == 0);
   }
 }
 
