@@ -66,6 +66,16 @@ residuals:
   lateral: cross([0, 0, 1], heading(torso))
   # Unit direction from the torso to the look-at target, in the ground plane.
   to_look_target: normalize((look_target - pos(torso)).xy)
+  # The get-up's hand-overs, shared by the front's costs and the back's: how far the robot is from all fours
+  # (knees down, torso at 0.55 m), from the bear stance (feet down, pelvis at 0.75 m), and from balance over
+  # the feet (capture point and centre of mass).
+  all_fours_offset: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08, pos(torso).z - 0.55]"
+  bear_stance_offset: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03, pos(pelvis).z - 0.75]"
+  balance_offset: "[(capture_point - feet_midpoint).xy, 1.33 * (subtree_com(torso) - feet_midpoint).xy]"
+  # The back's get-up: the pelvis under its floor of 0.35 m (0 above it), and "on the back with the pelvis down"
+  # (above 0 when the torso's forward axis points up and the pelvis is under 0.3 m).
+  pelvis_below_floor: min(pos(pelvis).z - 0.35, 0)
+  back_down: min(axis_x(torso).z - 0.5, 0.3 - pos(pelvis).z)
 
 classes:
   common:
@@ -471,7 +481,7 @@ classes:
     description: Hands and knees on the ground, the torso pushed up to 0.55 m (from the front).
     transitions:
       - to: kneel
-        when: {residual: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08, pos(torso).z - 0.55]", norm: max_abs, below: 0.08}
+        when: {residual: all_fours_offset, norm: max_abs, below: 0.08}
         after: 0.5
 
   kneel:
@@ -479,7 +489,7 @@ classes:
     description: Bear stance, hands and feet on the ground, pelvis up (from the front).
     transitions:
       - to: crouch
-        when: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03, pos(pelvis).z - 0.75]", norm: max_abs, below: 0.08}
+        when: {residual: bear_stance_offset, norm: max_abs, below: 0.08}
         after: 0.3
 
   crouch:
@@ -487,7 +497,7 @@ classes:
     description: Squat, feet down, centre of mass over them, torso upright (from the front).
     transitions:
       - to: stand
-        when: {residual: "[(capture_point - feet_midpoint).xy, 1.33 * (subtree_com(torso) - feet_midpoint).xy]", norm: max_abs, below: 0.08}
+        when: {residual: balance_offset, norm: max_abs, below: 0.08}
         after: 0.3
 
   # The get-up from the back. The roll-over arrives moving, twisted, the legs crossed, where the front's starts
@@ -523,27 +533,27 @@ classes:
     extends: on_all_fours
     description: Hands and knees on the ground, the torso pushed up to 0.55 m, the pelvis off the floor (from the back).
     terms:
-      pelvis_up: {residual: "min(pos(pelvis).z - 0.35, 0)", norm: {type: smooth_abs, a: 0.05}, weight: 30}
+      pelvis_up: {residual: pelvis_below_floor, norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
       - to: kneel_from_back
-        when: {residual: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08, pos(torso).z - 0.55]", norm: max_abs, below: 0.08}
+        when: {residual: all_fours_offset, norm: max_abs, below: 0.08}
         after: 0.5
       # From the back, all fours stalled in a pike with the head down (torso at 0.28 m) or lying propped on the
       # hands; the bear stance is tried from there after 1.5 s in any case.
       - {to: kneel_from_back, after: 1.5}
       # On the back again (the torso's forward axis up) with the pelvis down: start over.
       - to: roll_over
-        when: {residual: "min(axis_x(torso).z - 0.5, 0.3 - pos(pelvis).z)", norm: value, above: 0}
+        when: {residual: back_down, norm: value, above: 0}
         predict: false
 
   kneel_from_back:
     extends: bear_stance
     description: Bear stance, hands and feet on the ground, the pelvis up (from the back).
     terms:
-      pelvis_up: {residual: "min(pos(pelvis).z - 0.35, 0)", norm: {type: smooth_abs, a: 0.05}, weight: 30}
+      pelvis_up: {residual: pelvis_below_floor, norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
       - to: crouch_from_back
-        when: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03, pos(pelvis).z - 0.75]", norm: max_abs, below: 0.08}
+        when: {residual: bear_stance_offset, norm: max_abs, below: 0.08}
         after: 0.3
       # A bear stance that has lasted 1.5 s with the head on the ground (torso under 0.4 m; the front's stands
       # with it at 0.6 m) or the pelvis under 0.3 m has stalled or sat down: start over.
@@ -552,18 +562,18 @@ classes:
         after: 1.5
         predict: false
       - to: roll_over
-        when: {residual: "min(axis_x(torso).z - 0.5, 0.3 - pos(pelvis).z)", norm: value, above: 0}
+        when: {residual: back_down, norm: value, above: 0}
         predict: false
 
   crouch_from_back:
     extends: squat
     description: Squat, feet down, centre of mass over them, torso upright, the pelvis off the floor (from the back).
     terms:
-      pelvis_up: {residual: "min(pos(pelvis).z - 0.35, 0)", norm: {type: smooth_abs, a: 0.05}, weight: 30}
+      pelvis_up: {residual: pelvis_below_floor, norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
       - to: stand
-        when: {residual: "[(capture_point - feet_midpoint).xy, 1.33 * (subtree_com(torso) - feet_midpoint).xy]", norm: max_abs, below: 0.08}
+        when: {residual: balance_offset, norm: max_abs, below: 0.08}
         after: 0.3
       - to: roll_over
-        when: {residual: "min(axis_x(torso).z - 0.5, 0.3 - pos(pelvis).z)", norm: value, above: 0}
+        when: {residual: back_down, norm: value, above: 0}
         predict: false

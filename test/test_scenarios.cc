@@ -224,21 +224,23 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
     for (const CostSwitch& w : o.switches) sequence.push_back(library.costs[w.to].name);
     return sequence;
   };
+  // Up within 10 s (the torso above 1.15 m) and still standing at the end.
+  const auto check_stands = [](const ScenarioOutcome& o) {
+    CHECK(o.measure.find("\"stood_up\":true") != std::string::npos);
+    CHECK(Field(o.measure, "time_to_stand_s") < 10);
+    CHECK(o.measure.find("\"standing_at_end\":true") != std::string::npos);
+  };
   for (unsigned seed : {1u, 3u}) {
     const ScenarioOutcome front = Run("getup-front", seed, 10);
     INFO("front, seed " << seed << ": " << front.measure);
-    CHECK(front.measure.find("\"stood_up\":true") != std::string::npos);
-    CHECK(Field(front.measure, "time_to_stand_s") < 10);
-    CHECK(front.measure.find("\"standing_at_end\":true") != std::string::npos);
+    check_stands(front);
     CHECK(names(front) == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
   }
   const std::vector<std::string> back_try = {"roll_over", "prone", "all_fours_from_back", "kneel_from_back"};
   for (unsigned seed : {8u, 13u}) {
     const ScenarioOutcome back = Run("getup-back", seed, 10);
     INFO("back, seed " << seed << ": " << back.measure);
-    CHECK(back.measure.find("\"stood_up\":true") != std::string::npos);
-    CHECK(Field(back.measure, "time_to_stand_s") < 10);
-    CHECK(back.measure.find("\"standing_at_end\":true") != std::string::npos);
+    check_stands(back);
     std::vector<std::string> expected = {"lying"};
     expected.insert(expected.end(), back_try.begin(), back_try.end());
     if (seed == 13) expected.insert(expected.end(), back_try.begin(), back_try.end());
