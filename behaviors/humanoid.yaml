@@ -5,7 +5,7 @@
 #     single_support (V-B.2) .. l_stance <-> r_stance (the in-place shuffle, every 800 ms)
 #       walking (V-B.3) ....... walk -> left_stance -> right_step -> right_stance -> left_step -> left_stance ...
 #                                 a stance near the goal -> halt -> stand
-#     getting_up (V-C.1) ...... poses on_all_fours, bear_stance, squat; costs from the front:
+#     getting_up (V-C.1) ...... poses on_the_ground, on_all_fours, bear_stance, squat; costs from the front:
 #                                 lying (face down) -> all_fours -> kneel (bear stance) -> crouch (squat) -> stand
 #                               from the back (the poses with the pelvis off the floor):
 #                                 lying (on the back) -> roll_over -> prone -> all_fours_from_back
@@ -456,13 +456,18 @@ classes:
       torso_height: {residual: pos(torso).z - 0.9, norm: {type: smooth_abs, a: 0.1}, weight: 30}
 
   # Lying: where a get-up starts. Face down, the front's get-up follows at once; on the back, the back's.
-  lying:
+  on_the_ground:
     extends: getting_up
-    entry: true
-    description: The first cost of a get-up; face down it hands over to all_fours at once, on the back to roll_over.
+    abstract: true
+    description: Lying on the ground, turning face down.
     terms:
       # At weight 10, two of four seeds stayed on their backs for 10 s; at 30 all four roll over in 1.0-1.6 s.
       roll_over: {residual: axis_x(torso).z + 1, norm: {type: smooth_abs, a: 0.1}, weight: 30}
+
+  lying:
+    extends: on_the_ground
+    entry: true
+    description: The first cost of a get-up; face down it hands over to all_fours at once, on the back to roll_over.
     transitions:
       - to: all_fours
         when: {residual: axis_x(torso).z + 1, norm: l2, below: 0.5}
@@ -508,10 +513,8 @@ classes:
   # nineteenth and twentieth rounds). A back get-up that stalls or lands on its back again starts over at
   # `roll_over`: in a bear stance on its back nothing of these costs rolls it, and it lay still to the end.
   roll_over:
-    extends: getting_up
+    extends: on_the_ground
     description: On the back, roll over to face down.
-    terms:
-      turn_face_down: {residual: axis_x(torso).z + 1, norm: {type: smooth_abs, a: 0.1}, weight: 30}
     transitions:
       - to: prone
         when: {residual: axis_x(torso).z + 1, norm: l2, below: 0.5}
