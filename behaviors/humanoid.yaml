@@ -8,8 +8,9 @@
 #     getting_up (V-C.1) ...... poses on_the_ground, on_all_fours, bear_stance, squat; costs from the front:
 #                                 lying (face down) -> all_fours -> kneel (bear stance) -> crouch (squat) -> stand
 #                               from the back (the poses with the pelvis off the floor):
-#                                 lying (on the back) -> roll_over -> prone -> all_fours_from_back
-#                                 -> kneel_from_back -> crouch_from_back -> stand; stalled or on the back again:
+#                                 lying (on the back) -> roll_over -> prone -> push_up (a plank)
+#                                 -> kneel_from_back -> crouch_from_back -> stand; a push-up that does not rise
+#                                 -> all_fours_from_back -> kneel_from_back; stalled or on the back again:
 #                                 -> roll_over
 #
 # Sizes: Atlas stood its pelvis at about 0.9 m and its torso at 1.2 m; this humanoid's torso stands at 1.28 m with
@@ -71,10 +72,17 @@ residuals:
   # the feet (capture point and centre of mass).
   all_fours_offset: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08, pos(torso).z - 0.55]"
   bear_stance_offset: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03, pos(pelvis).z - 0.75]"
+  # From the back the bear stance hands over lower, with the pelvis at 0.57 m: its pelvis peaks at 0.54-0.62 m
+  # and then it sits down (BENCHMARKS.md, twenty-second round).
+  low_bear_stance_offset: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03, pos(pelvis).z - 0.65]"
   balance_offset: "[(capture_point - feet_midpoint).xy, 1.33 * (subtree_com(torso) - feet_midpoint).xy]"
   # The back's get-up: the pelvis under its floor of 0.35 m (0 above it), and "on the back with the pelvis down"
   # (above 0 when the torso's forward axis points up and the pelvis is under 0.3 m).
   pelvis_below_floor: min(pos(pelvis).z - 0.35, 0)
+  # The hands' heights over the floor (their spheres touch it at 0.04 m).
+  hands_height: "[pos(right_hand).z - 0.05, pos(left_hand).z - 0.05]"
+  # A push-up plank, face down on the hands: the torso and the pelvis at 0.42 m, as a get-up from the front starts.
+  plank_offset: "[pos(torso).z - 0.42, pos(pelvis).z - 0.42]"
   back_down: min(axis_x(torso).z - 0.5, 0.3 - pos(pelvis).z)
 
 classes:
@@ -424,7 +432,7 @@ classes:
     abstract: true
     description: Hands and knees on the ground, the torso pushed up to 0.55 m.
     terms:
-      hands_down: {residual: "[pos(right_hand).z - 0.05, pos(left_hand).z - 0.05]", norm: {type: smooth_abs, a: 0.05}, weight: 20}
+      hands_down: {residual: hands_height, norm: {type: smooth_abs, a: 0.05}, weight: 20}
       knees_down: {residual: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08]", norm: {type: smooth_abs, a: 0.05}, weight: 20}
       spine_vertical: {residual: axis_z(torso).xy, norm: {type: smooth_abs, a: 0.1}, weight: 10}
       face_down: {residual: axis_x(torso).z + 1, norm: {type: smooth_abs, a: 0.1}, weight: 0, dormant: true}
@@ -440,7 +448,7 @@ classes:
     abstract: true
     description: Bear stance, hands and feet on the ground, pelvis up.
     terms:
-      hands_down: {residual: "[pos(right_hand).z - 0.05, pos(left_hand).z - 0.05]", norm: {type: smooth_abs, a: 0.05}, weight: 20}
+      hands_down: {residual: hands_height, norm: {type: smooth_abs, a: 0.05}, weight: 20}
       feet_down: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
       pelvis_height: {residual: pos(pelvis).z - 0.75, norm: {type: smooth_abs, a: 0.1}, weight: 40}
       feet_apart: {residual: "dot(left_foot_centre - right_foot_centre, axis_y(torso)) - 0.2", norm: {type: smooth_abs, a: 0.05}, weight: 10}
@@ -527,10 +535,31 @@ classes:
       posture: {residual: "qpos[7:]", norm: {type: smooth_abs, a: 0.1}, weight: 5}
       still: {residual: "qvel[0:6]", norm: quadratic, weight: 1}
     transitions:
-      - to: all_fours_from_back
+      - to: push_up
         when: {residual: "[axis_x(torso).z + 1, axis_x(pelvis).z + 1, 0.3 * qvel[0:6]]", norm: max_abs, below: 0.2}
         after: 0.3
-      - {to: all_fours_from_back, after: 1.5}
+      - {to: push_up, after: 1.5}
+
+  # A get-up from the front starts dropped onto the hands with the legs in the air (the torso at 0.40 m, the
+  # pelvis at 0.42 m, the feet at 0.45 m), so its all fours is a landing on the knees. Prone lies flat (the pelvis
+  # at 0.14 m), and all fours pushed up from there sits back on the heels. So the back pushes up into a plank and
+  # raises the hips from it straight into the bear stance, as a burpee does; a push-up that has not risen in
+  # 2 s tries all fours (BENCHMARKS.md, twenty-second round).
+  push_up:
+    extends: getting_up
+    description: Face down, push up onto the hands into a plank, the torso and the pelvis at 0.42 m.
+    terms:
+      face_down: {residual: "[axis_x(torso).z + 1, axis_x(pelvis).z + 1]", norm: {type: smooth_abs, a: 0.1}, weight: 30}
+      hands_down: {residual: hands_height, norm: {type: smooth_abs, a: 0.05}, weight: 20}
+      plank: {residual: plank_offset, norm: {type: smooth_abs, a: 0.05}, weight: 30}
+    transitions:
+      - to: kneel_from_back
+        when: {residual: plank_offset, norm: max_abs, below: 0.08}
+        after: 0.1
+      - {to: all_fours_from_back, after: 2.0}
+      - to: roll_over
+        when: {residual: back_down, norm: value, above: 0}
+        predict: false
 
   all_fours_from_back:
     extends: on_all_fours
@@ -556,7 +585,7 @@ classes:
       pelvis_up: {residual: pelvis_below_floor, norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
       - to: crouch_from_back
-        when: {residual: bear_stance_offset, norm: max_abs, below: 0.08}
+        when: {residual: low_bear_stance_offset, norm: max_abs, below: 0.08}
         after: 0.3
       # A bear stance that has lasted 1.5 s with the head on the ground (torso under 0.4 m; the front's stands
       # with it at 0.6 m) or the pelvis under 0.3 m has stalled or sat down: start over.

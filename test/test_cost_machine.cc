@@ -359,14 +359,22 @@ TEST_CASE("humanoid: lying hands over by the side that is down, and the back's g
   CHECK(name(step("roll_over", true, 0.12, 0, 0.5)) == "prone");
   // `prone` hands over once still face down for 0.3 s, or after 1.5 s in any case.
   CHECK(name(step("prone", true, 0.12, 0, 0.2)) == "(none)");
-  CHECK(name(step("prone", true, 0.12, 0, 0.31)) == "all_fours_from_back");
+  CHECK(name(step("prone", true, 0.12, 0, 0.31)) == "push_up");
   CHECK(event.reason.find("transition 1 of 'prone'") == 0);
   CHECK(name(step("prone", true, 0.12, 1.0, 1.0)) == "(none)");
-  CHECK(name(step("prone", true, 0.12, 1.0, 1.51)) == "all_fours_from_back");
+  CHECK(name(step("prone", true, 0.12, 1.0, 1.51)) == "push_up");
   CHECK(event.reason.find("transition 2 of 'prone'") == 0);
+  // `push_up` hands the plank (torso and pelvis within 0.08 m of 0.42 m for 0.1 s) to the bear stance; flat on
+  // the floor it tries all fours after 2 s.
+  CHECK(name(step("push_up", true, 0.42, 0, 0.05)) == "(none)");
+  CHECK(name(step("push_up", true, 0.42, 0, 0.11)) == "kneel_from_back");
+  CHECK(event.reason.find("transition 1 of 'push_up'") == 0);
+  CHECK(name(step("push_up", true, 0.12, 0, 1.99)) == "(none)");
+  CHECK(name(step("push_up", true, 0.12, 0, 2.01)) == "all_fours_from_back");
+  CHECK(event.reason.find("transition 2 of 'push_up'") == 0);
   // On the back again with the pelvis down, each pose of the back's get-up starts over; with the pelvis up (a
   // bear stance tipping back, not yet down) it does not. The front's poses have no such exit.
-  for (const char* cost : {"all_fours_from_back", "kneel_from_back", "crouch_from_back"}) {
+  for (const char* cost : {"push_up", "all_fours_from_back", "kneel_from_back", "crouch_from_back"}) {
     INFO(cost);
     CHECK(name(step(cost, false, 0.12, 0, 0.05)) == "roll_over");
     CHECK(name(step(cost, false, 0.5, 0, 0.05)) == "(none)");

@@ -210,14 +210,15 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
   }
 }
 
-TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch, and from the back through a roll-over, prone and the back's poses, starting over where it stalls",
+TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch, and from the back through a roll-over, prone, a push-up and the back's poses, starting over where it stalls",
           "[closed_loop][scenario]") {
   // With a bear stance for `kneel`, a squat for `crouch`, an iteration every 5 ms of robot time and every knot
   // differentiated, 17 of seeds 1-20 from the front stand up (seeds 1 and 3 in 2.15 and 2.64 s) and 15 are
-  // standing at 10 s (BENCHMARKS.md, seventeenth round). From the back, `roll_over`, `prone` and the poses with
-  // the pelvis off the floor, which start over at `roll_over` where they stall: 4 of seeds 1-20 stand up, 2 are
-  // standing at 10 s (twenty-first round). This pins the front's two and the back's two standing: seed 8 on its
-  // first try (up at 9.33 s), seed 13 after one start-over from a stalled bear stance (8.54 s).
+  // standing at 10 s (BENCHMARKS.md, seventeenth round). From the back, `roll_over`, `prone`, `push_up` (a plank)
+  // and the poses with the pelvis off the floor, which start over at `roll_over` where they stall: 5 of seeds 1-20
+  // stand up, 3 are standing at 10 s (twenty-second round). This pins the front's two and two of the back's
+  // three: seed 1 on its first try (up at 3.71 s), seed 14 after two start-overs from stalled bear stances
+  // (9.24 s).
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   const auto names = [&](const ScenarioOutcome& o) {
     std::vector<std::string> sequence;
@@ -236,14 +237,14 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
     check_stands(front);
     CHECK(names(front) == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
   }
-  const std::vector<std::string> back_try = {"roll_over", "prone", "all_fours_from_back", "kneel_from_back"};
-  for (unsigned seed : {8u, 13u}) {
+  const std::vector<std::string> back_try = {"roll_over", "prone", "push_up", "kneel_from_back"};
+  for (unsigned seed : {1u, 14u}) {
     const ScenarioOutcome back = Run("getup-back", seed, 10);
     INFO("back, seed " << seed << ": " << back.measure);
     check_stands(back);
     std::vector<std::string> expected = {"lying"};
-    expected.insert(expected.end(), back_try.begin(), back_try.end());
-    if (seed == 13) expected.insert(expected.end(), back_try.begin(), back_try.end());
+    const int tries = seed == 14 ? 3 : 1;
+    for (int k = 0; k < tries; k++) expected.insert(expected.end(), back_try.begin(), back_try.end());
     expected.insert(expected.end(), {"crouch_from_back", "stand"});
     CHECK(names(back) == expected);
     REQUIRE(back.switches.size() >= 2);

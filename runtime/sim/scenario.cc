@@ -148,7 +148,7 @@ std::vector<Scenario> MakeScenarios() {
 
   Scenario back;
   back.name = "getup-back";
-  back.description = "get up from lying on the back: roll over, prone, all fours, kneel, crouch, stand";
+  back.description = "get up from lying on the back: roll over, prone, push up, kneel, crouch, stand";
   back.library = "humanoid";
   back.start_cost = "lying";
   back.seconds = 10;
