@@ -538,7 +538,9 @@ classes:
       - to: push_up
         when: {residual: "[axis_x(torso).z + 1, axis_x(pelvis).z + 1, 0.3 * qvel[0:6]]", norm: max_abs, below: 0.2}
         after: 0.3
-      - {to: push_up, after: 1.5}
+      # The pose rarely meets that hand-over; after 0.7 s the push-up starts anyway (1.5 s stood 3 back seeds of
+      # 20, 0.7 s 4: BENCHMARKS.md, twenty-second round).
+      - {to: push_up, after: 0.7}
 
   # A get-up from the front starts dropped onto the hands with the legs in the air (the torso at 0.40 m, the
   # pelvis at 0.42 m, the feet at 0.45 m), so its all fours is a landing on the knees. Prone lies flat (the pelvis

@@ -357,12 +357,12 @@ TEST_CASE("humanoid: lying hands over by the side that is down, and the back's g
   CHECK(event.reason.find("transition 2 of 'lying'") == 0);
   CHECK(name(step("roll_over", false, 0.12, 0, 0.5)) == "(none)");
   CHECK(name(step("roll_over", true, 0.12, 0, 0.5)) == "prone");
-  // `prone` hands over once still face down for 0.3 s, or after 1.5 s in any case.
+  // `prone` hands over once still face down for 0.3 s, or after 0.7 s in any case.
   CHECK(name(step("prone", true, 0.12, 0, 0.2)) == "(none)");
   CHECK(name(step("prone", true, 0.12, 0, 0.31)) == "push_up");
   CHECK(event.reason.find("transition 1 of 'prone'") == 0);
-  CHECK(name(step("prone", true, 0.12, 1.0, 1.0)) == "(none)");
-  CHECK(name(step("prone", true, 0.12, 1.0, 1.51)) == "push_up");
+  CHECK(name(step("prone", true, 0.12, 1.0, 0.69)) == "(none)");
+  CHECK(name(step("prone", true, 0.12, 1.0, 0.71)) == "push_up");
   CHECK(event.reason.find("transition 2 of 'prone'") == 0);
   // `push_up` hands the plank (torso and pelvis within 0.08 m of 0.42 m for 0.1 s) to the bear stance; flat on
   // the floor it tries all fours after 2 s.

@@ -216,9 +216,9 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
   // differentiated, 17 of seeds 1-20 from the front stand up (seeds 1 and 3 in 2.15 and 2.64 s) and 15 are
   // standing at 10 s (BENCHMARKS.md, seventeenth round). From the back, `roll_over`, `prone`, `push_up` (a plank)
   // and the poses with the pelvis off the floor, which start over at `roll_over` where they stall: 5 of seeds 1-20
-  // stand up, 3 are standing at 10 s (twenty-second round). This pins the front's two and two of the back's
-  // three: seed 1 on its first try (up at 3.71 s), seed 14 after two start-overs from stalled bear stances
-  // (9.24 s).
+  // stand up, 4 are standing at 10 s (twenty-second round). This pins the front's two and two of the back's
+  // four: seed 8 on its first try (up at 4.77 s), and seed 12, which starts over once from a stalled bear stance,
+  // falls as `stand` takes over, and stands through the front's chain (9.37 s).
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   const auto names = [&](const ScenarioOutcome& o) {
     std::vector<std::string> sequence;
@@ -238,14 +238,15 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
     CHECK(names(front) == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
   }
   const std::vector<std::string> back_try = {"roll_over", "prone", "push_up", "kneel_from_back"};
-  for (unsigned seed : {1u, 14u}) {
+  for (unsigned seed : {8u, 12u}) {
     const ScenarioOutcome back = Run("getup-back", seed, 10);
     INFO("back, seed " << seed << ": " << back.measure);
     check_stands(back);
     std::vector<std::string> expected = {"lying"};
-    const int tries = seed == 14 ? 3 : 1;
+    const int tries = seed == 12 ? 2 : 1;
     for (int k = 0; k < tries; k++) expected.insert(expected.end(), back_try.begin(), back_try.end());
     expected.insert(expected.end(), {"crouch_from_back", "stand"});
+    if (seed == 12) expected.insert(expected.end(), {"lying", "all_fours", "kneel", "crouch", "stand"});
     CHECK(names(back) == expected);
     REQUIRE(back.switches.size() >= 2);
     CHECK(back.switches[1].reason.find("transition 2 of 'lying'") == 0);
