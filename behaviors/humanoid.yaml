@@ -79,6 +79,8 @@ residuals:
   # The back's get-up: the pelvis under its floor of 0.35 m (0 above it), and "on the back with the pelvis down"
   # (above 0 when the torso's forward axis points up and the pelvis is under 0.3 m).
   pelvis_below_floor: min(pos(pelvis).z - 0.35, 0)
+  # Face down: the torso's and the pelvis's forward axes down (0 when they point straight down).
+  face_down_axes: "[axis_x(torso).z + 1, axis_x(pelvis).z + 1]"
   # The hands' heights over the floor (their spheres touch it at 0.04 m).
   hands_height: "[pos(right_hand).z - 0.05, pos(left_hand).z - 0.05]"
   # A push-up plank, face down on the hands: the torso and the pelvis at 0.42 m, as a get-up from the front starts.
@@ -529,14 +531,14 @@ classes:
 
   prone:
     extends: getting_up
-    description: After a roll-over, lie still face down with the limbs straight, as a get-up from the front starts.
+    description: After a roll-over, lie still face down with the limbs straight before the push-up.
     terms:
-      face_down: {residual: "[axis_x(torso).z + 1, axis_x(pelvis).z + 1]", norm: {type: smooth_abs, a: 0.1}, weight: 30}
+      face_down: {residual: face_down_axes, norm: {type: smooth_abs, a: 0.1}, weight: 30}
       posture: {residual: "qpos[7:]", norm: {type: smooth_abs, a: 0.1}, weight: 5}
       still: {residual: "qvel[0:6]", norm: quadratic, weight: 1}
     transitions:
       - to: push_up
-        when: {residual: "[axis_x(torso).z + 1, axis_x(pelvis).z + 1, 0.3 * qvel[0:6]]", norm: max_abs, below: 0.2}
+        when: {residual: "[face_down_axes, 0.3 * qvel[0:6]]", norm: max_abs, below: 0.2}
         after: 0.3
       # The pose rarely meets that hand-over; after 0.7 s the push-up starts anyway (1.5 s stood 3 back seeds of
       # 20, 0.7 s 4: BENCHMARKS.md, twenty-second round).
@@ -551,7 +553,7 @@ classes:
     extends: getting_up
     description: Face down, push up onto the hands into a plank, the torso and the pelvis at 0.42 m.
     terms:
-      face_down: {residual: "[axis_x(torso).z + 1, axis_x(pelvis).z + 1]", norm: {type: smooth_abs, a: 0.1}, weight: 30}
+      face_down: {residual: face_down_axes, norm: {type: smooth_abs, a: 0.1}, weight: 30}
       hands_down: {residual: hands_height, norm: {type: smooth_abs, a: 0.05}, weight: 20}
       plank: {residual: plank_offset, norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
