@@ -71,10 +71,12 @@ residuals:
   # (knees down, torso at 0.55 m), from the bear stance (feet down, pelvis at 0.75 m), and from balance over
   # the feet (capture point and centre of mass).
   all_fours_offset: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08, pos(torso).z - 0.55]"
-  bear_stance_offset: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03, pos(pelvis).z - 0.75]"
+  # The soles' heights over the floor (a sole down at 0.03 m).
+  feet_height: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03]"
+  bear_stance_offset: "[feet_height, pos(pelvis).z - 0.75]"
   # From the back the bear stance hands over lower, with the pelvis at 0.57 m: its pelvis peaks at 0.54-0.62 m
   # and then it sits down (BENCHMARKS.md, twenty-second round).
-  low_bear_stance_offset: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03, pos(pelvis).z - 0.65]"
+  low_bear_stance_offset: "[feet_height, pos(pelvis).z - 0.65]"
   balance_offset: "[(capture_point - feet_midpoint).xy, 1.33 * (subtree_com(torso) - feet_midpoint).xy]"
   # The back's get-up: the pelvis under its floor of 0.35 m (0 above it), and "on the back with the pelvis down"
   # (above 0 when the torso's forward axis points up and the pelvis is under 0.3 m).
@@ -451,7 +453,7 @@ classes:
     description: Bear stance, hands and feet on the ground, pelvis up.
     terms:
       hands_down: {residual: hands_height, norm: {type: smooth_abs, a: 0.05}, weight: 20}
-      feet_down: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
+      feet_down: {residual: feet_height, norm: {type: smooth_abs, a: 0.05}, weight: 30}
       pelvis_height: {residual: pos(pelvis).z - 0.75, norm: {type: smooth_abs, a: 0.1}, weight: 40}
       feet_apart: {residual: "dot(left_foot_centre - right_foot_centre, axis_y(torso)) - 0.2", norm: {type: smooth_abs, a: 0.05}, weight: 10}
 
@@ -460,7 +462,7 @@ classes:
     abstract: true
     description: Squat, feet down, centre of mass over them, torso upright.
     terms:
-      feet_down: {residual: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
+      feet_down: {residual: feet_height, norm: {type: smooth_abs, a: 0.05}, weight: 30}
       capture_over_feet: {residual: (capture_point - feet_midpoint).xy, norm: {type: smooth_abs, a: 0.05}, weight: 40}
       torso_upright: {residual: "axis_z(torso) - [0, 0, 1]", norm: {type: smooth_abs, a: 0.1}, weight: 20}
       torso_height: {residual: pos(torso).z - 0.9, norm: {type: smooth_abs, a: 0.1}, weight: 30}
