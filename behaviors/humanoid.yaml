@@ -5,8 +5,8 @@
 #     single_support (V-B.2) .. l_stance <-> r_stance (the in-place shuffle, every 800 ms)
 #       walking (V-B.3) ....... walk -> left_stance -> right_step -> right_stance -> left_step -> left_stance ...
 #                                 a stance near the goal -> halt -> stand
-#     getting_up (V-C.1) ...... poses on_the_ground, on_all_fours, bear_stance, squat; costs from the front:
-#                                 lying (face down) -> all_fours -> kneel (bear stance) -> crouch (squat) -> stand
+#     getting_up (V-C.1) ...... poses on_the_ground, on_all_fours, bear_stance, fold, squat; costs from the front:
+#                                 lying (face down) -> all_fours -> kneel (bear stance) -> crouch (fold) -> stand
 #                               from the back (the poses with the pelvis off the floor):
 #                                 lying (on the back) -> roll_over -> prone -> push_up (a plank)
 #                                 -> kneel_from_back -> crouch_from_back -> stand; a push-up that does not rise
@@ -445,8 +445,8 @@ classes:
   # The seed's kneel and crouch, as this robot manages them. Kneeling upright (torso over the knees at 0.8 m) it
   # toppled sideways or stalled on its knees, and from there no plan brought the feet under it (BENCHMARKS.md,
   # third to sixth rounds). So the kneel is a bear stance, hands and feet down with the pelvis up, which it
-  # reaches from all fours within 0.5 s from the front, and the crouch a squat that rises from it with the
-  # capture point over the feet.
+  # reaches from all fours within 0.5 s from the front, and the crouch brings the capture point over the feet
+  # from it: from the front a fold, from the back a squat.
   bear_stance:
     extends: getting_up
     abstract: true
@@ -457,13 +457,34 @@ classes:
       pelvis_height: {residual: pos(pelvis).z - 0.75, norm: {type: smooth_abs, a: 0.1}, weight: 40}
       feet_apart: {residual: "dot(left_foot_centre - right_foot_centre, axis_y(torso)) - 0.2", norm: {type: smooth_abs, a: 0.05}, weight: 10}
 
-  squat:
+  over_the_feet:
     extends: getting_up
     abstract: true
-    description: Squat, feet down, centre of mass over them, torso upright.
+    description: Feet down, the centre of mass over them.
     terms:
       feet_down: {residual: feet_height, norm: {type: smooth_abs, a: 0.05}, weight: 30}
       capture_over_feet: {residual: (capture_point - feet_midpoint).xy, norm: {type: smooth_abs, a: 0.05}, weight: 40}
+
+  # From the front's bear stance the centre of mass is 0.2-0.3 m ahead of the feet. A squat (the torso upright at
+  # 0.9 m) raised the torso before the weight was over the feet and dropped into a kneel, sitting on the heels
+  # with the shins down and the knees bent 2.0-2.8 rad, from which it did not rise (seeds 5, 12, 18 stayed there
+  # to 10 s). The fold keeps the pelvis up as the bear stance had it and lets the torso hang until the weight is
+  # over the feet; `stand` then rises from it (BENCHMARKS.md, twenty-third round).
+  fold:
+    extends: over_the_feet
+    abstract: true
+    description: Fold, feet down, centre of mass over them, the pelvis up at 0.75 m, the torso free to hang.
+    terms:
+      torso_upright: {residual: "axis_z(torso) - [0, 0, 1]", norm: {type: smooth_abs, a: 0.1}, weight: 5}
+      pelvis_height: {residual: pos(pelvis).z - 0.75, norm: {type: smooth_abs, a: 0.1}, weight: 40}
+
+  # The back's bear stance, raised from a plank, ends with the feet split 0.6-0.8 m; a fold rose from it and fell
+  # in `stand` at both seeds tried (BENCHMARKS.md, twenty-third round), so the back keeps the squat.
+  squat:
+    extends: over_the_feet
+    abstract: true
+    description: Squat, feet down, centre of mass over them, torso upright.
+    terms:
       torso_upright: {residual: "axis_z(torso) - [0, 0, 1]", norm: {type: smooth_abs, a: 0.1}, weight: 20}
       torso_height: {residual: pos(torso).z - 0.9, norm: {type: smooth_abs, a: 0.1}, weight: 30}
 
@@ -486,10 +507,10 @@ classes:
       - to: roll_over
         when: {residual: axis_x(torso).z, norm: value, above: 0.5}
 
-  # The get-up from the front. The plan under `crouch` sees the switch to `stand` coming, so the whole squat
+  # The get-up from the front. The plan under `crouch` sees the switch to `stand` coming, so the whole fold
   # depends on what that hand-over asks: `stand` takes over only with the centre of mass within 6 cm of the feet
   # as well as the capture point (on the capture point alone it took a robot whose centre of mass was still ahead
-  # of its feet, and it fell forward). It does not look at the torso's height: a squat that sat down meets it, and
+  # of its feet, and it fell forward). It does not look at the torso's height: a squat that sat down met it, and
   # `stand`'s fall exit then starts the get-up again at `lying`. Asking the torso above 0.77 m as well cost the
   # front 4 of 16 seeds (BENCHMARKS.md, eighteenth round). The get-up scenarios plan an iteration every 5 ms of
   # robot time for this (sixteenth round), every knot differentiated (seventeenth round).
@@ -510,8 +531,8 @@ classes:
         after: 0.3
 
   crouch:
-    extends: squat
-    description: Squat, feet down, centre of mass over them, torso upright (from the front).
+    extends: fold
+    description: Fold, feet down, centre of mass over them, the pelvis up (from the front).
     transitions:
       - to: stand
         when: {residual: balance_offset, norm: max_abs, below: 0.08}

@@ -4,7 +4,7 @@
 // shuffle: 6 alternating single-support phases in 6 s; shuffle-turn: 40 degrees toward a target 90 degrees to
 // the side at two of six seeds; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within
 // 0.3 m, at 0.4 m/s; get-up: standing within 10 s from the front, the roll-over and the bear stance from the back,
-// which stands at 1 of 20 seeds), at two seeds each; the shuffle's costs alternate every 800 ms through the cost
+// which stands at 4 of 20 seeds), at two seeds each; the shuffle's costs alternate every 800 ms through the cost
 // machine.
 #include <string>
 
@@ -212,9 +212,9 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
 
 TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch, and from the back through a roll-over, prone, a push-up and the back's poses, starting over where it stalls",
           "[closed_loop][scenario]") {
-  // With a bear stance for `kneel`, a squat for `crouch`, an iteration every 5 ms of robot time and every knot
-  // differentiated, 17 of seeds 1-20 from the front stand up (seeds 1 and 3 in 2.15 and 2.64 s) and 15 are
-  // standing at 10 s (BENCHMARKS.md, seventeenth round). From the back, `roll_over`, `prone`, `push_up` (a plank)
+  // With a bear stance for `kneel`, a fold for `crouch`, an iteration every 5 ms of robot time and every knot
+  // differentiated, 18 of seeds 1-20 from the front stand up (seeds 1 and 5 in 1.78 and 1.98 s) and 15 are
+  // standing at 10 s (BENCHMARKS.md, twenty-third round). From the back, `roll_over`, `prone`, `push_up` (a plank)
   // and the poses with the pelvis off the floor, which start over at `roll_over` where they stall: 5 of seeds 1-20
   // stand up, 4 are standing at 10 s (twenty-second round). This pins the front's two and two of the back's
   // four: seed 8 on its first try (up at 4.77 s), and seed 12, which starts over once from a stalled bear stance,
@@ -231,7 +231,7 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
     CHECK(Field(o.measure, "time_to_stand_s") < 10);
     CHECK(o.measure.find("\"standing_at_end\":true") != std::string::npos);
   };
-  for (unsigned seed : {1u, 3u}) {
+  for (unsigned seed : {1u, 5u}) {
     const ScenarioOutcome front = Run("getup-front", seed, 10);
     INFO("front, seed " << seed << ": " << front.measure);
     check_stands(front);
