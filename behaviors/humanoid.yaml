@@ -144,6 +144,11 @@ classes:
     extends: common
     abstract: true
     description: What every cost on its feet shares (V-B).
+    # Balance on the feet is planned in 10 ms dynamics substeps (the knot intervals run to 36 ms). The scenarios
+    # on their feet set this for the whole planner; the get-ups plan their poses on the ground in whole
+    # intervals, which they need, and their `stand` took the coarse dynamics along: 3 of the front's 18 robots
+    # that rose walked off and fell in it (BENCHMARKS.md, twenty-fourth round).
+    planning: {max_substep: 0.01}
     terms:
       stand_upright:
         residual: "[axis_z(torso) - [0, 0, 1], axis_z(right_foot) - [0, 0, 1], axis_z(left_foot) - [0, 0, 1]]"

@@ -213,6 +213,8 @@ class Compilation {
   void CompileCost(const FlatCost& flat) {
     CompiledCost cost;
     cost.name = flat.name;
+    cost.max_substep = flat.max_substep;
+    cost.max_substep_origin = flat.max_substep_origin;
     for (const FlatTerm& f : flat.terms) {
       const TermSpec& t = f.term;
       if (!t.residual.present || !t.norm.present || !t.weight.present) continue;  // reported by the loader

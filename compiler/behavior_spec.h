@@ -76,6 +76,9 @@ struct ClassSpec {
   NamedReference extends;  ///< empty name: no parent
   bool abstract = false;
   bool entry = false;  ///< a cost runs start in (operator, scenario): no warning when no transition reaches it
+  /// `planning: {max_substep: SECONDS}`: the longest dynamics substep the planner's rollouts take in an
+  /// iteration that starts in this cost; 0 when the class does not say (it inherits its parent's).
+  double max_substep = 0;
   std::vector<TermSpec> terms;
   std::vector<TermSpec> overrides;
   std::vector<NamedReference> removes;

@@ -105,6 +105,10 @@ class Resolver {
     for (const TransitionSpec& t : c.transitions) transitions.push_back({t, c.name});
     transitions.insert(transitions.end(), flat.transitions.begin(), flat.transitions.end());
     flat.transitions = transitions;
+    if (c.max_substep > 0) {
+      flat.max_substep = c.max_substep;
+      flat.max_substep_origin = c.name;
+    }
     flat_[i] = flat;
     state_[i] = kDone;
     return true;

@@ -27,6 +27,8 @@ struct FlatCost {
   SourceLocation location;
   std::vector<FlatTerm> terms;
   std::vector<FlatTransition> transitions;
+  double max_substep = 0;          ///< the nearest class's `planning: {max_substep}`; 0 when none says
+  std::string max_substep_origin;  ///< the class that said it
 };
 
 /// Flattens every concrete class of `spec`. Reports missing parents, cycles, overrides and removals of terms

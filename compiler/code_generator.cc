@@ -618,6 +618,7 @@ class Generator {
     }
     for (const CompiledCost& c : b_.costs) {
       out_ += "  {\n    hmpc::CostDefinition cost;\n    cost.name = " + Quote(c.name) + ";\n";
+      if (c.max_substep > 0) out_ += "    cost.max_substep = " + Number(c.max_substep) + ";  // " + c.max_substep_origin + "\n";
       for (const CompiledTerm& t : c.terms) {
         const TermDefinition& d = t.definition;
         out_ += "    cost.terms.push_back({" + Quote(d.name) + ", " + Int(d.residual_offset) + ", " + Int(d.dim) +

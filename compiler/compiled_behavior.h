@@ -43,6 +43,8 @@ struct CompiledTransition {
 
 struct CompiledCost {
   std::string name;
+  double max_substep = 0;          ///< CostDefinition::max_substep
+  std::string max_substep_origin;  ///< the class that declared it
   std::vector<CompiledTerm> terms;
   std::vector<CompiledTransition> transitions;
   std::vector<bool> uses_slot;  ///< per slot

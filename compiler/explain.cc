@@ -62,7 +62,12 @@ std::string ExplainCostText(const CompiledBehavior& b, int index) {
   int rows = 0;
   for (const CompiledTerm& t : cost.terms) rows += t.definition.dim;
   out += FormatNumber(static_cast<double>(cost.terms.size())) + " terms, " + FormatNumber(rows) + " residual rows (of " +
-         FormatNumber(b.residual_dim) + " in the library)\n\n";
+         FormatNumber(b.residual_dim) + " in the library)\n";
+  if (cost.max_substep > 0) {
+    out += "planned with dynamics substeps of at most " + FormatNumber(cost.max_substep) + " s  (from " +
+           cost.max_substep_origin + ")\n";
+  }
+  out += "\n";
   size_t name_width = 4, origin_width = 4, norm_width = 4;
   for (const CompiledTerm& t : cost.terms) {
     name_width = std::max(name_width, t.definition.name.size());
@@ -139,6 +144,8 @@ std::string ExplainCostJson(const CompiledBehavior& b, int index) {
       .Add("file", b.source)
       .Add("robot", b.robot)
       .Add("content_hash", b.content_hash)
+      .Add("max_substep_s", cost.max_substep)
+      .Add("max_substep_origin", cost.max_substep_origin)
       .AddRaw("terms", terms)
       .AddRaw("transitions", transitions);
   return o.str();

@@ -355,6 +355,23 @@ class SpecReader {
     r.Finish();
   }
 
+  // How finely the planner must integrate the dynamics in this cost (spec/behavior.md, "Planning").
+  void ReadPlanning(const YAML::Node& node, const std::string& what, ClassSpec* c) {
+    MappingReader r(source_, node, what + " planning", d_);
+    if (!r.ok()) return;
+    const YAML::Node substep = r.Required("max_substep");
+    double value = 0;
+    if (substep.IsDefined() && ReadNumber(source_, substep, what + " planning max_substep", d_, &value)) {
+      if (!(value > 0 && value <= 0.1)) {
+        d_->Error(source_.Where(substep), what + " planning max_substep: expected seconds in (0, 0.1], found " +
+                                              substep.Scalar());
+      } else {
+        c->max_substep = value;
+      }
+    }
+    r.Finish();
+  }
+
   void ReadClasses(const YAML::Node& node, BehaviorSpec* spec) {
     ForEachNamed(node, "classes", [&](const std::string& name, const SourceLocation& where, const YAML::Node& value) {
       ClassSpec c;
@@ -390,6 +407,8 @@ class SpecReader {
       }
       const YAML::Node transitions = r.Optional("transitions");
       if (transitions.IsDefined()) ReadTransitions(transitions, name, &c.transitions);
+      const YAML::Node planning = r.Optional("planning");
+      if (planning.IsDefined()) ReadPlanning(planning, what, &c);
       r.Finish();
       spec->classes.push_back(c);
     });

@@ -101,6 +101,12 @@ std::vector<ErrorCase> Cases() {
        "      - {to: stand, after: 1, enabled_by: height}\n  stand:\n    extends: base\n    terms:\n" + ok_term +
        "  other:\n    extends: base\n    entry: true\n    terms:\n      effort: {residual: ctrl, norm: quadratic, weight: 1}\n",
        7, "height", "enabled_by: 'height' is not a term of cost 'other'"},
+      {"planning substep out of range", h + stand_class + ok_term + "    planning: {max_substep: 0.5}\n", 7, "0.5",
+       "class 'stand' planning max_substep: expected seconds in (0, 0.1], found 0.5"},
+      {"planning without its substep", h + stand_class + ok_term + "    planning: {}\n", 7, "{}",
+       "missing required key 'max_substep'"},
+      {"unknown planning key", h + stand_class + ok_term + "    planning: {max_substep: 0.01, sweeps: 3}\n", 7, "sweeps",
+       "unknown key 'sweeps'"},
       {"transition without condition", h + stand_class + ok_term + "    transitions:\n      - {to: stand}\n", 8, "{to",
        "needs 'when' (a condition), 'after' (seconds in the cost), or both"},
       {"threshold given twice", h + stand_class + ok_term +

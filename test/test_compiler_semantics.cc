@@ -126,6 +126,44 @@ TEST_CASE("inheritance: overrides, removals and additions over several levels", 
   CHECK(text.find("1. to 'other' when value(time_in_cost) above 0.5") != std::string::npos);
 }
 
+TEST_CASE("planning: a class's max_substep reaches the costs below it, the nearest class's winning", "[compiler]") {
+  const test::CompileResult r = test::CompileSpec(
+      "robot: humanoid/humanoid.xml\n"
+      "default_cost: fine\n"
+      "classes:\n"
+      "  root:\n"
+      "    abstract: true\n"
+      "    planning: {max_substep: 0.02}\n"
+      "    terms:\n"
+      "      torque: {residual: ctrl, norm: quadratic, weight: 1}\n"
+      "  coarse:\n"
+      "    extends: root\n"
+      "  fine:\n"
+      "    extends: root\n"
+      "    planning: {max_substep: 0.005}\n"
+      "  finer:\n"
+      "    extends: fine\n"
+      "  free:\n"
+      "    terms:\n"
+      "      torque: {residual: ctrl, norm: quadratic, weight: 1}\n");
+  INFO(r.text());
+  REQUIRE(r.ok);
+  CHECK(Cost(r.behavior, "coarse").max_substep == 0.02);
+  CHECK(Cost(r.behavior, "coarse").max_substep_origin == "root");
+  CHECK(Cost(r.behavior, "fine").max_substep == 0.005);
+  CHECK(Cost(r.behavior, "finer").max_substep == 0.005);
+  CHECK(Cost(r.behavior, "finer").max_substep_origin == "fine");
+  CHECK(Cost(r.behavior, "free").max_substep == 0);
+  // The generated library carries it; explain says it and where it comes from.
+  const std::string source = compiler::GenerateBehaviorSource(r.behavior);
+  CHECK(source.find("cost.max_substep = 0.005;  // fine") != std::string::npos);
+  int finer = 0;
+  while (r.behavior.costs[finer].name != "finer") finer++;
+  CHECK(compiler::ExplainCostText(r.behavior, finer).find("substeps of at most 0.005 s  (from fine)") !=
+        std::string::npos);
+  CHECK(compiler::ExplainCostJson(r.behavior, finer).find("\"max_substep_s\":0.005,\"max_substep_origin\":\"fine\"") != std::string::npos);
+}
+
 TEST_CASE("expressions have the dimensions the compiler computes", "[compiler]") {
   struct Case {
     const char* expression;

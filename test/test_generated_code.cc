@@ -324,6 +324,14 @@ TEST_CASE("a behavior compiled to a shared library equals the compiled-in one", 
     CHECK(&shared != &builtin);
     CHECK(shared.residual != builtin.residual);
     REQUIRE(shared.residual_dim == builtin.residual_dim);
+    REQUIRE(shared.costs.size() == builtin.costs.size());
+    for (size_t c = 0; c < builtin.costs.size(); c++) CHECK(shared.costs[c].max_substep == builtin.costs[c].max_substep);
+    if (name == std::string("humanoid")) {
+      // `upright` asks its costs planned in 10 ms substeps; the get-up's poses on the ground keep the planner's.
+      CHECK(builtin.costs[builtin.CostIndex("stand")].max_substep == 0.01);
+      CHECK(builtin.costs[builtin.CostIndex("left_step")].max_substep == 0.01);
+      CHECK(builtin.costs[builtin.CostIndex("crouch")].max_substep == 0);
+    }
 
     UniqueModel m1 = test::LibraryPlanningModel(builtin);
     UniqueModel m2 = test::LibraryPlanningModel(shared);

@@ -18,6 +18,8 @@ struct OfflineResult {
   int sweeps;                // over all iterations
   int line_search_rollouts;  // over all iterations
   bool rollouts_as_batched;  // every iteration rolled out what line_search_batch allows (see the test below)
+  double max_substep;        // the last iteration's IterationReport::max_substep
+  std::vector<double> feedback;  // the last policy's gains
 };
 
 // The IlqgOptions a test changes from these problems' defaults.
@@ -27,6 +29,7 @@ struct Settings {
   int sweeps = 1;
   int line_search_batch = 0;
   int threads = 2;
+  int cost = 0;  // the cost every iteration starts in
 };
 
 // Iterates from (qpos0, qvel0) until `iterations`; a small initial velocity breaks the symmetry of hanging still.
@@ -63,7 +66,7 @@ OfflineResult Optimize(const char* xml, const BehaviorLibrary& library, const st
   state.Allocate(model.get());
   state.qpos = qpos0;
   state.qvel = qvel0;
-  const CostSnapshot snapshot = test::DefaultSnapshot(library, 0);
+  const CostSnapshot snapshot = test::DefaultSnapshot(library, settings.cost);
   OfflineResult result{};
   result.rollouts_as_batched = true;
   const int steps = static_cast<int>(options.line_search.size());
@@ -73,6 +76,7 @@ OfflineResult Optimize(const char* xml, const BehaviorLibrary& library, const st
     if (i == 0) result.first_cost = report.cost_before;
     result.improved += report.improved;
     result.final_cost = report.cost_after;
+    result.max_substep = report.max_substep;
     result.sweeps += report.sweeps;
     result.line_search_rollouts += report.line_search_rollouts;
     // The first sweep rolls out whole batches until one has an acceptable step (all of them at most); every
@@ -85,6 +89,7 @@ OfflineResult Optimize(const char* xml, const BehaviorLibrary& library, const st
   const int T = tr.knots;
   result.final_qpos.assign(tr.qpos.begin() + (T - 1) * tr.nq, tr.qpos.begin() + T * tr.nq);
   result.final_qvel.assign(tr.qvel.begin() + (T - 1) * tr.nv, tr.qvel.begin() + T * tr.nv);
+  result.feedback = planner->policy().feedback;
   return result;
 }
 
@@ -104,6 +109,34 @@ TEST_CASE("iLQG with substeps and composed Jacobians swings the pendulum up too"
   CHECK(std::fabs(std::remainder(r.final_qpos[0], 2 * M_PI)) > M_PI - 0.05);
   CHECK(std::fabs(r.final_qvel[0]) < 0.2);
   CHECK(r.final_cost < 0.6 * r.first_cost);
+}
+
+TEST_CASE("iLQG: a cost's own max_substep plans as the planner's would, the shorter of the two winning", "[ilqg][substep]") {
+  // The pendulum's cost 0 asks for 5 ms substeps, cost 1 for none; 0.02 s knot intervals, 30 iterations each.
+  BehaviorLibrary library = test::PendulumLibrary();
+  library.costs[0].max_substep = 0.005;
+  auto run = [&](const BehaviorLibrary& l, double planner_substep, int cost) {
+    Settings settings;
+    settings.max_substep = planner_substep;
+    settings.cost = cost;
+    return Optimize(test::kPendulumXml, l, {0.0}, {0.1}, 51, 1.0, 30, settings);
+  };
+  auto same = [](const OfflineResult& a, const OfflineResult& b) {
+    return a.final_cost == b.final_cost && a.final_qpos == b.final_qpos && a.feedback == b.feedback;
+  };
+  // In cost 0 the planner without a bound of its own plans exactly as one bounded at 5 ms.
+  const OfflineResult own = run(library, 0, 0);
+  CHECK(own.max_substep == 0.005);
+  CHECK(same(own, run(test::PendulumLibrary(), 0.005, 0)));
+  CHECK_FALSE(same(own, run(test::PendulumLibrary(), 0, 0)));
+  // In cost 1, as the planner without substeps.
+  const OfflineResult other = run(library, 0, 1);
+  CHECK(other.max_substep == 0);
+  CHECK(same(other, run(test::PendulumLibrary(), 0, 1)));
+  // Both bounds set: the shorter.
+  CHECK(run(library, 0.004, 0).max_substep == 0.004);
+  CHECK(same(run(library, 0.01, 0), own));
+  CHECK(run(library, 0.01, 1).max_substep == 0.01);
 }
 
 TEST_CASE("iLQG: later sweeps of an iteration only lower the cost its first sweep reached", "[ilqg]") {

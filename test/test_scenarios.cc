@@ -3,9 +3,9 @@
 // reach-far within 2 cm after stepping toward a target out of reach; the
 // shuffle: 6 alternating single-support phases in 6 s; shuffle-turn: 40 degrees toward a target 90 degrees to
 // the side at two of six seeds; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within
-// 0.3 m, at 0.4 m/s; get-up: standing within 10 s from the front, the roll-over and the bear stance from the back,
-// which stands at 4 of 20 seeds), at two seeds each; the shuffle's costs alternate every 800 ms through the cost
-// machine.
+// 0.3 m, at 0.4 m/s; get-up: standing within 10 s and still at the end, from the front and from the back, which
+// stand at 18 and 5 of 20 seeds), at two seeds each or more; the shuffle's costs alternate every 800 ms through the
+// cost machine.
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -210,15 +210,15 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
   }
 }
 
-TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch, and from the back through a roll-over, prone, a push-up and the back's poses, starting over where it stalls",
+TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch, and from the back through a roll-over, prone, a push-up and the back's poses",
           "[closed_loop][scenario]") {
-  // With a bear stance for `kneel`, a fold for `crouch`, an iteration every 5 ms of robot time and every knot
-  // differentiated, 18 of seeds 1-20 from the front stand up (seeds 1 and 5 in 1.78 and 1.98 s) and 15 are
-  // standing at 10 s (BENCHMARKS.md, twenty-third round). From the back, `roll_over`, `prone`, `push_up` (a plank)
-  // and the poses with the pelvis off the floor, which start over at `roll_over` where they stall: 5 of seeds 1-20
-  // stand up, 4 are standing at 10 s (twenty-second round). This pins the front's two and two of the back's
-  // four: seed 8 on its first try (up at 4.77 s), and seed 12, which starts over once from a stalled bear stance,
-  // falls as `stand` takes over, and stands through the front's chain (9.37 s).
+  // With a bear stance for `kneel`, a fold for `crouch`, an iteration every 5 ms of robot time, every knot
+  // differentiated, and `stand` planned in 10 ms substeps (upright's `planning`), 18 of seeds 1-20 from the front
+  // stand up and are standing at 10 s; from the back 5 (BENCHMARKS.md, twenty-fourth round). This pins three of
+  // the front's (1 and 5 in 1.78 and 1.98 s; 8, which stood at 2.08 s and walked off and fell while `stand` was
+  // planned in whole knot intervals) and two of the back's, each on its first try (7 at 2.95 s, 8 at 4.74 s).
+  // Starting over where the back's get-up stalls is pinned by the cost machine's tests: no back seed of 1-20
+  // that starts over stands within 10 s.
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   const auto names = [&](const ScenarioOutcome& o) {
     std::vector<std::string> sequence;
@@ -231,23 +231,18 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
     CHECK(Field(o.measure, "time_to_stand_s") < 10);
     CHECK(o.measure.find("\"standing_at_end\":true") != std::string::npos);
   };
-  for (unsigned seed : {1u, 5u}) {
+  for (unsigned seed : {1u, 5u, 8u}) {
     const ScenarioOutcome front = Run("getup-front", seed, 10);
     INFO("front, seed " << seed << ": " << front.measure);
     check_stands(front);
     CHECK(names(front) == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
   }
-  const std::vector<std::string> back_try = {"roll_over", "prone", "push_up", "kneel_from_back"};
-  for (unsigned seed : {8u, 12u}) {
+  for (unsigned seed : {7u, 8u}) {
     const ScenarioOutcome back = Run("getup-back", seed, 10);
     INFO("back, seed " << seed << ": " << back.measure);
     check_stands(back);
-    std::vector<std::string> expected = {"lying"};
-    const int tries = seed == 12 ? 2 : 1;
-    for (int k = 0; k < tries; k++) expected.insert(expected.end(), back_try.begin(), back_try.end());
-    expected.insert(expected.end(), {"crouch_from_back", "stand"});
-    if (seed == 12) expected.insert(expected.end(), {"lying", "all_fours", "kneel", "crouch", "stand"});
-    CHECK(names(back) == expected);
+    CHECK(names(back) == std::vector<std::string>{"lying", "roll_over", "prone", "push_up", "kneel_from_back",
+                                                  "crouch_from_back", "stand"});
     REQUIRE(back.switches.size() >= 2);
     CHECK(back.switches[1].reason.find("transition 2 of 'lying'") == 0);
   }

@@ -109,7 +109,7 @@ void MpcAgent::ReportPolicyLag(double lag) {
   lag_count_.store(slot + 1, std::memory_order_release);
 }
 
-void MpcAgent::PredictState(const State& from, double start_time, State* out) {
+void MpcAgent::PredictState(const State& from, double start_time, int cost, State* out) {
   const LinearFeedbackPolicy& policy = planner_->policy();
   *out = from;  // equal sizes: no allocation
   // The lead from the two times, so that a replay given the logged start time steps exactly as the planner did.
@@ -117,7 +117,8 @@ void MpcAgent::PredictState(const State& from, double start_time, State* out) {
   if (!(lead > 0) || policy.knots == 0) return;
   // The robot runs the newest policy until the next one arrives; roll it out in the planning model's steps.
   const IlqgOptions& options = planner_->options();
-  const double longest = options.max_substep > 0 ? options.max_substep : options.schedule.first_step;
+  const double substep = planner_->MaxSubstep(cost);
+  const double longest = substep > 0 ? substep : options.schedule.first_step;
   const int steps = std::max(1, static_cast<int>(std::ceil(lead / longest - 1e-9)));
   mjModel* m = predict_model_.get();
   mjData* d = predict_data_.get();
@@ -170,7 +171,7 @@ bool MpcAgent::PlanIterationStartingAt(std::optional<double> start_time) {
     snapshot.cost_entered_time = cost_state_.entered_time;
   }
   // The estimate's time is known only now, after the fetch.
-  PredictState(state, start_time ? *start_time : state.time + PlanAhead(), &predicted_state_);
+  PredictState(state, start_time ? *start_time : state.time + PlanAhead(), snapshot.cost_index, &predicted_state_);
   IterationRecord record;
   record.report = planner_->Iterate(predicted_state_, snapshot);
   record.plan_time = state.time;

@@ -106,7 +106,8 @@ class MpcAgent {
   void ApplyCommands(double time, bool transition_fired);
   // Plans from the estimate predicted up to start_time, or by PlanAhead() past the estimate's time without one.
   bool PlanIterationStartingAt(std::optional<double> start_time);
-  void PredictState(const State& from, double start_time, State* out);
+  // Rolls `from` forward to start_time under the newest policy, in the substeps of an iteration in `cost`.
+  void PredictState(const State& from, double start_time, int cost, State* out);
   CommandResult Apply(const AgentCommand& command, double time);
 
   const mjModel* model_;

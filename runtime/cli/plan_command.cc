@@ -190,6 +190,8 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
   std::printf("hmpc plan: behaviors %s (hash %s), scenario %s, %d threads, %d knots over %g s, %s\n",
               library.name.c_str(), library.content_hash.c_str(), scenario->name.c_str(), agent.planner().threads(),
               po.schedule.knots, po.schedule.horizon, DescribeTuning(po).c_str());
+  const std::string cost_substeps = DescribeCostSubsteps(agent.planner(), library);
+  if (!cost_substeps.empty()) std::printf("hmpc plan: costs with a substep of their own: %s\n", cost_substeps.c_str());
   std::fflush(stdout);
 
   // Per-term costs at the planned-from state, from the library's residual function on a data of our own.

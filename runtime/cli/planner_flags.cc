@@ -1,6 +1,7 @@
 #include "runtime/cli/planner_flags.h"
 
 #include <cstdio>
+#include <map>
 
 #include "runtime/planner/ilqg/option_ranges.h"
 
@@ -91,6 +92,23 @@ std::string DescribeTuning(const IlqgOptions& options) {
                 options.fd_stride, options.sweeps, options.line_search_batch,
                 options.predict_transitions ? "on" : "off", options.plan_ahead ? "on" : "off");
   return line;
+}
+
+std::string DescribeCostSubsteps(const IlqgPlanner& planner, const BehaviorLibrary& library) {
+  std::map<double, std::string> by_substep;
+  for (size_t c = 0; c < library.costs.size(); c++) {
+    const double substep = planner.MaxSubstep(static_cast<int>(c));
+    if (substep == planner.options().max_substep) continue;
+    std::string& names = by_substep[substep];
+    names += (names.empty() ? "" : ", ") + library.costs[c].name;
+  }
+  std::string out;
+  for (const auto& [substep, names] : by_substep) {
+    char value[32];
+    std::snprintf(value, sizeof(value), "%g s", substep);
+    out += (out.empty() ? "" : "; ") + std::string(value) + " in " + names;
+  }
+  return out;
 }
 
 }  // namespace hmpc

@@ -38,6 +38,10 @@ class PlannerFlagValues {
 /// interval).
 std::string DescribeTuning(const IlqgOptions& options);
 
+/// The costs whose iterations integrate in other substeps than the planner's own (a cost's `planning:
+/// {max_substep}`), by substep: "0.01 s in stand, walk, halt"; empty when there are none.
+std::string DescribeCostSubsteps(const IlqgPlanner& planner, const BehaviorLibrary& library);
+
 /// The flags PlannerFlagValues takes: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps,
 /// --ls-batch, --no-predict, --no-plan-ahead.
 const std::vector<std::string>& PlannerFlags();

@@ -193,6 +193,10 @@ int RunCommand(const std::vector<std::string>& args) {
   } else {
     std::fprintf(out, "\n");
   }
+  const std::string cost_substeps = DescribeCostSubsteps(system->agent->planner(), library);
+  if (!cost_substeps.empty()) {
+    std::fprintf(out, "hmpc run %s: costs with a substep of their own: %s\n", scenario.c_str(), cost_substeps.c_str());
+  }
   for (const Push& p : pushes) {
     const double n = std::hypot(p.dx, p.dy);
     std::fprintf(out, "  push scheduled: %.0f N for %.2f s at t=%.2f s toward (%.2f, %.2f)\n", p.force, p.duration,

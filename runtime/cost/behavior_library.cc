@@ -43,6 +43,11 @@ bool BehaviorLibrary::Validate(std::string* why) const {
     return false;
   }
   for (const CostDefinition& cost : costs) {
+    if (!(cost.max_substep >= 0 && cost.max_substep <= 0.1)) {
+      *why = "cost '" + cost.name + "': max_substep " + std::to_string(cost.max_substep) +
+             " is outside [0, 0.1] seconds";
+      return false;
+    }
     for (const TermDefinition& term : cost.terms) {
       const std::string where = "cost '" + cost.name + "', term '" + term.name + "': ";
       if (term.dim <= 0 || term.residual_offset < 0 || term.residual_offset + term.dim > residual_dim) {

@@ -66,6 +66,9 @@ struct CostDefinition {
   std::string name;
   std::vector<TermDefinition> terms;
   std::vector<TransitionDefinition> transitions;
+  /// The longest dynamics substep of the planner's rollouts in an iteration that starts in this cost (spec:
+  /// `planning: {max_substep}`), where it is shorter than the planner's own; 0: the planner's own.
+  double max_substep = 0;
 };
 
 /// A named run-time parameter (a target, a height) stored in a slice of the parameter vector.
@@ -119,7 +122,7 @@ using AlterationFunction = void (*)(const mjModel* m, mjData* d, const ResidualC
 
 /// Bumped whenever BehaviorLibrary or the function signatures change, so that a shared library compiled
 /// against another layout is refused rather than misread.
-constexpr int kBehaviorAbiVersion = 3;
+constexpr int kBehaviorAbiVersion = 4;
 
 /// A set of costs over one residual vector and one parameter vector, for one robot model.
 struct BehaviorLibrary {

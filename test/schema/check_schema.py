@@ -36,6 +36,8 @@ invalid = {
     "term without residual": HEADER + "classes:\n  stand:\n    terms:\n      h: {norm: quadratic, weight: 1}\n",
     "unknown class key": HEADER + "classes:\n  stand:\n    extend: base\n    terms:\n" + TERM,
     "override of the residual": HEADER + "classes:\n  stand:\n    override:\n      h: {residual: qvel}\n",
+    "planning substep out of range": HEADER + "classes:\n  stand:\n    planning: {max_substep: 0.5}\n    terms:\n" + TERM,
+    "planning without its substep": HEADER + "classes:\n  stand:\n    planning: {}\n    terms:\n" + TERM,
     "transition without condition": HEADER + "classes:\n  stand:\n    terms:\n" + TERM + "    transitions:\n      - {to: stand}\n",
     "both thresholds": HEADER + "classes:\n  stand:\n    terms:\n" + TERM +
         "    transitions:\n      - {to: stand, when: {residual: time, below: 1, above: 2}}\n",

@@ -105,11 +105,20 @@ IlqgPlanner::IlqgPlanner(const mjModel* model, const BehaviorLibrary& library, c
   }
   std::string unused;
   KnotSteps(options.schedule, &steps_, &unused);
-  for (double h : steps_) {
-    const int n = options.max_substep > 0 ? std::max(1, static_cast<int>(std::ceil(h / options.max_substep - 1e-9))) : 1;
-    substeps_.push_back(n);
-    substep_.push_back(h / n);
+  for (const CostDefinition& cost : library.costs) {
+    const double own = cost.max_substep, planner = options.max_substep;
+    const double longest = own > 0 && planner > 0 ? std::min(own, planner) : std::max(own, planner);
+    max_substep_.push_back(longest);
+    substeps_by_cost_.emplace_back();
+    substep_by_cost_.emplace_back();
+    for (double h : steps_) {
+      const int n = longest > 0 ? std::max(1, static_cast<int>(std::ceil(h / longest - 1e-9))) : 1;
+      substeps_by_cost_.back().push_back(n);
+      substep_by_cost_.back().push_back(h / n);
+    }
   }
+  substeps_ = substeps_by_cost_[0];
+  substep_ = substep_by_cost_[0];
   const int T = options.schedule.knots;
   for (int w = 0; w < pool_.size(); w++) {
     workers_.push_back(std::make_unique<Worker>(model, nr_, ndx_, np_, library.max_condition_dim));
@@ -376,6 +385,12 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   const auto start = std::chrono::steady_clock::now();
   IterationReport report;
   const int T = nominal_.knots;
+  // The whole iteration (warm start, derivatives, line search) integrates in its starting cost's substeps,
+  // also past a switch it predicts inside the horizon: the policy's knots then share one set of dynamics.
+  const int c = snapshot.cost_index;
+  std::copy(substeps_by_cost_[c].begin(), substeps_by_cost_[c].end(), substeps_.begin());
+  std::copy(substep_by_cost_[c].begin(), substep_by_cost_[c].end(), substep_.begin());
+  report.max_substep = max_substep_[c];
 
   // 1) Rollout of the warm start: the previous policy, shifted to the new start time by evaluating it at the
   //    knot times, with its feedback (or open loop), from the new state.

@@ -78,7 +78,9 @@ struct IlqgOptions {
   /// finite differences take one substep at the knot and compose its Jacobians over the interval
   /// (A = As^n, B = (I + As + ... + As^(n-1)) Bs). Long steps of explicit Euler through soft contacts
   /// mispredict single support; substeps buy the accuracy of short steps for about 40 % more time per
-  /// iteration. 0 (the default): one step per interval. BENCHMARKS.md has what each choice measured.
+  /// iteration. 0 (the default): one step per interval. A cost may set its own bound
+  /// (CostDefinition::max_substep); MaxSubstep(cost) is the one an iteration in it uses. BENCHMARKS.md has what
+  /// each choice measured.
   double max_substep = 0;
   /// Sweeps (backward pass and line search) per iteration, while each improves: the sweeps after the first
   /// reuse the first's dynamics and residual Jacobians and recompute only the cost derivatives at the new
@@ -109,6 +111,7 @@ struct IterationReport {
   int predicted_switch_knot = 0;     ///< first knot of the followed trajectory in another cost; 0 for none
   int predicted_cost = -1;           ///< the cost at the last knot of the followed trajectory
   int jumped_knots = 0;              ///< differentiated knots whose Jacobians exceeded fd_jump_limit
+  double max_substep = 0;            ///< the iteration's longest substep (IlqgPlanner::MaxSubstep)
 };
 
 /// One planning model, one behavior library, a thread pool, and the warm start between iterations.
@@ -138,6 +141,10 @@ class IlqgPlanner {
   const std::vector<double>& steps() const { return steps_; }
   int threads() const { return pool_.size(); }
   const IlqgOptions& options() const { return options_; }
+  /// The longest substep of an iteration that starts in `cost`: the shorter of the planner's max_substep and
+  /// the cost's own (CostDefinition::max_substep), where either is set; 0 when neither is (one step per
+  /// interval).
+  double MaxSubstep(int cost) const { return max_substep_[cost]; }
   const mjModel* model() const { return model_; }
 
   /// Number of knots differentiated by finite differences per iteration.
@@ -172,6 +179,10 @@ class IlqgPlanner {
   std::vector<int> ids_;
   std::vector<char> predicts_;        // per cost: whether a rollout tries its transitions (any is predicted)
   std::vector<double> steps_;
+  std::vector<double> max_substep_;   // per cost: MaxSubstep(cost)
+  std::vector<std::vector<int>> substeps_by_cost_;     // per cost, per interval: how many substeps
+  std::vector<std::vector<double>> substep_by_cost_;   // per cost, per interval: steps_[i] / substeps
+  // The iteration's: its starting cost's, copied in (equal sizes, no allocation).
   std::vector<int> substeps_;         // per interval: how many substeps
   std::vector<double> substep_;       // per interval: the substep (steps_[i] / substeps_[i])
   int ndx_, nu_, nr_, np_, residual_address_;
