@@ -527,6 +527,11 @@ classes:
         when: {residual: all_fours_offset, norm: max_abs, below: 0.08}
         after: 0.5
 
+  # A bear stance can stall short of its hand-over: a foot behind on its toes, the ankle at its 50-degree limit
+  # and the foot's centre 0.13 m up (seed 10), or the torso down at 0.24 m under a pelvis at 0.5 m (seed 19);
+  # both stayed so to 10 s. After 4 s it folds anyway, and from the fold both stand. The longest bear stance that
+  # met its hand-over took 4.6 s (seed 7); with the exit in view its plan meets the hand-over at 4.46 s instead
+  # of 5.11 s (BENCHMARKS.md, twenty-fourth round).
   kneel:
     extends: bear_stance
     description: Bear stance, hands and feet on the ground, pelvis up (from the front).
@@ -534,6 +539,7 @@ classes:
       - to: crouch
         when: {residual: bear_stance_offset, norm: max_abs, below: 0.08}
         after: 0.3
+      - {to: crouch, after: 4.0}
 
   crouch:
     extends: fold

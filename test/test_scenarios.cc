@@ -4,7 +4,7 @@
 // shuffle: 6 alternating single-support phases in 6 s; shuffle-turn: 40 degrees toward a target 90 degrees to
 // the side at two of six seeds; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within
 // 0.3 m, at 0.4 m/s; get-up: standing within 10 s and still at the end, from the front and from the back, which
-// stand at 18 and 5 of 20 seeds), at two seeds each or more; the shuffle's costs alternate every 800 ms through the
+// stand at 20 and 5 of 20 seeds), at two seeds each or more; the shuffle's costs alternate every 800 ms through the
 // cost machine.
 #include <string>
 
@@ -212,11 +212,13 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
 
 TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch, and from the back through a roll-over, prone, a push-up and the back's poses",
           "[closed_loop][scenario]") {
-  // With a bear stance for `kneel`, a fold for `crouch`, an iteration every 5 ms of robot time, every knot
-  // differentiated, and `stand` planned in 10 ms substeps (upright's `planning`), 18 of seeds 1-20 from the front
-  // stand up and are standing at 10 s; from the back 5 (BENCHMARKS.md, twenty-fourth round). This pins three of
-  // the front's (1 and 5 in 1.78 and 1.98 s; 8, which stood at 2.08 s and walked off and fell while `stand` was
-  // planned in whole knot intervals) and two of the back's, each on its first try (7 at 2.95 s, 8 at 4.74 s).
+  // With a bear stance for `kneel` that folds after 4 s where it stalls, a fold for `crouch`, an iteration every
+  // 5 ms of robot time, every knot differentiated, and `stand` planned in 10 ms substeps (upright's `planning`),
+  // 20 of seeds 1-20 from the front stand up and are standing at 10 s; from the back 5 (BENCHMARKS.md,
+  // twenty-fourth round). This pins four of the front's (1 and 5 in 1.78 and 1.98 s; 8, which stood at 2.08 s
+  // and walked off and fell while `stand` was planned in whole knot intervals; 10, whose bear stance stalls with
+  // a foot on its toes and folds after 4 s, up at 8.77 s) and two of the back's, each on its first try (7 at
+  // 2.95 s, 8 at 4.74 s).
   // Starting over where the back's get-up stalls is pinned by the cost machine's tests: no back seed of 1-20
   // that starts over stands within 10 s.
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
@@ -231,11 +233,13 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
     CHECK(Field(o.measure, "time_to_stand_s") < 10);
     CHECK(o.measure.find("\"standing_at_end\":true") != std::string::npos);
   };
-  for (unsigned seed : {1u, 5u, 8u}) {
+  for (unsigned seed : {1u, 5u, 8u, 10u}) {
     const ScenarioOutcome front = Run("getup-front", seed, 10);
     INFO("front, seed " << seed << ": " << front.measure);
     check_stands(front);
-    CHECK(names(front) == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
+    REQUIRE(names(front) == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
+    // The bear stance hands over by its pose, or after 4 s where it stalls.
+    CHECK(front.switches[3].reason.find(seed == 10 ? "transition 2 of 'kneel': after 4 s" : "transition 1 of 'kneel'") == 0);
   }
   for (unsigned seed : {7u, 8u}) {
     const ScenarioOutcome back = Run("getup-back", seed, 10);
