@@ -2,6 +2,8 @@
 
 #include <cctype>
 
+#include "runtime/util/json_writer.h"
+
 namespace hmpc {
 namespace compiler {
 
@@ -355,16 +357,16 @@ class SpecReader {
     r.Finish();
   }
 
-  // How finely the planner must integrate the dynamics in this cost (spec/behavior.md, "Planning").
+  // How finely the planner must integrate the dynamics in this cost (spec/behavior.md, "Classes and terms").
   void ReadPlanning(const YAML::Node& node, const std::string& what, ClassSpec* c) {
     MappingReader r(source_, node, what + " planning", d_);
     if (!r.ok()) return;
     const YAML::Node substep = r.Required("max_substep");
     double value = 0;
     if (substep.IsDefined() && ReadNumber(source_, substep, what + " planning max_substep", d_, &value)) {
-      if (!(value > 0 && value <= 0.1)) {
-        d_->Error(source_.Where(substep), what + " planning max_substep: expected seconds in (0, 0.1], found " +
-                                              substep.Scalar());
+      if (!(value > 0 && value <= kMaxCostSubstep)) {
+        d_->Error(source_.Where(substep), what + " planning max_substep: expected seconds in (0, " +
+                                              JsonNumber(kMaxCostSubstep) + "], found " + substep.Scalar());
       } else {
         c->max_substep = value;
       }

@@ -43,9 +43,9 @@ bool BehaviorLibrary::Validate(std::string* why) const {
     return false;
   }
   for (const CostDefinition& cost : costs) {
-    if (!(cost.max_substep >= 0 && cost.max_substep <= 0.1)) {
-      *why = "cost '" + cost.name + "': max_substep " + std::to_string(cost.max_substep) +
-             " is outside [0, 0.1] seconds";
+    if (!(cost.max_substep >= 0 && cost.max_substep <= kMaxCostSubstep)) {
+      *why = "cost '" + cost.name + "': max_substep " + std::to_string(cost.max_substep) + " is outside [0, " +
+             std::to_string(kMaxCostSubstep) + "] seconds";
       return false;
     }
     for (const TermDefinition& term : cost.terms) {

@@ -67,9 +67,13 @@ struct CostDefinition {
   std::vector<TermDefinition> terms;
   std::vector<TransitionDefinition> transitions;
   /// The longest dynamics substep of the planner's rollouts in an iteration that starts in this cost (spec:
-  /// `planning: {max_substep}`), where it is shorter than the planner's own; 0: the planner's own.
+  /// `planning: {max_substep}`), where it is shorter than the planner's own; 0: the planner's own. At most
+  /// kMaxCostSubstep.
   double max_substep = 0;
 };
+
+/// The bound on CostDefinition::max_substep, seconds (a knot interval is 10-36 ms with the default schedule).
+constexpr double kMaxCostSubstep = 0.1;
 
 /// A named run-time parameter (a target, a height) stored in a slice of the parameter vector.
 struct ParameterDefinition {

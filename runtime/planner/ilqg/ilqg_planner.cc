@@ -107,18 +107,16 @@ IlqgPlanner::IlqgPlanner(const mjModel* model, const BehaviorLibrary& library, c
   KnotSteps(options.schedule, &steps_, &unused);
   for (const CostDefinition& cost : library.costs) {
     const double own = cost.max_substep, planner = options.max_substep;
-    const double longest = own > 0 && planner > 0 ? std::min(own, planner) : std::max(own, planner);
-    max_substep_.push_back(longest);
-    substeps_by_cost_.emplace_back();
-    substep_by_cost_.emplace_back();
+    Substeps substeps;
+    substeps.longest = own > 0 && planner > 0 ? std::min(own, planner) : std::max(own, planner);
     for (double h : steps_) {
-      const int n = longest > 0 ? std::max(1, static_cast<int>(std::ceil(h / longest - 1e-9))) : 1;
-      substeps_by_cost_.back().push_back(n);
-      substep_by_cost_.back().push_back(h / n);
+      const int n = substeps.longest > 0 ? std::max(1, static_cast<int>(std::ceil(h / substeps.longest - 1e-9))) : 1;
+      substeps.count.push_back(n);
+      substeps.length.push_back(h / n);
     }
+    substeps_by_cost_.push_back(substeps);
   }
-  substeps_ = substeps_by_cost_[0];
-  substep_ = substep_by_cost_[0];
+  substeps_ = &substeps_by_cost_[0];
   const int T = options.schedule.knots;
   for (int w = 0; w < pool_.size(); w++) {
     workers_.push_back(std::make_unique<Worker>(model, nr_, ndx_, np_, library.max_condition_dim));
@@ -225,7 +223,7 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
         mj_checkPos(m, d);
         mj_checkVel(m, d);
       }
-      m->opt.timestep = terminal ? substep_.back() : substep_[i];
+      m->opt.timestep = terminal ? substeps_->length.back() : substeps_->length[i];
       mj_forward(m, d);
       if (!terminal) mj_checkAcc(m, d);
       if (try_transitions && FireFirstTransition(m, d, library_, ids_.data(), TransitionScope::kRollout,
@@ -238,7 +236,7 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
     SaveCostState(cs, d, i, tr);
     // The residual of the state before the step (sensors are computed before integration).
     if (!terminal) {
-      m->opt.timestep = substep_[i];
+      m->opt.timestep = substeps_->length[i];
       if (try_transitions) {
         std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
         mj_Euler(m, d);
@@ -247,7 +245,7 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
         std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
       }
       // The rest of the interval, the control held.
-      for (int k = 1; k < substeps_[i]; k++) mj_step(m, d);
+      for (int k = 1; k < substeps_->count[i]; k++) mj_step(m, d);
       for (int j = 0; j < nv && !tr->diverged; j++) tr->diverged = !(std::fabs(d->qvel[j]) <= options_.max_speed);
     } else {
       std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
@@ -286,7 +284,7 @@ void IlqgPlanner::FiniteDifference(Worker& worker, int i) {
   const int T = nominal_.knots;
   const bool terminal = i == T - 1;
   LoadKnotIntoData(nominal_, i, d);
-  m->opt.timestep = terminal ? substep_.back() : substep_[i];
+  m->opt.timestep = terminal ? substeps_->length.back() : substeps_->length[i];
   double* A = A_.data() + static_cast<size_t>(i) * ndx_ * ndx_;
   double* B = B_.data() + static_cast<size_t>(i) * ndx_ * nu_;
   mjd_transitionFD(m, d, options_.fd_epsilon, options_.fd_centered, terminal ? nullptr : A,
@@ -297,7 +295,7 @@ void IlqgPlanner::FiniteDifference(Worker& worker, int i) {
   if (!terminal) {
     std::memcpy(D_.data() + static_cast<size_t>(i) * nr_ * nu_,
                 worker.D.data() + static_cast<size_t>(residual_address_) * nu_, sizeof(double) * nr_ * nu_);
-    ComposeSubstepJacobians(substeps_[i], Eigen::Map<RowMajorMatrix>(A, ndx_, ndx_),
+    ComposeSubstepJacobians(substeps_->count[i], Eigen::Map<RowMajorMatrix>(A, ndx_, ndx_),
                             Eigen::Map<RowMajorMatrix>(B, ndx_, nu_), &worker.substep_scratch);
   }
 }
@@ -387,10 +385,8 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   const int T = nominal_.knots;
   // The whole iteration (warm start, derivatives, line search) integrates in its starting cost's substeps,
   // also past a switch it predicts inside the horizon: the policy's knots then share one set of dynamics.
-  const int c = snapshot.cost_index;
-  std::copy(substeps_by_cost_[c].begin(), substeps_by_cost_[c].end(), substeps_.begin());
-  std::copy(substep_by_cost_[c].begin(), substep_by_cost_[c].end(), substep_.begin());
-  report.max_substep = max_substep_[c];
+  substeps_ = &substeps_by_cost_[snapshot.cost_index];
+  report.max_substep = substeps_->longest;
 
   // 1) Rollout of the warm start: the previous policy, shifted to the new start time by evaluating it at the
   //    knot times, with its feedback (or open loop), from the new state.
@@ -570,7 +566,7 @@ double IlqgPlanner::BareFiniteDifferenceMs() {
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < T; i++) {
     LoadKnotIntoData(nominal_, i, w.data.get());
-    w.model->opt.timestep = i < T - 1 ? substep_[i] : substep_.back();
+    w.model->opt.timestep = i < T - 1 ? substeps_->length[i] : substeps_->length.back();
     mjd_transitionFD(w.model.get(), w.data.get(), options_.fd_epsilon, options_.fd_centered, w.A.data(),
                      w.B.data(), w.C.data(), w.D.data());
   }

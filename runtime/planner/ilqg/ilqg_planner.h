@@ -144,7 +144,7 @@ class IlqgPlanner {
   /// The longest substep of an iteration that starts in `cost`: the shorter of the planner's max_substep and
   /// the cost's own (CostDefinition::max_substep), where either is set; 0 when neither is (one step per
   /// interval).
-  double MaxSubstep(int cost) const { return max_substep_[cost]; }
+  double MaxSubstep(int cost) const { return substeps_by_cost_[cost].longest; }
   const mjModel* model() const { return model_; }
 
   /// Number of knots differentiated by finite differences per iteration.
@@ -179,12 +179,14 @@ class IlqgPlanner {
   std::vector<int> ids_;
   std::vector<char> predicts_;        // per cost: whether a rollout tries its transitions (any is predicted)
   std::vector<double> steps_;
-  std::vector<double> max_substep_;   // per cost: MaxSubstep(cost)
-  std::vector<std::vector<int>> substeps_by_cost_;     // per cost, per interval: how many substeps
-  std::vector<std::vector<double>> substep_by_cost_;   // per cost, per interval: steps_[i] / substeps
-  // The iteration's: its starting cost's, copied in (equal sizes, no allocation).
-  std::vector<int> substeps_;         // per interval: how many substeps
-  std::vector<double> substep_;       // per interval: the substep (steps_[i] / substeps_[i])
+  // How an iteration integrates the knot intervals.
+  struct Substeps {
+    double longest = 0;          // MaxSubstep of the cost
+    std::vector<int> count;      // per interval: how many substeps
+    std::vector<double> length;  // per interval: the substep (steps_[i] / count[i])
+  };
+  std::vector<Substeps> substeps_by_cost_;  // per cost
+  const Substeps* substeps_ = nullptr;      // the current iteration's: its starting cost's
   int ndx_, nu_, nr_, np_, residual_address_;
   ThreadPool pool_;
   std::vector<std::unique_ptr<Worker>> workers_;
