@@ -5,13 +5,13 @@
 #     single_support (V-B.2) .. l_stance <-> r_stance (the in-place shuffle, every 800 ms)
 #       walking (V-B.3) ....... walk -> left_stance -> right_step -> right_stance -> left_step -> left_stance ...
 #                                 a stance near the goal -> halt -> stand
-#     getting_up (V-C.1) ...... poses on_the_ground, on_all_fours, bear_stance, fold, squat; costs from the front:
+#     getting_up (V-C.1) ...... poses on_the_ground, on_all_fours, bear_stance, fold; costs from the front:
 #                                 lying (face down) -> all_fours -> kneel (bear stance) -> crouch (fold) -> stand
-#                               from the back (the poses with the pelvis off the floor):
+#                               from the back:
 #                                 lying (on the back) -> roll_over -> prone -> push_up (a plank)
-#                                 -> kneel_from_back -> crouch_from_back -> stand; a push-up that does not rise
-#                                 -> all_fours_from_back -> kneel_from_back; stalled or on the back again:
-#                                 -> roll_over
+#                                 -> kneel_from_back (bear stance) -> crouch -> stand; a push-up that does not
+#                                 rise -> all_fours_from_back -> kneel_from_back; on the back again before the
+#                                 bear stance -> roll_over
 #
 # Sizes: Atlas stood its pelvis at about 0.9 m and its torso at 1.2 m; this humanoid's torso stands at 1.28 m with
 # straight legs, its feet 0.2 m apart. The seed's numbers are kept where they are relative (the 10 cm swing-foot
@@ -74,9 +74,6 @@ residuals:
   # The soles' heights over the floor (a sole down at 0.03 m).
   feet_height: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03]"
   bear_stance_offset: "[feet_height, pos(pelvis).z - 0.75]"
-  # From the back the bear stance hands over lower, with the pelvis at 0.57 m: its pelvis peaks at 0.54-0.62 m
-  # and then it sits down (BENCHMARKS.md, twenty-second round).
-  low_bear_stance_offset: "[feet_height, pos(pelvis).z - 0.65]"
   balance_offset: "[(capture_point - feet_midpoint).xy, 1.33 * (subtree_com(torso) - feet_midpoint).xy]"
   # The back's get-up: the pelvis under its floor of 0.35 m (0 above it), and "on the back with the pelvis down"
   # (above 0 when the torso's forward axis points up and the pelvis is under 0.3 m).
@@ -429,8 +426,8 @@ classes:
     terms:
       com_velocity: {residual: subtree_linvel(torso).xy, norm: quadratic, weight: 2}
 
-  # The three poses of a get-up, as classes: the front's costs and the back's extend the same poses and differ in
-  # what they add (BENCHMARKS.md, twenty-first round).
+  # The poses of a get-up, as classes: the front's costs and the back's extend the same poses and differ in what
+  # they add (BENCHMARKS.md, twenty-first round).
   #
   # From the front `all_fours` is the push-up onto hands and knees, which lasts its 0.5 s dwell. Its spine term
   # asks the torso's long axis vertical (upright or head-down), not level: that is what the front's 15 of 20
@@ -450,8 +447,8 @@ classes:
   # The seed's kneel and crouch, as this robot manages them. Kneeling upright (torso over the knees at 0.8 m) it
   # toppled sideways or stalled on its knees, and from there no plan brought the feet under it (BENCHMARKS.md,
   # third to sixth rounds). So the kneel is a bear stance, hands and feet down with the pelvis up, which it
-  # reaches from all fours within 0.5 s from the front, and the crouch brings the capture point over the feet
-  # from it: from the front a fold, from the back a squat.
+  # reaches from all fours within 0.5 s from the front, and the crouch, a fold, brings the capture point over
+  # the feet from it.
   bear_stance:
     extends: getting_up
     abstract: true
@@ -483,16 +480,6 @@ classes:
       torso_upright: {residual: "axis_z(torso) - [0, 0, 1]", norm: {type: smooth_abs, a: 0.1}, weight: 5}
       pelvis_height: {residual: pos(pelvis).z - 0.75, norm: {type: smooth_abs, a: 0.1}, weight: 40}
 
-  # The back's bear stance, raised from a plank, ends with the feet split 0.6-0.8 m; a fold rose from it and fell
-  # in `stand` at both seeds tried (BENCHMARKS.md, twenty-third round), so the back keeps the squat.
-  squat:
-    extends: over_the_feet
-    abstract: true
-    description: Squat, feet down, centre of mass over them, torso upright.
-    terms:
-      torso_upright: {residual: "axis_z(torso) - [0, 0, 1]", norm: {type: smooth_abs, a: 0.1}, weight: 20}
-      torso_height: {residual: pos(torso).z - 0.9, norm: {type: smooth_abs, a: 0.1}, weight: 30}
-
   # Lying: where a get-up starts. Face down, the front's get-up follows at once; on the back, the back's.
   on_the_ground:
     extends: getting_up
@@ -516,6 +503,7 @@ classes:
   # depends on what that hand-over asks: `stand` takes over only with the centre of mass within 6 cm of the feet
   # as well as the capture point (on the capture point alone it took a robot whose centre of mass was still ahead
   # of its feet, and it fell forward). It does not look at the torso's height: a squat that sat down met it, and
+  # so does a fold with the torso hanging under 0.6 m (the first tries of six back seeds, twenty-fifth round);
   # `stand`'s fall exit then starts the get-up again at `lying`. Asking the torso above 0.77 m as well cost the
   # front 4 of 16 seeds (BENCHMARKS.md, eighteenth round). The get-up scenarios plan an iteration every 5 ms of
   # robot time for this (sixteenth round), every knot differentiated (seventeenth round).
@@ -543,19 +531,18 @@ classes:
 
   crouch:
     extends: fold
-    description: Fold, feet down, centre of mass over them, the pelvis up (from the front).
+    description: Fold, feet down, centre of mass over them, the pelvis up (from either side's bear stance).
     transitions:
       - to: stand
         when: {residual: balance_offset, norm: max_abs, below: 0.08}
         after: 0.3
 
   # The get-up from the back. The roll-over arrives moving, twisted, the legs crossed, where the front's starts
-  # still with the limbs in the model's reference pose; `prone` settles the first toward the second. On all fours
-  # and after, the bear stance and the squat entered from the back sat down (pelvis on the ground, feet ahead)
-  # where the front's do not, so the back's poses add a floor under the pelvis (one-sided, 0.35 m); the front's
-  # push-up and its hand-over to `stand` changed with it, so the front's poses do without (BENCHMARKS.md,
-  # nineteenth and twentieth rounds). A back get-up that stalls or lands on its back again starts over at
-  # `roll_over`: in a bear stance on its back nothing of these costs rolls it, and it lay still to the end.
+  # still with the limbs in the model's reference pose; `prone` settles the first toward the second. All fours
+  # entered from the back sat down (pelvis on the ground, feet ahead) where the front's does not, so the back's
+  # adds a floor under the pelvis (one-sided, 0.35 m) (BENCHMARKS.md, nineteenth and twentieth rounds). A back
+  # get-up that lands on its back again before the bear stance starts over at `roll_over`: nothing of these
+  # costs rolls it, and it lay still to the end.
   roll_over:
     extends: on_the_ground
     description: On the back, roll over to face down.
@@ -616,34 +603,17 @@ classes:
         when: {residual: back_down, norm: value, above: 0}
         predict: false
 
+  # From the plank the back's get-up takes the front's bear stance and fold. The back's own, a bear stance with
+  # the pelvis floor handing over at a pelvis of 0.65 m to a squat, stood 5 of 20 seeds: the squat stalled with
+  # the feet split 0.6-1.3 m, or the bear stance with the head down, starting over at `roll_over` again and
+  # again. With the front's, 4 s timeout and all, 8 of 20 stand; a bear stance reached from the plank meets its
+  # hand-over within 1.2 s or stalls, so the back's folds after 2 s, and 11 stand (BENCHMARKS.md, twenty-fifth
+  # round).
   kneel_from_back:
     extends: bear_stance
-    description: Bear stance, hands and feet on the ground, the pelvis up (from the back).
-    terms:
-      pelvis_up: {residual: pelvis_below_floor, norm: {type: smooth_abs, a: 0.05}, weight: 30}
+    description: Bear stance, hands and feet on the ground, pelvis up (from the back's plank).
     transitions:
-      - to: crouch_from_back
-        when: {residual: low_bear_stance_offset, norm: max_abs, below: 0.08}
+      - to: crouch
+        when: {residual: bear_stance_offset, norm: max_abs, below: 0.08}
         after: 0.3
-      # A bear stance that has lasted 1.5 s with the head on the ground (torso under 0.4 m; the front's stands
-      # with it at 0.6 m) or the pelvis under 0.3 m has stalled or sat down: start over.
-      - to: roll_over
-        when: {residual: "min(pos(torso).z - 0.4, pos(pelvis).z - 0.3)", norm: value, below: 0}
-        after: 1.5
-        predict: false
-      - to: roll_over
-        when: {residual: back_down, norm: value, above: 0}
-        predict: false
-
-  crouch_from_back:
-    extends: squat
-    description: Squat, feet down, centre of mass over them, torso upright, the pelvis off the floor (from the back).
-    terms:
-      pelvis_up: {residual: pelvis_below_floor, norm: {type: smooth_abs, a: 0.05}, weight: 30}
-    transitions:
-      - to: stand
-        when: {residual: balance_offset, norm: max_abs, below: 0.08}
-        after: 0.3
-      - to: roll_over
-        when: {residual: back_down, norm: value, above: 0}
-        predict: false
+      - {to: crouch, after: 2.0}

@@ -316,7 +316,7 @@ TEST_CASE("humanoid: every cost on its feet hands a fallen robot over to getting
   }
 }
 
-TEST_CASE("humanoid: lying hands over by the side that is down, and the back's get-up starts over where it stalls",
+TEST_CASE("humanoid: lying hands over by the side that is down, and the back's get-up starts over where it lands on its back again",
           "[machine]") {
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   const UniqueModel model = test::LibraryPlanningModel(library);
@@ -374,25 +374,27 @@ TEST_CASE("humanoid: lying hands over by the side that is down, and the back's g
   CHECK(event.reason.find("transition 2 of 'push_up'") == 0);
   // On the back again with the pelvis down, each pose of the back's get-up starts over; with the pelvis up (a
   // bear stance tipping back, not yet down) it does not. The front's poses have no such exit.
-  for (const char* cost : {"push_up", "all_fours_from_back", "kneel_from_back", "crouch_from_back"}) {
+  for (const char* cost : {"push_up", "all_fours_from_back"}) {
     INFO(cost);
     CHECK(name(step(cost, false, 0.12, 0, 0.05)) == "roll_over");
     CHECK(name(step(cost, false, 0.5, 0, 0.05)) == "(none)");
   }
-  for (const char* cost : {"all_fours", "kneel", "crouch"}) {
+  // From the bear stance on, the back's get-up is the front's: no exit on the back.
+  for (const char* cost : {"all_fours", "kneel", "kneel_from_back", "crouch"}) {
     INFO(cost);
     CHECK(name(step(cost, false, 0.12, 0, 0.05)) == "(none)");
   }
-  // All fours tries the bear stance after 1.5 s whatever the pose; a bear stance with the torso under 0.4 m after
-  // 1.5 s starts over, its own transition before the exit on the back.
+  // All fours tries the bear stance after 1.5 s whatever the pose.
   CHECK(name(step("all_fours_from_back", true, 0.12, 0, 1.49)) == "(none)");
   CHECK(name(step("all_fours_from_back", true, 0.12, 0, 1.51)) == "kneel_from_back");
   CHECK(event.reason.find("transition 2 of 'all_fours_from_back'") == 0);
-  CHECK(name(step("kneel_from_back", true, 0.12, 0, 1.49)) == "(none)");
-  CHECK(name(step("kneel_from_back", true, 0.12, 0, 1.51)) == "roll_over");
-  CHECK(event.reason.find("transition 2 of 'kneel_from_back'") == 0);
-  CHECK(name(step("kneel_from_back", false, 0.12, 0, 1.51)) == "roll_over");
-  CHECK(event.reason.find("transition 2 of 'kneel_from_back'") == 0);
+  // The bear stances fold after their pose's hand-over or a timeout: the back's after 2 s, the front's after 4 s.
+  CHECK(name(step("kneel_from_back", true, 0.12, 0, 1.99)) == "(none)");
+  CHECK(name(step("kneel_from_back", true, 0.12, 0, 2.01)) == "crouch");
+  CHECK(event.reason.find("transition 2 of 'kneel_from_back': after 2 s") == 0);
+  CHECK(name(step("kneel", true, 0.12, 0, 3.99)) == "(none)");
+  CHECK(name(step("kneel", true, 0.12, 0, 4.01)) == "crouch");
+  CHECK(event.reason.find("transition 2 of 'kneel': after 4 s") == 0);
 }
 
 TEST_CASE("agent: switches are recorded, weight changes wait a cycle after a transition, the warm start survives",
