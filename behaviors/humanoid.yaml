@@ -67,6 +67,9 @@ residuals:
   lateral: cross([0, 0, 1], heading(torso))
   # Unit direction from the torso to the look-at target, in the ground plane.
   to_look_target: normalize((look_target - pos(torso)).xy)
+  # The torso's height as the fall exit of the costs on their feet reads it: 0.3 m above the torso on entering a
+  # cost, coming down to it over the first 0.2 s (BENCHMARKS.md, twenty-sixth round).
+  torso_height_after_entry: pos(torso).z + 0.3 * clamp(1 - time_in_cost / 0.2, 0, 1)
   # The get-up's hand-overs, shared by the front's costs and the back's: how far the robot is from all fours
   # (knees down, torso at 0.55 m), from the bear stance (feet down, pelvis at 0.75 m), and from balance over
   # the feet (capture point and centre of mass).
@@ -157,13 +160,16 @@ classes:
         weight: 100
       com_velocity: {residual: subtree_linvel(torso).xy, norm: quadratic, weight: 10}
     # A torso below 0.6 m has fallen (it stands at 1.25 m, walks at 1.15 m, kneels at 0.8 m): the robot hands
-    # over to getting up instead of balancing or stepping on. Each cost's own transitions come first; they fire
-    # at most once in 0.1 s, so a fall is caught within a control cycle of its happening. It is not predicted:
+    # over to getting up instead of balancing or stepping on. In a cost's first 0.2 s the exit reads the torso
+    # up to 0.3 m higher (`torso_height_after_entry`): the get-up hands `stand` a torso still rising from the fold
+    # through 0.5 m, which would be taken for fallen at once, while a fold collapsed onto the head (the torso under
+    # 0.3 m) is not spared. Each cost's own transitions come first; they fire at most once in 0.1 s, so a fall is
+    # caught within a control cycle of the torso's passing 0.6 m, or 0.2 s after entering a cost. It is not predicted:
     # in the horizon `lying` would be cheaper for a fallen robot than the cost it left, which would make a fall
     # look like a way out to the plan; the plan keeps the cost on its feet and fights the fall to the end.
     transitions:
       - to: lying
-        when: {residual: pos(torso).z, norm: value, below: 0.6}
+        when: {residual: torso_height_after_entry, norm: value, below: 0.6}
         predict: false
 
   standing:
@@ -503,8 +509,9 @@ classes:
   # depends on what that hand-over asks: `stand` takes over only with the centre of mass within 6 cm of the feet
   # as well as the capture point (on the capture point alone it took a robot whose centre of mass was still ahead
   # of its feet, and it fell forward). It does not look at the torso's height: a squat that sat down met it, and
-  # so does a fold with the torso hanging under 0.6 m (the first tries of six back seeds, twenty-fifth round);
-  # `stand`'s fall exit then starts the get-up again at `lying`. Asking the torso above 0.77 m as well cost the
+  # so does a fold whose torso hangs low. `stand` rises from a torso at 0.49 and 0.58 m (the first tries of back
+  # seeds 11 and 18, twenty-sixth round); from a fold collapsed onto the head (the torso at 0.22-0.26 m, back
+  # seeds 5, 6, 8, 16) its fall exit starts the get-up again at `lying`. Asking the torso above 0.77 m as well cost the
   # front 4 of 16 seeds (BENCHMARKS.md, eighteenth round). The get-up scenarios plan an iteration every 5 ms of
   # robot time for this (sixteenth round), every knot differentiated (seventeenth round).
   all_fours:

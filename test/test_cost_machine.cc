@@ -282,7 +282,7 @@ TEST_CASE("cost machine: a transition enabled_by a term is tried only while that
   }
 }
 
-TEST_CASE("humanoid: every cost on its feet hands a fallen robot over to getting up", "[machine]") {
+TEST_CASE("humanoid: every cost on its feet hands a fallen robot over to getting up, the torso below 0.6 m, in its first 0.2 s below 0.3-0.6 m", "[machine]") {
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   const UniqueModel model = test::LibraryPlanningModel(library);
   std::string error;
@@ -300,19 +300,29 @@ TEST_CASE("humanoid: every cost on its feet hands a fallen robot over to getting
     REQUIRE(cs.cost >= 0);
     cs.parameters = library.DefaultParameters();
     CostSwitch event;
-    // Just entered (no timed transition of its own can fire), the torso (the root body) at the walking height,
-    // then at 0.61 m, above the threshold, then at 0.59 m, lying on the ground; the rest of qpos is qpos0.
+    const auto fires = [&](const double time_in_cost, const double torso_height) {
+      cs.cost = library.CostIndex(name);
+      cs.entered_time = 0;
+      state.time = time_in_cost;
+      state.qpos[2] = torso_height;
+      return machine->Step(&state, &cs, weights[cs.cost].data(), &event);
+    };
+    // 0.2 s after entering (no timed transition of its own fires at 0.2 s with the rest of qpos at qpos0), the
+    // torso (the root body) at the walking height, then at 0.61 m, above the threshold, then at 0.59 m, fallen.
     mju_copy(state.qpos.data(), model->qpos0, model->nq);
-    state.time = 0.01;
-    cs.entered_time = 0;
-    for (const double height : {1.15, 0.61}) {
-      state.qpos[2] = height;
-      CHECK_FALSE(machine->Step(&state, &cs, weights[cs.cost].data(), &event));
-    }
-    state.qpos[2] = 0.59;
-    REQUIRE(machine->Step(&state, &cs, weights[cs.cost].data(), &event));
+    CHECK_FALSE(fires(0.2, 1.15));
+    CHECK_FALSE(fires(0.2, 0.61));
+    REQUIRE(fires(0.2, 0.59));
     CHECK(cs.cost == lying);
-    CHECK(event.reason.find("value(pos(torso).z) below 0.6 (0.59)") != std::string::npos);
+    CHECK(event.reason.find("value(torso_height_after_entry) below 0.6 (0.59)") != std::string::npos);
+    // Sooner the exit reads the torso up to 0.3 m higher, falling linearly to nothing at 0.2 s: a torso rising
+    // at 0.45 m just after the hand-over is not fallen (0.735 m read at 0.01 s), at 0.29 m it is (0.575 m); at
+    // 0.1 s the line between the two is 0.45 m.
+    CHECK_FALSE(fires(0.01, 0.45));
+    REQUIRE(fires(0.01, 0.29));
+    CHECK(event.reason.find("below 0.6 (0.575)") != std::string::npos);
+    CHECK_FALSE(fires(0.1, 0.46));
+    CHECK(fires(0.1, 0.44));
   }
 }
 

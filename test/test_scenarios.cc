@@ -215,11 +215,13 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
   // With a bear stance for `kneel` that folds after 4 s where it stalls, a fold for `crouch`, an iteration every
   // 5 ms of robot time, every knot differentiated, and `stand` planned in 10 ms substeps (upright's `planning`),
   // 20 of seeds 1-20 from the front stand up and are standing at 10 s (BENCHMARKS.md, twenty-fourth round);
-  // from the back, whose plank hands over to a bear stance that folds after 2 s, 11 (twenty-fifth round).
-  // This pins four of the front's (1 and 5 in 1.78 and 1.98 s; 8, which stood at 2.08 s and walked off and fell
-  // while `stand` was planned in whole knot intervals; 10, whose bear stance stalls with a foot on its toes and
-  // folds after 4 s, up at 8.77 s) and two of the back's, each on its first try (4, whose bear stance folds
-  // after 2 s, up at 4.24 s; 9, whose bear stance meets its hand-over, up at 5.03 s).
+  // from the back, whose plank hands over to a bear stance that folds after 2 s, 11 (twenty-fifth and
+  // twenty-sixth rounds). This pins four of the front's (1 and 5 in 1.78 and 1.98 s; 8, which stood at 2.08 s and
+  // walked off and fell while `stand` was planned in whole knot intervals; 10, whose bear stance stalls with a
+  // foot on its toes and folds after 4 s, up at 8.77 s) and three of the back's, each on its first try (4, whose
+  // bear stance folds after 2 s, up at 4.24 s; 9, whose bear stance meets its hand-over, up at 5.03 s; 18, whose
+  // fold hands `stand` a torso still rising at 0.58 m, which the fall exit's first 0.2 s allow, up at 4.56 s
+  // where it started over at 7.50 s before).
   // Starting over where the back's get-up lands on its back again is pinned by the cost machine's tests.
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   const auto names = [&](const ScenarioOutcome& o) {
@@ -241,7 +243,7 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
     // The bear stance hands over by its pose, or after 4 s where it stalls.
     CHECK(front.switches[3].reason.find(seed == 10 ? "transition 2 of 'kneel': after 4 s" : "transition 1 of 'kneel'") == 0);
   }
-  for (unsigned seed : {4u, 9u}) {
+  for (unsigned seed : {4u, 9u, 18u}) {
     const ScenarioOutcome back = Run("getup-back", seed, 10);
     INFO("back, seed " << seed << ": " << back.measure);
     check_stands(back);
