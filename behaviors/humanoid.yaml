@@ -9,9 +9,9 @@
 #                                 lying (face down) -> all_fours -> kneel (bear stance) -> crouch (fold) -> stand
 #                               from the back:
 #                                 lying (on the back) -> roll_over -> prone -> push_up (a plank)
-#                                 -> kneel_from_back (bear stance) -> crouch -> stand; a push-up that does not
-#                                 rise -> all_fours_from_back -> kneel_from_back; on the back again before the
-#                                 bear stance -> roll_over
+#                                 -> kneel_from_back (bear stance) -> crouch_from_back (fold) -> stand; a push-up
+#                                 that does not rise -> all_fours_from_back -> kneel_from_back; on the back again
+#                                 before the bear stance -> roll_over
 #
 # Sizes: Atlas stood its pelvis at about 0.9 m and its torso at 1.2 m; this humanoid's torso stands at 1.28 m with
 # straight legs, its feet 0.2 m apart. The seed's numbers are kept where they are relative (the 10 cm swing-foot
@@ -485,6 +485,11 @@ classes:
     terms:
       torso_upright: {residual: "axis_z(torso) - [0, 0, 1]", norm: {type: smooth_abs, a: 0.1}, weight: 5}
       pelvis_height: {residual: pos(pelvis).z - 0.75, norm: {type: smooth_abs, a: 0.1}, weight: 40}
+    # Balanced over the feet, the fold hands over to `stand` (what that asks and why: before `all_fours`).
+    transitions:
+      - to: stand
+        when: {residual: balance_offset, norm: max_abs, below: 0.08}
+        after: 0.3
 
   # Lying: where a get-up starts. Face down, the front's get-up follows at once; on the back, the back's.
   on_the_ground:
@@ -511,9 +516,9 @@ classes:
   # of its feet, and it fell forward). It does not look at the torso's height: a squat that sat down met it, and
   # so does a fold whose torso hangs low. `stand` rises from a torso at 0.49 and 0.58 m (the first tries of back
   # seeds 11 and 18, twenty-sixth round); from a fold collapsed onto the head (the torso at 0.22-0.26 m, back
-  # seeds 5, 6, 8, 16) its fall exit starts the get-up again at `lying`. Asking the torso above 0.77 m as well cost the
-  # front 4 of 16 seeds (BENCHMARKS.md, eighteenth round). The get-up scenarios plan an iteration every 5 ms of
-  # robot time for this (sixteenth round), every knot differentiated (seventeenth round).
+  # seeds 5, 6, 8, 16) its fall exit starts the get-up again at `lying`. Asking the torso above 0.77 m as well
+  # cost the front 4 of 16 seeds (BENCHMARKS.md, eighteenth round). The get-up scenarios plan an iteration every
+  # 5 ms of robot time for this (sixteenth round), every knot differentiated (seventeenth round).
   all_fours:
     extends: on_all_fours
     description: Hands and knees on the ground, the torso pushed up to 0.55 m (from the front).
@@ -538,11 +543,7 @@ classes:
 
   crouch:
     extends: fold
-    description: Fold, feet down, centre of mass over them, the pelvis up (from either side's bear stance).
-    transitions:
-      - to: stand
-        when: {residual: balance_offset, norm: max_abs, below: 0.08}
-        after: 0.3
+    description: Fold, feet down, centre of mass over them, the pelvis up (from the front's bear stance).
 
   # The get-up from the back. The roll-over arrives moving, twisted, the legs crossed, where the front's starts
   # still with the limbs in the model's reference pose; `prone` settles the first toward the second. All fours
@@ -620,7 +621,23 @@ classes:
     extends: bear_stance
     description: Bear stance, hands and feet on the ground, pelvis up (from the back's plank).
     transitions:
-      - to: crouch
+      - to: crouch_from_back
         when: {residual: bear_stance_offset, norm: max_abs, below: 0.08}
         after: 0.3
-      - {to: crouch, after: 2.0}
+      - {to: crouch_from_back, after: 2.0}
+
+  # The back's fold is the front's with a second way to `stand`: a fold that has risen (the torso above 0.95 m)
+  # without meeting the balance hand-over. From the back's plank the feet often land far apart (1 m fore and aft
+  # at seeds 1 and 10); the centre of mass then stays off their midpoint for seconds with the torso up at
+  # 1.0-1.2 m, until the fold sinks back (10, 13). `stand` holds such folds: with this hand-over 13 of 20 back
+  # seeds stand against 11. The front's fold rises so too (16 of its 20 runs) and stands without it; with it front
+  # seeds 3 and 10 fall in `stand` (BENCHMARKS.md, twenty-sixth round). Not predicted: until it fires the plans
+  # are the front fold's, which meet the balance hand-over.
+  crouch_from_back:
+    extends: fold
+    description: Fold, feet down, centre of mass over them, the pelvis up (from the back's bear stance); risen, it stands.
+    transitions:
+      - to: stand
+        when: {residual: pos(torso).z, norm: value, above: 0.95}
+        after: 0.3
+        predict: false

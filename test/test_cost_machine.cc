@@ -326,7 +326,7 @@ TEST_CASE("humanoid: every cost on its feet hands a fallen robot over to getting
   }
 }
 
-TEST_CASE("humanoid: lying hands over by the side that is down, and the back's get-up starts over where it lands on its back again",
+TEST_CASE("humanoid: lying hands over by the side that is down, the back's get-up starts over where it lands on its back again, and its fold stands once risen",
           "[machine]") {
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   const UniqueModel model = test::LibraryPlanningModel(library);
@@ -390,7 +390,7 @@ TEST_CASE("humanoid: lying hands over by the side that is down, and the back's g
     CHECK(name(step(cost, false, 0.5, 0, 0.05)) == "(none)");
   }
   // From the bear stance on, the back's get-up is the front's: no exit on the back.
-  for (const char* cost : {"all_fours", "kneel", "kneel_from_back", "crouch"}) {
+  for (const char* cost : {"all_fours", "kneel", "kneel_from_back", "crouch", "crouch_from_back"}) {
     INFO(cost);
     CHECK(name(step(cost, false, 0.12, 0, 0.05)) == "(none)");
   }
@@ -400,11 +400,18 @@ TEST_CASE("humanoid: lying hands over by the side that is down, and the back's g
   CHECK(event.reason.find("transition 2 of 'all_fours_from_back'") == 0);
   // The bear stances fold after their pose's hand-over or a timeout: the back's after 2 s, the front's after 4 s.
   CHECK(name(step("kneel_from_back", true, 0.12, 0, 1.99)) == "(none)");
-  CHECK(name(step("kneel_from_back", true, 0.12, 0, 2.01)) == "crouch");
+  CHECK(name(step("kneel_from_back", true, 0.12, 0, 2.01)) == "crouch_from_back");
   CHECK(event.reason.find("transition 2 of 'kneel_from_back': after 2 s") == 0);
   CHECK(name(step("kneel", true, 0.12, 0, 3.99)) == "(none)");
   CHECK(name(step("kneel", true, 0.12, 0, 4.01)) == "crouch");
   CHECK(event.reason.find("transition 2 of 'kneel': after 4 s") == 0);
+  // The folds hand over to `stand` balanced over the feet (not here: the body lies level, its centre of mass far
+  // from them); the back's also once risen, 0.3 s in it with the torso above 0.95 m, the front's not.
+  CHECK(name(step("crouch_from_back", true, 1.0, 0, 0.29)) == "(none)");
+  CHECK(name(step("crouch_from_back", true, 0.9, 0, 0.31)) == "(none)");
+  CHECK(name(step("crouch_from_back", true, 1.0, 0, 0.31)) == "stand");
+  CHECK(event.reason.find("transition 1 of 'crouch_from_back': value(pos(torso).z) above 0.95 (1)") == 0);
+  CHECK(name(step("crouch", true, 1.0, 0, 0.31)) == "(none)");
 }
 
 TEST_CASE("agent: switches are recorded, weight changes wait a cycle after a transition, the warm start survives",

@@ -210,18 +210,18 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
   }
 }
 
-TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch, and from the back through a roll-over, prone, a push-up, a bear stance and the front's fold",
+TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch, and from the back through a roll-over, prone, a push-up, a bear stance and a fold",
           "[closed_loop][scenario]") {
   // With a bear stance for `kneel` that folds after 4 s where it stalls, a fold for `crouch`, an iteration every
   // 5 ms of robot time, every knot differentiated, and `stand` planned in 10 ms substeps (upright's `planning`),
   // 20 of seeds 1-20 from the front stand up and are standing at 10 s (BENCHMARKS.md, twenty-fourth round);
-  // from the back, whose plank hands over to a bear stance that folds after 2 s, 11 (twenty-fifth and
-  // twenty-sixth rounds). This pins four of the front's (1 and 5 in 1.78 and 1.98 s; 8, which stood at 2.08 s and
-  // walked off and fell while `stand` was planned in whole knot intervals; 10, whose bear stance stalls with a
-  // foot on its toes and folds after 4 s, up at 8.77 s) and three of the back's, each on its first try (4, whose
-  // bear stance folds after 2 s, up at 4.24 s; 9, whose bear stance meets its hand-over, up at 5.03 s; 18, whose
-  // fold hands `stand` a torso still rising at 0.58 m, which the fall exit's first 0.2 s allow, up at 4.56 s
-  // where it started over at 7.50 s before).
+  // from the back, whose plank hands over to a bear stance that folds after 2 s, and whose fold stands once risen
+  // as well, 13 (twenty-sixth round). This pins four of the front's (1 and 5 in 1.78 and 1.98 s; 8, which stood
+  // at 2.08 s and walked off and fell while `stand` was planned in whole knot intervals; 10, whose bear stance
+  // stalls with a foot on its toes and folds after 4 s, up at 8.77 s) and four of the back's, each on its first
+  // try (4, whose bear stance folds after 2 s, up at 4.24 s; 9, whose bear stance meets its hand-over, up at
+  // 5.03 s; 18, whose fold hands `stand` a torso still rising at 0.58 m, which the fall exit's first 0.2 s allow,
+  // up at 4.56 s; 10, whose fold hands over risen, the torso above 0.95 m, up at 3.67 s).
   // Starting over where the back's get-up lands on its back again is pinned by the cost machine's tests.
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   const auto names = [&](const ScenarioOutcome& o) {
@@ -243,15 +243,18 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
     // The bear stance hands over by its pose, or after 4 s where it stalls.
     CHECK(front.switches[3].reason.find(seed == 10 ? "transition 2 of 'kneel': after 4 s" : "transition 1 of 'kneel'") == 0);
   }
-  for (unsigned seed : {4u, 9u, 18u}) {
+  for (unsigned seed : {4u, 9u, 18u, 10u}) {
     const ScenarioOutcome back = Run("getup-back", seed, 10);
     INFO("back, seed " << seed << ": " << back.measure);
     check_stands(back);
     REQUIRE(names(back) == std::vector<std::string>{"lying", "roll_over", "prone", "push_up", "kneel_from_back",
-                                                    "crouch", "stand"});
+                                                    "crouch_from_back", "stand"});
     CHECK(back.switches[1].reason.find("transition 2 of 'lying'") == 0);
     CHECK(back.switches[5].reason.find(seed == 4 ? "transition 2 of 'kneel_from_back': after 2 s"
                                                  : "transition 1 of 'kneel_from_back'") == 0);
+    // Balanced over the feet (transition 2, inherited from the fold), or risen (transition 1, its own).
+    CHECK(back.switches[6].reason.find(seed == 10 ? "transition 1 of 'crouch_from_back'"
+                                                  : "transition 2 of 'crouch_from_back'") == 0);
   }
 }
 
