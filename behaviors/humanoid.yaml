@@ -626,18 +626,19 @@ classes:
         after: 0.3
       - {to: crouch_from_back, after: 2.0}
 
-  # The back's fold is the front's with a second way to `stand`: a fold that has risen (the torso above 0.95 m)
+  # The back's fold is the front's with a second way to `stand`: a fold that has risen (the torso above 1.05 m)
   # without meeting the balance hand-over. From the back's plank the feet often land far apart (1 m fore and aft
   # at seeds 1 and 10); the centre of mass then stays off their midpoint for seconds with the torso up at
-  # 1.0-1.2 m, until the fold sinks back (10, 13). `stand` holds such folds: with this hand-over 13 of 20 back
-  # seeds stand against 11. The front's fold rises so too (16 of its 20 runs) and stands without it; with it front
-  # seeds 3 and 10 fall in `stand` (BENCHMARKS.md, twenty-sixth round). Not predicted: until it fires the plans
-  # are the front fold's, which meet the balance hand-over.
+  # 1.0-1.2 m, until the fold sinks back (10, 13). `stand` holds such folds: with this hand-over 15 of 20 back
+  # seeds stand at 10 s against 11. At 0.95 m two folds (6, 12) were handed over still bent and fell in `stand`
+  # 1 s later; at 1.05 m 6 stands up and 12 is on its feet at 10 s (BENCHMARKS.md, twenty-sixth round, p1). The
+  # front's fold rises so too (16 of its 20 runs) and stands without it; with it front seeds 3 and 10 fall in
+  # `stand` (m1). Not predicted: until it fires the plans are the front fold's, which meet the balance hand-over.
   crouch_from_back:
     extends: fold
     description: Fold, feet down, centre of mass over them, the pelvis up (from the back's bear stance); risen, it stands.
     transitions:
       - to: stand
-        when: {residual: pos(torso).z, norm: value, above: 0.95}
+        when: {residual: pos(torso).z, norm: value, above: 1.05}
         after: 0.3
         predict: false

@@ -406,12 +406,12 @@ TEST_CASE("humanoid: lying hands over by the side that is down, the back's get-u
   CHECK(name(step("kneel", true, 0.12, 0, 4.01)) == "crouch");
   CHECK(event.reason.find("transition 2 of 'kneel': after 4 s") == 0);
   // The folds hand over to `stand` balanced over the feet (not here: the body lies level, its centre of mass far
-  // from them); the back's also once risen, 0.3 s in it with the torso above 0.95 m, the front's not.
-  CHECK(name(step("crouch_from_back", true, 1.0, 0, 0.29)) == "(none)");
-  CHECK(name(step("crouch_from_back", true, 0.9, 0, 0.31)) == "(none)");
-  CHECK(name(step("crouch_from_back", true, 1.0, 0, 0.31)) == "stand");
-  CHECK(event.reason.find("transition 1 of 'crouch_from_back': value(pos(torso).z) above 0.95 (1)") == 0);
-  CHECK(name(step("crouch", true, 1.0, 0, 0.31)) == "(none)");
+  // from them); the back's also once risen, 0.3 s in it with the torso above 1.05 m, the front's not.
+  CHECK(name(step("crouch_from_back", true, 1.1, 0, 0.29)) == "(none)");
+  CHECK(name(step("crouch_from_back", true, 1.0, 0, 0.31)) == "(none)");
+  CHECK(name(step("crouch_from_back", true, 1.1, 0, 0.31)) == "stand");
+  CHECK(event.reason.find("transition 1 of 'crouch_from_back': value(pos(torso).z) above 1.05 (1.1)") == 0);
+  CHECK(name(step("crouch", true, 1.1, 0, 0.31)) == "(none)");
 }
 
 TEST_CASE("agent: switches are recorded, weight changes wait a cycle after a transition, the warm start survives",
