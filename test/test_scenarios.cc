@@ -216,12 +216,13 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
   // 5 ms of robot time, every knot differentiated, and `stand` planned in 10 ms substeps (upright's `planning`),
   // 20 of seeds 1-20 from the front stand up and are standing at 10 s (BENCHMARKS.md, twenty-fourth round);
   // from the back, whose plank hands over to a bear stance that folds after 2 s, and whose fold stands once risen
-  // as well, 14 (twenty-sixth round; 15 standing at 10 s). This pins four of the front's (1 and 5 in 1.78 and 1.98 s; 8, which stood
-  // at 2.08 s and walked off and fell while `stand` was planned in whole knot intervals; 10, whose bear stance
-  // stalls with a foot on its toes and folds after 4 s, up at 8.77 s) and four of the back's, each on its first
-  // try (4, whose bear stance folds after 2 s, up at 4.24 s; 9, whose bear stance meets its hand-over, up at
-  // 5.03 s; 18, whose fold hands `stand` a torso still rising at 0.58 m, which the fall exit's first 0.2 s allow,
-  // up at 4.56 s; 10, whose fold hands over risen, the torso above 1.05 m, up at 3.71 s).
+  // as well, 14 stand up and 15 are standing at 10 s (twenty-sixth round). This pins four of the front's (1 and 5
+  // in 1.78 and 1.98 s; 8, which stood at 2.08 s and walked off and fell while `stand` was planned in whole knot
+  // intervals; 10, whose bear stance stalls with a foot on its toes and folds after 4 s, up at 8.77 s) and four
+  // of the back's, each on its first try (4, whose bear stance folds after 2 s, up at 4.24 s; 9, whose bear
+  // stance meets its hand-over, up at 5.03 s; 18, whose fold hands `stand` a torso still rising at 0.58 m, which
+  // the fall exit's first 0.2 s allow, up at 4.56 s; 10, whose fold hands over risen, the torso above 1.05 m, up
+  // at 3.71 s).
   // Starting over where the back's get-up lands on its back again is pinned by the cost machine's tests.
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   const auto names = [&](const ScenarioOutcome& o) {
