@@ -4,7 +4,7 @@
 // shuffle: 6 alternating single-support phases in 6 s; shuffle-turn: 40 degrees toward a target 90 degrees to
 // the side at two of six seeds; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within
 // 0.3 m, at 0.4 m/s; get-up: standing within 10 s and still at the end, from the front and from the back, which
-// stand at 20 and 5 of 20 seeds), at two seeds each or more; the shuffle's costs alternate every 800 ms through the
+// stand at 20 and 15 of 20 seeds), at two seeds each or more; the shuffle's costs alternate every 800 ms through the
 // cost machine.
 #include <string>
 
