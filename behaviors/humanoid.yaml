@@ -516,9 +516,10 @@ classes:
   # of its feet, and it fell forward). It does not look at the torso's height: a squat that sat down met it, and
   # so does a fold whose torso hangs low. `stand` rises from a torso at 0.49 and 0.58 m (the first tries of back
   # seeds 11 and 18, twenty-sixth round); from a fold collapsed onto the head (the torso at 0.21-0.26 m, back
-  # seeds 5, 8, 16, twenty-seventh round) its fall exit starts the get-up again at `lying`. Asking the torso above 0.77 m as well
-  # cost the front 4 of 16 seeds (BENCHMARKS.md, eighteenth round). The get-up scenarios plan an iteration every
-  # 5 ms of robot time for this (sixteenth round), every knot differentiated (seventeenth round).
+  # seeds 5, 8, 16, twenty-seventh round) its fall exit starts the get-up again at `lying`. Asking the torso
+  # above 0.77 m as well cost the front 4 of 16 seeds (BENCHMARKS.md, eighteenth round). The get-up scenarios
+  # plan an iteration every 5 ms of robot time for this (sixteenth round), every knot differentiated
+  # (seventeenth round).
   all_fours:
     extends: on_all_fours
     description: Hands and knees on the ground, the torso pushed up to 0.55 m (from the front).
