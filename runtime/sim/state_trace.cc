@@ -13,9 +13,9 @@ StateTrace::StateTrace(const mjModel* m, double seconds, double interval)
       torso_(mj_name2id(m, mjOBJ_BODY, "torso")),
       right_foot_(mj_name2id(m, mjOBJ_BODY, "right_foot")),
       left_foot_(mj_name2id(m, mjOBJ_BODY, "left_foot")),
-      limbs_{mj_name2id(m, mjOBJ_BODY, "pelvis"), mj_name2id(m, mjOBJ_BODY, "right_hand"),
-             mj_name2id(m, mjOBJ_BODY, "left_hand"), mj_name2id(m, mjOBJ_BODY, "right_shin"),
-             mj_name2id(m, mjOBJ_BODY, "left_shin")} {
+      limbs_{mj_name2id(m, mjOBJ_BODY, "head"), mj_name2id(m, mjOBJ_BODY, "pelvis"),
+             mj_name2id(m, mjOBJ_BODY, "right_hand"), mj_name2id(m, mjOBJ_BODY, "left_hand"),
+             mj_name2id(m, mjOBJ_BODY, "right_shin"), mj_name2id(m, mjOBJ_BODY, "left_shin")} {
   for (int j = 0; j < m->njnt; j++) {
     if (m->jnt_type[j] == mjJNT_HINGE || m->jnt_type[j] == mjJNT_SLIDE) joints_.push_back(j);
   }
@@ -41,10 +41,12 @@ void StateTrace::Record(const mjData* d, int cost) {
   row[13] = std::atan2(d->xmat[9 * root + 3], d->xmat[9 * root + 0]) * 180 / M_PI;
   row[14] = d->ncon;
   // How the torso lies: its up (z) and forward (x) axes' world z (1, 0 standing; 0, 1 on the back; 0, -1 on the
-  // front), then the heights of the bodies that a get-up puts down and lifts (0 for a body the model lacks).
+  // front), then where the bodies are that a get-up puts down and lifts (0 for a body the model lacks).
   row[15] = d->xmat[9 * root + 8];
   row[16] = d->xmat[9 * root + 6];
-  for (int k = 0; k < kLimbs; k++) row[17 + k] = limbs_[k] >= 0 ? d->xpos[3 * limbs_[k] + 2] : 0;
+  for (int k = 0; k < kLimbs; k++) {
+    for (int i = 0; i < 3; i++) row[17 + 3 * k + i] = limbs_[k] >= 0 ? d->xpos[3 * limbs_[k] + i] : 0;
+  }
   for (size_t k = 0; k < joints_.size(); k++) row[kFixedColumns + k] = d->qpos[model_->jnt_qposadr[joints_[k]]];
   costs_[count_] = cost;
   count_++;
@@ -57,8 +59,10 @@ bool StateTrace::Write(const std::string& path, const std::vector<std::string>& 
     return false;
   }
   std::fprintf(f, "time,cost,torso_z,com_x,com_y,com_z,right_foot_x,right_foot_y,right_foot_z,left_foot_x,left_foot_y,"
-                  "left_foot_z,right_foot_contact,left_foot_contact,heading_deg,contacts,torso_up_z,torso_forward_z,pelvis_z,"
-                  "right_hand_z,left_hand_z,right_shin_z,left_shin_z");
+                  "left_foot_z,right_foot_contact,left_foot_contact,heading_deg,contacts,torso_up_z,torso_forward_z");
+  for (const char* limb : {"head", "pelvis", "right_hand", "left_hand", "right_shin", "left_shin"}) {
+    std::fprintf(f, ",%s_x,%s_y,%s_z", limb, limb, limb);
+  }
   for (int j : joints_) {
     const char* name = mj_id2name(model_, mjOBJ_JOINT, j);
     if (name) {

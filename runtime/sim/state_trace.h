@@ -1,6 +1,6 @@
 // A trace of a closed-loop run for people and plots: every `interval` seconds of sim time, the active cost and
 // where the robot's body, centre of mass and feet are, which feet touch the ground (TouchesGround), how the torso
-// lies, the heights of the pelvis, hands and shins, and every hinge and slide joint's angle (`qpos`), which is what
+// lies, where the head, pelvis, hands and shins are, and every hinge and slide joint's angle (`qpos`), which is what
 // a pose is read and copied by.
 #pragma once
 
@@ -21,8 +21,8 @@ class StateTrace {
   bool Write(const std::string& path, const std::vector<std::string>& cost_names, std::string* error) const;
 
  private:
-  static constexpr int kLimbs = 5;  // pelvis, right and left hand, right and left shin
-  static constexpr int kFixedColumns = 17 + kLimbs;
+  static constexpr int kLimbs = 6;  // head, pelvis, right and left hand, right and left shin: x, y, z each
+  static constexpr int kFixedColumns = 17 + 3 * kLimbs;
   int Columns() const { return kFixedColumns + static_cast<int>(joints_.size()); }
   const mjModel* model_;
   double interval_;
