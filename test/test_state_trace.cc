@@ -51,7 +51,7 @@ TEST_CASE("state trace: a row every interval, with each hinge and slide joint's 
   std::string header, row;
   std::getline(lines, header);
   CHECK(header.rfind("time,cost,torso_z,", 0) == 0);
-  CHECK(header.find(",torso_forward_z,head_x,head_y,head_z,pelvis_x,") != std::string::npos);
+  CHECK(header.find(",torso_forward_z,pelvis_up_z,head_x,head_y,head_z,pelvis_x,") != std::string::npos);
   CHECK(EndsWith(header, ",left_shin_x,left_shin_y,left_shin_z,qpos_slider,qpos_pole"));
   // Rows at 0, 0.02 and 0.04 s: each ends with the slider's and the pole's positions at that time.
   const char* const expected[][2] = {{"0.000,first,", ",0.0000,0.3000"},

@@ -44,8 +44,10 @@ void StateTrace::Record(const mjData* d, int cost) {
   // front), then where the bodies are that a get-up puts down and lifts (0 for a body the model lacks).
   row[15] = d->xmat[9 * root + 8];
   row[16] = d->xmat[9 * root + 6];
+  // The pelvis's up axis: upright when sitting or standing, level or pointing down in a plank or a bear stance.
+  row[17] = limbs_[kPelvis] >= 0 ? d->xmat[9 * limbs_[kPelvis] + 8] : 0;
   for (int k = 0; k < kLimbs; k++) {
-    for (int i = 0; i < 3; i++) row[17 + 3 * k + i] = limbs_[k] >= 0 ? d->xpos[3 * limbs_[k] + i] : 0;
+    for (int i = 0; i < 3; i++) row[18 + 3 * k + i] = limbs_[k] >= 0 ? d->xpos[3 * limbs_[k] + i] : 0;
   }
   for (size_t k = 0; k < joints_.size(); k++) row[kFixedColumns + k] = d->qpos[model_->jnt_qposadr[joints_[k]]];
   costs_[count_] = cost;
@@ -59,7 +61,7 @@ bool StateTrace::Write(const std::string& path, const std::vector<std::string>& 
     return false;
   }
   std::fprintf(f, "time,cost,torso_z,com_x,com_y,com_z,right_foot_x,right_foot_y,right_foot_z,left_foot_x,left_foot_y,"
-                  "left_foot_z,right_foot_contact,left_foot_contact,heading_deg,contacts,torso_up_z,torso_forward_z");
+                  "left_foot_z,right_foot_contact,left_foot_contact,heading_deg,contacts,torso_up_z,torso_forward_z,pelvis_up_z");
   for (const char* limb : {"head", "pelvis", "right_hand", "left_hand", "right_shin", "left_shin"}) {
     std::fprintf(f, ",%s_x,%s_y,%s_z", limb, limb, limb);
   }

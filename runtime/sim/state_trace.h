@@ -1,7 +1,7 @@
 // A trace of a closed-loop run for people and plots: every `interval` seconds of sim time, the active cost and
 // where the robot's body, centre of mass and feet are, which feet touch the ground (TouchesGround), how the torso
-// lies, where the head, pelvis, hands and shins are, and every hinge and slide joint's angle (`qpos`), which is what
-// a pose is read and copied by.
+// and the pelvis lie, where the head, pelvis, hands and shins are, and every hinge and slide joint's angle
+// (`qpos`), which is what a pose is read and copied by.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -22,7 +22,8 @@ class StateTrace {
 
  private:
   static constexpr int kLimbs = 6;  // head, pelvis, right and left hand, right and left shin: x, y, z each
-  static constexpr int kFixedColumns = 17 + 3 * kLimbs;
+  static constexpr int kPelvis = 1;
+  static constexpr int kFixedColumns = 18 + 3 * kLimbs;
   int Columns() const { return kFixedColumns + static_cast<int>(joints_.size()); }
   const mjModel* model_;
   double interval_;
