@@ -2,10 +2,12 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -64,6 +66,56 @@ TEST_CASE("state trace: a row every interval, with each hinge and slide joint's 
   }
   CHECK_FALSE(std::getline(lines, row));
   std::remove(csv.c_str());
+}
+
+TEST_CASE("state trace: the humanoid's limb columns are the named bodies' positions and the pelvis's up axis",
+          "[trace]") {
+  const std::string model_path = test::RobotModelPath(test::CompiledLibrary("humanoid"));
+  char error[1000] = "";
+  UniqueModel model(mj_loadXML(model_path.c_str(), nullptr, error, sizeof(error)));
+  REQUIRE(model);
+  UniqueData data(mj_makeData(model.get()));
+  // Tipped and bent, so that no two bodies share a coordinate by the reference pose's symmetry.
+  data->qpos[0] = 0.3;
+  data->qpos[1] = -0.2;
+  data->qpos[3] = std::cos(0.4);
+  data->qpos[5] = std::sin(0.4);  // pitched 0.8 rad about y
+  for (int i = 7; i < model->nq; i++) data->qpos[i] = 0.05 * (i - 6);
+  mj_kinematics(model.get(), data.get());
+  StateTrace trace(model.get(), 0.01, 0.01);
+  trace.Record(data.get(), 0);
+
+  const std::string csv = std::string(P_tmpdir) + "/hmpc_trace_humanoid_" + std::to_string(getpid()) + ".csv";
+  std::string why;
+  REQUIRE(trace.Write(csv, {"only"}, &why));
+  std::istringstream lines(ReadFile(csv));
+  std::string header, row, cell;
+  REQUIRE(std::getline(lines, header));
+  REQUIRE(std::getline(lines, row));
+  std::remove(csv.c_str());
+  std::vector<std::string> names, values;
+  for (std::istringstream h(header); std::getline(h, cell, ',');) names.push_back(cell);
+  for (std::istringstream r(row); std::getline(r, cell, ',');) values.push_back(cell);
+  REQUIRE(names.size() == values.size());
+  const auto column = [&](const std::string& name) {
+    for (size_t i = 0; i < names.size(); i++) {
+      if (names[i] == name) return std::stod(values[i]);
+    }
+    FAIL("no column " << name);
+    return 0.0;
+  };
+  for (const char* body : {"head", "pelvis", "right_hand", "left_hand", "right_shin", "left_shin"}) {
+    const int id = mj_name2id(model.get(), mjOBJ_BODY, body);
+    REQUIRE(id >= 0);
+    INFO(body);
+    const char* const axes[] = {"_x", "_y", "_z"};
+    for (int i = 0; i < 3; i++) {
+      CHECK(column(body + std::string(axes[i])) == Approx(data->xpos[3 * id + i]).margin(1e-4));
+    }
+  }
+  const int pelvis = mj_name2id(model.get(), mjOBJ_BODY, "pelvis");
+  CHECK(column("pelvis_up_z") == Approx(data->xmat[9 * pelvis + 8]).margin(1e-4));
+  CHECK(column("pelvis_up_z") < 0.9);  // tipped: not the upright reference pose's 1
 }
 
 }  // namespace

@@ -12,10 +12,8 @@ StateTrace::StateTrace(const mjModel* m, double seconds, double interval)
       interval_(interval),
       torso_(mj_name2id(m, mjOBJ_BODY, "torso")),
       right_foot_(mj_name2id(m, mjOBJ_BODY, "right_foot")),
-      left_foot_(mj_name2id(m, mjOBJ_BODY, "left_foot")),
-      limbs_{mj_name2id(m, mjOBJ_BODY, "head"), mj_name2id(m, mjOBJ_BODY, "pelvis"),
-             mj_name2id(m, mjOBJ_BODY, "right_hand"), mj_name2id(m, mjOBJ_BODY, "left_hand"),
-             mj_name2id(m, mjOBJ_BODY, "right_shin"), mj_name2id(m, mjOBJ_BODY, "left_shin")} {
+      left_foot_(mj_name2id(m, mjOBJ_BODY, "left_foot")) {
+  for (int k = 0; k < kLimbs; k++) limbs_[k] = mj_name2id(m, mjOBJ_BODY, kLimbNames[k]);
   for (int j = 0; j < m->njnt; j++) {
     if (m->jnt_type[j] == mjJNT_HINGE || m->jnt_type[j] == mjJNT_SLIDE) joints_.push_back(j);
   }
@@ -61,10 +59,9 @@ bool StateTrace::Write(const std::string& path, const std::vector<std::string>& 
     return false;
   }
   std::fprintf(f, "time,cost,torso_z,com_x,com_y,com_z,right_foot_x,right_foot_y,right_foot_z,left_foot_x,left_foot_y,"
-                  "left_foot_z,right_foot_contact,left_foot_contact,heading_deg,contacts,torso_up_z,torso_forward_z,pelvis_up_z");
-  for (const char* limb : {"head", "pelvis", "right_hand", "left_hand", "right_shin", "left_shin"}) {
-    std::fprintf(f, ",%s_x,%s_y,%s_z", limb, limb, limb);
-  }
+                  "left_foot_z,right_foot_contact,left_foot_contact,heading_deg,contacts,torso_up_z,torso_forward_z,"
+                  "pelvis_up_z");
+  for (const char* limb : kLimbNames) std::fprintf(f, ",%s_x,%s_y,%s_z", limb, limb, limb);
   for (int j : joints_) {
     const char* name = mj_id2name(model_, mjOBJ_JOINT, j);
     if (name) {

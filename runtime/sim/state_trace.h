@@ -21,7 +21,10 @@ class StateTrace {
   bool Write(const std::string& path, const std::vector<std::string>& cost_names, std::string* error) const;
 
  private:
-  static constexpr int kLimbs = 6;  // head, pelvis, right and left hand, right and left shin: x, y, z each
+  static constexpr int kLimbs = 6;
+  // The bodies whose positions are columns (x, y, z each), in column order; the pelvis's up axis is one too.
+  static constexpr const char* kLimbNames[kLimbs] = {"head", "pelvis", "right_hand", "left_hand", "right_shin",
+                                                     "left_shin"};
   static constexpr int kPelvis = 1;
   static constexpr int kFixedColumns = 18 + 3 * kLimbs;
   int Columns() const { return kFixedColumns + static_cast<int>(joints_.size()); }
