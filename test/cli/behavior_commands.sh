@@ -27,11 +27,11 @@ expect 0 "behaviors stand \(.*stand.yaml, hash [0-9a-f]{16}\)" -- \
   "$hmpc" run stand --behaviors "$work/stand.so" --seconds 0.3 --no-push
 expect 1 "cannot load behavior library" -- "$hmpc" run stand --behaviors "$work/nothing.so" --seconds 0.1
 expect 2 "has no cost 'walk' \(valid: stand\)" -- "$hmpc" run stand --cost walk --seconds 0.1
-# --trace: a header, then a row every 10 ms of sim time: time, the active cost and 21 numbers, then the humanoid's
-# 21 hinge joints' angles.
+# --trace: a header, then a row every 10 ms of sim time: time, the active cost and 35 numbers (the last 18 the
+# positions of the head, pelvis, hands and shins), then the humanoid's 21 hinge joints' angles.
 expect 0 "did not fall" -- "$hmpc" run shuffle --seconds 0.3 --trace "$work/trace.csv"
-expect 0 "^time,cost,torso_z,com_x,com_y,com_z,right_foot_x.*,left_shin_z,qpos_abdomen_z,.*,qpos_left_elbow$" -- cat "$work/trace.csv"
-expect 0 "^0\.101,l_stance,1\.[0-9]{4}(,-?[0-9]+\.[0-9]{4}){41}$" -- cat "$work/trace.csv"
+expect 0 "^time,cost,torso_z,com_x,com_y,com_z,right_foot_x.*,pelvis_up_z,head_x,.*,left_shin_z,qpos_abdomen_z,.*,qpos_left_elbow$" -- cat "$work/trace.csv"
+expect 0 "^0\.101,l_stance,1\.[0-9]{4}(,-?[0-9]+\.[0-9]{4}){55}$" -- cat "$work/trace.csv"
 rows=$(($(wc -l < "$work/trace.csv") - 1))
 if [ "$rows" -ne 30 ]; then echo "FAIL: the trace of 0.3 s has $rows rows, not 30"; failures=$((failures + 1)); fi
 expect 2 "run: unknown argument '--tarce'" -- "$hmpc" run stand --tarce x.csv
