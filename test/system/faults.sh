@@ -31,15 +31,25 @@ sleep 2.5
 "$inject" commands
 sleep 0.3
 "$inject" delayed-policy
+delayed=1
 # The planner dies once the controller follows its policies again past the delayed one (so that the death
 # gives a fallback of its own) and its heartbeat has reported the malformed messages: a fixed 0.7 s was once
 # too short for a planner iteration under CI's load, and the two fallbacks merged into one. 0.7 s to 4 s.
+# A planner's policy that reaches the controller before its next state supersedes the delayed one (it is
+# newer), so no control tick finds it stale; that is right, and a controller descheduled under CI's load takes
+# both from its queue at once (one CI run had no stale fallback before the planner's death). The delayed
+# policy is then sent again, every 0.5 s until a tick has found one stale.
 sleep 0.7
-for _ in $(seq 33); do
+for i in $(seq 33); do
   awk '/policy stale/{f=1} f && /following the policy/{found=1} END{exit !found}' "$work/control.log" &&
     grep -qE "[1-9][0-9]* malformed" "$work/plan1.log" && break
+  if [ $((i % 5)) -eq 0 ] && ! grep -q "policy stale" "$work/control.log"; then
+    "$inject" delayed-policy
+    delayed=$((delayed + 1))
+  fi
   sleep 0.1
 done
+echo "delayed policies sent: $delayed"
 kill -9 "$plan"
 wait "$plan" 2>/dev/null
 sleep 0.3
@@ -77,6 +87,6 @@ check "$work/plan1.log" "[1-9][0-9]* malformed" "planner counts malformed messag
 check "$work/sim.log" "did not fall|FELL" "the sim reports its outcome"
 check "$work/sim.log" "\([1-9][0-9]* malformed" "the sim counts malformed controls"
 grep -E "torso|FELL" "$work/sim.log"
-grep -E "FALLBACK|following" "$work/control.log"
+grep -E "FALLBACK|following|refused policy" "$work/control.log"
 echo "$failures failures"
 exit $((failures > 0))
