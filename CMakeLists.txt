@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.19)
+cmake_minimum_required(VERSION 3.21)
 project(hmpc VERSION 0.1.0 LANGUAGES CXX)
 
 # hmpc: real-time whole-body MPC for humanoids. Every dependency comes from Debian bookworm's packages
@@ -134,10 +134,28 @@ add_library(hmpc_behaviors STATIC ${HMPC_BEHAVIOR_SOURCES} ${HMPC_REGISTRY})
 target_compile_options(hmpc_behaviors PRIVATE -Werror)
 target_link_libraries(hmpc_behaviors PUBLIC hmpc_runtime)
 
-# The command-line program: one binary with subcommands, like git.
+# The built-in scenarios: every behaviors/scenarios/*.yaml embedded into the program at build time, so that
+# `hmpc run stand` works from any folder and names its file in messages.
+file(GLOB HMPC_SCENARIO_FILES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/behaviors/scenarios/*.yaml)
+list(SORT HMPC_SCENARIO_FILES)
+set(HMPC_SCENARIO_SOURCE ${CMAKE_BINARY_DIR}/generated/scenarios/builtin_scenario_files.cc)
+list(TRANSFORM HMPC_SCENARIO_FILES PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE HMPC_SCENARIO_PATHS)
+add_custom_command(
+  OUTPUT ${HMPC_SCENARIO_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${HMPC_SCENARIO_SOURCE} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          "-DFILES=${HMPC_SCENARIO_FILES}" -P ${CMAKE_SOURCE_DIR}/scripts/embed-scenarios.cmake
+  DEPENDS ${HMPC_SCENARIO_PATHS} ${CMAKE_SOURCE_DIR}/scripts/embed-scenarios.cmake
+  COMMENT "Embedding the built-in scenarios"
+  VERBATIM)
+
+# The command-line program: one binary with subcommands, like git. Its commands are a library, which the tests
+# link too.
 file(GLOB HMPC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/cli/*.cc)
-add_executable(hmpc ${HMPC_CLI_SOURCES})
-target_link_libraries(hmpc PRIVATE hmpc_runtime hmpc_compiler hmpc_behaviors)
+list(FILTER HMPC_CLI_SOURCES EXCLUDE REGEX "/runtime/cli/main.cc$")
+add_library(hmpc_cli STATIC ${HMPC_CLI_SOURCES} ${HMPC_SCENARIO_SOURCE})
+target_link_libraries(hmpc_cli PUBLIC hmpc_runtime hmpc_compiler hmpc_behaviors)
+add_executable(hmpc ${CMAKE_SOURCE_DIR}/runtime/cli/main.cc)
+target_link_libraries(hmpc PRIVATE hmpc_cli)
 
 option(HMPC_BUILD_TESTS "Build the Catch2 test suite" ON)
 if(HMPC_BUILD_TESTS)

@@ -3,10 +3,7 @@ include(Catch)
 
 file(GLOB HMPC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cc)
 add_executable(hmpc_tests ${HMPC_TEST_SOURCES})
-# The planner's flag parser lives with the command-line program; its unit test builds it in.
-target_sources(hmpc_tests PRIVATE ${CMAKE_SOURCE_DIR}/runtime/cli/planner_flags.cc
-                                  ${CMAKE_SOURCE_DIR}/runtime/cli/usage_error.cc)
-target_link_libraries(hmpc_tests PRIVATE hmpc_runtime hmpc_compiler hmpc_behaviors Catch2::Catch2)
+target_link_libraries(hmpc_tests PRIVATE hmpc_cli Catch2::Catch2)
 target_include_directories(hmpc_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(hmpc_tests PRIVATE HMPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # One ctest entry per Catch2 test case, so `ctest` reports each by name. An entry that runs no test fails

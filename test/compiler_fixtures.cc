@@ -20,5 +20,12 @@ bool HasDiagnostic(const CompileResult& result, compiler::Severity severity, int
   return false;
 }
 
+int ColumnOf(const std::string& text, int line, const std::string& token) {
+  size_t start = 0;
+  for (int l = 1; l < line; l++) start = text.find('\n', start) + 1;
+  const size_t at = text.substr(start, text.find('\n', start) - start).find(token);
+  return at == std::string::npos ? -1 : static_cast<int>(at) + 1;
+}
+
 }  // namespace test
 }  // namespace hmpc

@@ -20,6 +20,9 @@ struct CompileResult {
 CompileResult CompileSpec(const std::string& yaml);
 
 /// True when a diagnostic of `severity` at line:column contains `substring` (column 0: any column).
+/// The 1-based column of the first `token` on line `line` (from 1) of `text`; -1 when the line lacks it.
+int ColumnOf(const std::string& text, int line, const std::string& token);
+
 bool HasDiagnostic(const CompileResult& result, compiler::Severity severity, int line, int column,
                    const std::string& substring);
 

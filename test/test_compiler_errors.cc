@@ -25,14 +25,6 @@ struct ErrorCase {
   const char* message;
 };
 
-int ColumnOf(const std::string& yaml, int line, const std::string& token) {
-  size_t start = 0;
-  for (int l = 1; l < line; l++) start = yaml.find('\n', start) + 1;
-  const std::string text = yaml.substr(start, yaml.find('\n', start) - start);
-  const size_t at = text.find(token);
-  return at == std::string::npos ? -1 : static_cast<int>(at) + 1;
-}
-
 std::vector<ErrorCase> Cases() {
   const std::string h = kHeader;
   const std::string stand_class =
@@ -154,7 +146,7 @@ TEST_CASE("every error class has a message that points at its line and column", 
     const test::CompileResult result = test::CompileSpec(c.yaml);
     INFO("case: " << c.what << "\n" << c.yaml << "\ndiagnostics:\n" << result.text());
     CHECK_FALSE(result.ok);
-    const int column = c.token.empty() ? 0 : ColumnOf(c.yaml, c.line, c.token);
+    const int column = c.token.empty() ? 0 : test::ColumnOf(c.yaml, c.line, c.token);
     REQUIRE(column != -1);
     CHECK(test::HasDiagnostic(result, Severity::kError, c.line, column, c.message));
   }

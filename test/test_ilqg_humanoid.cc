@@ -6,7 +6,7 @@
 #include <algorithm>
 
 #include "runtime/sim/closed_loop_system.h"
-#include "runtime/sim/scenario.h"
+#include "runtime/sim/run_constants.h"
 #include "test/test_models.h"
 
 namespace hmpc {
@@ -22,7 +22,7 @@ WarmUp PlanFromSeed2(double fd_jump_limit) {
   std::string error;
   ClosedLoopSystemOptions options;
   options.planner.threads = 2;
-  ApplyScenarioPlanner(*FindScenario("stand"), &options.planner);
+  test::BuiltinScenario("stand").planning.ApplyTo(&options.planner);
   options.planner.fd_jump_limit = fd_jump_limit;
   std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(test::CompiledLibrary("stand"), options, &error);
   INFO(error);
@@ -32,7 +32,7 @@ WarmUp PlanFromSeed2(double fd_jump_limit) {
   state.Allocate(system->robot->model());
   system->robot->ReadState(&state);
   system->agent->PublishState(state);
-  for (int i = 0; i < 20; i++) REQUIRE(system->agent->PlanIteration());
+  for (int i = 0; i < kWarmupIterations; i++) REQUIRE(system->agent->PlanIteration());
   WarmUp out;
   for (const IterationRecord& r : system->agent->IterationRecords()) out.reports.push_back(r.report);
   out.differentiated_knots = system->agent->planner().differentiated_knots();

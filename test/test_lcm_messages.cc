@@ -141,23 +141,24 @@ TEST_CASE("every LCM type survives encode and decode", "[lcm]") {
   CHECK(s2.paused);
   // The planner's settings come back as they went; the threads are reported, not read back.
   CHECK(s2.threads == 2);
-  IlqgOptions read;
+  PlannerSettings read;
   read.threads = 7;
   REQUIRE(PlannerSettingsFromStatus(s2, &read));
-  CHECK(read.schedule.knots == 24);
-  CHECK(read.schedule.horizon == 0.7);
+  CHECK(read.knots == 24);
+  CHECK(read.horizon == 0.7);
   CHECK(read.max_substep == 0.01);
   CHECK(read.fd_stride == 1);
   CHECK(read.sweeps == 5);
   CHECK(read.line_search_batch == 2);
-  CHECK_FALSE(read.predict_transitions);
+  CHECK(read.predict_transitions == false);
   CHECK(read.threads == 7);
+  CHECK_FALSE(read.plan_ahead);  // not in the status: left unset
   // A status without settings (zeros) changes nothing.
   lcmt_planner_status empty{};
-  IlqgOptions untouched;
+  PlannerSettings untouched;
   CHECK_FALSE(PlannerSettingsFromStatus(empty, &untouched));
-  CHECK(untouched.schedule.knots == IlqgOptions().schedule.knots);
-  CHECK(untouched.sweeps == IlqgOptions().sweeps);
+  CHECK_FALSE(untouched.knots);
+  CHECK_FALSE(untouched.sweeps);
 
   UniqueModel m = Humanoid();
   UniqueData d(mj_makeData(m.get()));

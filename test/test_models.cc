@@ -1,5 +1,9 @@
 #include "test/test_models.h"
 
+#include <stdexcept>
+
+#include "runtime/cli/scenario_catalog.h"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -159,6 +163,21 @@ UniqueModel LibraryPlanningModel(const BehaviorLibrary& library) {
   INFO(error);
   REQUIRE(model);
   return model;
+}
+
+}  // namespace test
+}  // namespace hmpc
+
+namespace hmpc {
+namespace test {
+
+const Scenario& BuiltinScenario(const std::string& name) {
+  INFO(BuiltinScenarioErrors());
+  for (const Scenario& s : BuiltinScenarios()) {
+    if (s.name == name) return s;
+  }
+  FAIL("no built-in scenario '" << name << "' (valid: " << BuiltinScenarioNames() << ")");
+  throw std::logic_error("unreachable");
 }
 
 }  // namespace test

@@ -6,6 +6,7 @@
 #include "runtime/cost/behavior_library.h"
 #include "runtime/cost/cost_snapshot.h"
 #include "runtime/model/robot_models.h"
+#include "runtime/scenario/scenario.h"
 
 namespace hmpc {
 namespace test {
@@ -28,6 +29,10 @@ CostSnapshot DefaultSnapshot(const BehaviorLibrary& library, int cost, double en
 
 /// The library compiled into the program from behaviors/NAME.yaml; fails the test when there is none.
 const BehaviorLibrary& CompiledLibrary(const std::string& name);
+
+/// The built-in scenario from behaviors/scenarios/NAME.yaml; fails the test when there is none or it does not
+/// check.
+const Scenario& BuiltinScenario(const std::string& name);
 
 /// The file of `library`'s robot model, found on the model search path; fails the test when there is none.
 std::string RobotModelPath(const BehaviorLibrary& library);

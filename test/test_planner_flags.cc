@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "runtime/cli/planner_flags.h"
-#include "runtime/sim/scenario.h"
+#include "test/test_models.h"
 
 namespace hmpc {
 namespace {
@@ -22,8 +22,7 @@ PlannerFlagValues ParseAll(const std::vector<std::string>& args) {
 // The options a command ends with: defaults, then the scenario's settings, then the flags.
 IlqgOptions Effective(const std::string& scenario, const PlannerFlagValues& values) {
   IlqgOptions options;
-  ApplyScenarioPlanner(*FindScenario(scenario), &options);
-  values.ApplyTo(&options);
+  values.settings().Over(test::BuiltinScenario(scenario).planning).ApplyTo(&options);
   return options;
 }
 

@@ -12,9 +12,8 @@
 
 #include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
-#include "runtime/sim/closed_loop.h"
-#include "runtime/sim/closed_loop_system.h"
-#include "runtime/sim/scenario.h"
+#include "runtime/cli/scenario_catalog.h"
+#include "runtime/sim/run_builder.h"
 #include "test/test_models.h"
 
 namespace hmpc {
@@ -22,68 +21,81 @@ namespace {
 
 struct ScenarioOutcome {
   ClosedLoopResult result;
-  std::string measure;  // the observer's JSON fields
+  ScenarioMeasure measure;
+  std::vector<std::string> missed;  // the scenario file's pass bounds the run missed
   std::vector<CostSwitch> switches;
   std::vector<CommandResult> commands;
   std::string last_switch_to;  // the cost the last switch entered
 };
 
-ScenarioOutcome Run(const std::string& name, unsigned seed, double seconds) {
-  const Scenario* scenario = FindScenario(name);
-  REQUIRE(scenario);
+const Scenario& Builtin(const std::string& name) { return test::BuiltinScenario(name); }
+
+ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds) {
+  const Scenario& scenario = Builtin(name);
+  const BehaviorLibrary& library = test::CompiledLibrary(scenario.behavior);
+  RunRequest request;
+  request.planner.threads = 2;
+  request.seed = seed;
+  request.seconds = seconds;
   std::string error;
-  ClosedLoopSystemOptions options;
-  options.planner.threads = 2;
-  ApplyScenarioPlanner(*scenario, &options.planner);
-  std::unique_ptr<ClosedLoopSystem> system =
-      BuildClosedLoopSystem(test::CompiledLibrary(scenario->library), options, &error);
+  std::unique_ptr<Run> run = BuildRun(scenario, library, request, &error);
   INFO(error);
-  REQUIRE(system);
-  PrepareScenario(*scenario, "", seed, system.get());
-  ClosedLoopOptions loop;
-  ScenarioObserver observer(*scenario, system->robot->model(), loop.fall_height);
-  loop.seconds = seconds;
-  loop.lockstep_plan_time = ScenarioLockstepPlanTime(*scenario);
-  loop.observer = [&observer](const mjData* d) { observer.Observe(d); };
+  REQUIRE(run);
   ScenarioOutcome outcome;
-  outcome.result = RunClosedLoop(*system->agent, *system->robot, loop, nullptr);
-  outcome.measure = observer.Report().str();
-  outcome.switches = system->agent->Switches();
-  if (!outcome.switches.empty()) {
-    outcome.last_switch_to = test::CompiledLibrary(scenario->library).costs[outcome.switches.back().to].name;
-  }
-  outcome.commands = system->agent->TakeCommandResults();
+  const RunOutcome o = RunScenario(*run, nullptr, nullptr);
+  outcome.result = o.result;
+  outcome.measure = o.measure;
+  outcome.missed = o.missed;
+  outcome.switches = run->system->agent->Switches();
+  if (!outcome.switches.empty()) outcome.last_switch_to = library.costs[outcome.switches.back().to].name;
+  outcome.commands = run->system->agent->TakeCommandResults();
   return outcome;
 }
 
-double Field(const std::string& json, const std::string& key) {
-  const size_t at = json.find("\"" + key + "\":");
-  REQUIRE(at != std::string::npos);
-  return std::stod(json.substr(at + key.size() + 3));
+// Which of its from-cost's transitions a switch took, counted from 1 in the order they are tried (as "transition
+// N of 'cost'" in its reason); 0 for the operator's switch.
+int TransitionNumber(const BehaviorLibrary& library, const CostSwitch& s) {
+  const std::vector<TransitionDefinition>& tried = library.costs[s.from].transitions;
+  for (size_t i = 0; i < tried.size(); i++) {
+    if (tried[i].index == s.transition) return static_cast<int>(i) + 1;
+  }
+  return 0;
+}
+
+// The transition a switch took (it must have taken one).
+const TransitionDefinition& Taken(const BehaviorLibrary& library, const CostSwitch& s) {
+  const int n = TransitionNumber(library, s);
+  REQUIRE(n > 0);
+  return library.costs[s.from].transitions[n - 1];
+}
+
+std::string Describe(const ScenarioOutcome& o) {
+  std::string missed;
+  for (const std::string& m : o.missed) missed += "; missed " + m;
+  return MeasureJson(o.measure).str() + missed;
 }
 
 // Runs one of the shuffle's combinations with a subtask term: the operator's commands are accepted, the robot
 // does not fall and shuffles on (a stance switch every 0.8 s) all along. Returns the measure.
-std::string RunShuffleCombination(const std::string& name, unsigned seed, double seconds) {
-  const ScenarioOutcome o = Run(name, seed, seconds);
-  INFO(name << ", seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
+ScenarioOutcome RunShuffleCombination(const std::string& name, unsigned seed, double seconds) {
+  const ScenarioOutcome o = RunNamed(name, seed, seconds);
+  INFO(name << ", seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
   for (const CommandResult& c : o.commands) CHECK(c.accepted);
   CHECK_FALSE(o.result.fell);
   CHECK(o.switches.size() + 1 >= static_cast<size_t>(seconds / 0.8 + 0.5));
-  return o.measure;
+  return o;
 }
 
 }  // namespace
 
 TEST_CASE("walk measure: a robot falling through the goal has not reached it", "[scenario_measure]") {
-  const Scenario* walk = FindScenario("walk");
-  REQUIRE(walk);
+  const Scenario& walk = Builtin("walk");
   std::string path, error;
   REQUIRE(ResolveModelPath("humanoid/humanoid.xml", &path, &error));
   UniqueModel m(mj_loadXML(path.c_str(), nullptr, nullptr, 0));
   REQUIRE(m);
   UniqueData d(mj_makeData(m.get()));
-  ScenarioObserver observer(*walk, m.get(), 0.8);
+  ScenarioObserver observer(walk.measure, walk.target, m.get(), kFallHeight);
   // The torso (the free joint's body) at the given place, its subtree's centre of mass with it.
   const auto place = [&](double x, double z) {
     d->qpos[0] = x;
@@ -93,29 +105,33 @@ TEST_CASE("walk measure: a robot falling through the goal has not reached it", "
     observer.Observe(d.get());
   };
   place(0, 1.3);
-  place(walk->target[0], 0.3);  // lying at the goal
-  CHECK(observer.Report().str().find("\"reached_goal\":false") != std::string::npos);
-  place(walk->target[0], 1.3);  // on its feet there
-  CHECK(observer.Report().str().find("\"reached_goal\":true") != std::string::npos);
+  place(walk.target[0], 0.3);  // lying at the goal
+  CHECK(observer.Measure().reached_goal == false);
+  CHECK_FALSE(observer.Measure().time_to_goal_s);
+  place(walk.target[0], 1.3);  // on its feet there
+  CHECK(observer.Measure().reached_goal == true);
+  CHECK(observer.Measure().time_to_goal_s);
 }
 
 TEST_CASE("turn: standing with face look-at faces a target 90 degrees to the side", "[closed_loop][scenario]") {
   for (unsigned seed : {1u, 2u}) {
-    const ScenarioOutcome o = Run("turn", seed, 8);
-    INFO("seed " << seed << ": " << o.measure);
+    const ScenarioOutcome o = RunNamed("turn", seed, 8);
+    INFO("seed " << seed << ": " << Describe(o));
     for (const CommandResult& c : o.commands) CHECK(c.accepted);
     CHECK_FALSE(o.result.fell);
-    CHECK(Field(o.measure, "final_heading_error_deg") < 10);
+    CHECK(*o.measure.final_heading_error_deg < 10);
+    CHECK(o.missed.empty());
   }
 }
 
 TEST_CASE("reach: standing with right-hand reach puts the hand on a target in front at chest height",
           "[closed_loop][scenario]") {
   for (unsigned seed : {1u, 2u}) {
-    const ScenarioOutcome o = Run("reach", seed, 5);
-    INFO("seed " << seed << ": " << o.measure);
+    const ScenarioOutcome o = RunNamed("reach", seed, 5);
+    INFO("seed " << seed << ": " << Describe(o));
     CHECK_FALSE(o.result.fell);
-    CHECK(Field(o.measure, "hand_error_m") < 0.05);
+    CHECK(*o.measure.hand_error_m < 0.05);
+    CHECK(o.missed.empty());
     CHECK(o.switches.empty());  // in reach: `stand` does not step
   }
 }
@@ -129,14 +145,18 @@ TEST_CASE("reach-far: standing with hand reach steps toward a target out of reac
   // off (BENCHMARKS.md, sixteenth round). The bound here is 2 cm, to catch that.
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   for (unsigned seed : {1u, 2u}) {
-    const ScenarioOutcome o = Run("reach-far", seed, 6);
-    INFO("seed " << seed << ": " << o.measure);
+    const ScenarioOutcome o = RunNamed("reach-far", seed, 6);
+    INFO("seed " << seed << ": " << Describe(o));
     CHECK_FALSE(o.result.fell);
-    CHECK(Field(o.measure, "hand_error_m") < 0.02);
+    CHECK(*o.measure.hand_error_m < 0.02);
+    CHECK(o.missed.empty());
     REQUIRE(o.switches.size() >= 4);
     CHECK(o.switches.front().from == library.CostIndex("stand"));
     CHECK(o.switches.front().to == library.CostIndex("left_stance"));
-    CHECK(o.switches.front().reason.find("(enabled by right_hand_reach)") != std::string::npos);
+    // The stand's transition that its hand-reach term enables.
+    const TransitionDefinition& step = Taken(library, o.switches.front());
+    REQUIRE(step.enabled_by_term >= 0);
+    CHECK(library.costs[step.from_cost].terms[step.enabled_by_term].name == "right_hand_reach");
     CHECK(o.switches.back().from == library.CostIndex("halt"));
     CHECK(o.last_switch_to == "stand");
   }
@@ -150,12 +170,12 @@ TEST_CASE("shuffle: the humanoid shuffles 6 s on alternating feet without fallin
   int at_bound = 0;
   std::string runs;
   for (unsigned seed = 1; seed <= 4; ++seed) {
-    const ScenarioOutcome o = Run("shuffle", seed, 6);
-    INFO("seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
+    const ScenarioOutcome o = RunNamed("shuffle", seed, 6);
+    INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
     CHECK_FALSE(o.result.fell);
     CHECK(o.switches.size() >= 8);  // the stances alternate every 800 ms whatever the feet do
-    if (!o.result.fell && Field(o.measure, "single_support_phases") >= 6) ++at_bound;
-    runs += "seed " + std::to_string(seed) + ": " + o.measure + "\n";
+    if (o.missed.empty()) ++at_bound;  // shuffle.yaml: no fall, 6 phases or more
+    runs += "seed " + std::to_string(seed) + ": " + Describe(o) + "\n";
   }
   INFO(runs);
   CHECK(at_bound >= 2);
@@ -171,12 +191,11 @@ TEST_CASE("shuffle-turn: the shuffle with face look-at turns gradually toward a 
   int turned = 0;
   std::string runs;
   for (unsigned seed = 1; seed <= 6; ++seed) {
-    const ScenarioOutcome o = Run("shuffle-turn", seed, 8);
+    const ScenarioOutcome o = RunNamed("shuffle-turn", seed, 8);
     for (const CommandResult& c : o.commands) CHECK(c.accepted);
-    const double error = Field(o.measure, "final_heading_error_deg");  // from 90
-    const bool shuffled_on = o.switches.size() + 1 >= 10;              // a stance switch every 0.8 s
-    if (!o.result.fell && shuffled_on && error <= 50) ++turned;
-    runs += "seed " + std::to_string(seed) + ": " + o.measure + (o.result.fell ? ", fell" : "") + "\n";
+    const bool shuffled_on = o.switches.size() + 1 >= 10;  // a stance switch every 0.8 s
+    if (shuffled_on && o.missed.empty()) ++turned;         // shuffle-turn.yaml: no fall, within 50 degrees
+    runs += "seed " + std::to_string(seed) + ": " + Describe(o) + (o.result.fell ? ", fell" : "") + "\n";
   }
   INFO(runs);
   CHECK(turned >= 2);
@@ -186,7 +205,11 @@ TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head targe
   // The seed's combination: slow walking (about 5 mm/s) toward the head target. The shuffle alone drifts
   // backward here (5.5-7.1 cm in 12 s at seeds 1-3); with the head drawn forward, seeds 2 and 3 creep 7 and
   // 10 cm forward in 12 s (BENCHMARKS.md).
-  for (unsigned seed : {2u, 3u}) CHECK(Field(RunShuffleCombination("shuffle-creep", seed, 12), "progress_m") > 0.04);
+  for (unsigned seed : {2u, 3u}) {
+    const ScenarioOutcome o = RunShuffleCombination("shuffle-creep", seed, 12);
+    CHECK(*o.measure.progress_m > 0.04);
+    CHECK(o.missed.empty());
+  }
 }
 
 TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
@@ -197,12 +220,14 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
   // 6.97 s, 0.5 s steps of 0.2 m 10.1-10.4 s, the ninth round's costs 11.0-11.1 s and the costs before the
   // step's lead 16-17 s.
   for (unsigned seed : {1u, 2u}) {
-    const ScenarioOutcome o = Run("walk", seed, 10);
-    INFO("seed " << seed << ": " << o.measure << ", lowest torso " << o.result.min_torso_height);
+    const ScenarioOutcome o = RunNamed("walk", seed, 10);
+    INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
     CHECK_FALSE(o.result.fell);
-    CHECK(o.measure.find("\"reached_goal\":true") != std::string::npos);
-    CHECK(Field(o.measure, "goal_error_m") < 0.3);
-    CHECK(Field(o.measure, "time_to_goal_s") < 7.5);
+    CHECK(o.measure.reached_goal == true);
+    CHECK(*o.measure.goal_error_m < 0.3);
+    REQUIRE(o.measure.time_to_goal_s);
+    CHECK(*o.measure.time_to_goal_s < 7.5);
+    CHECK(o.missed.empty());
     // The four-state cycle ran (many steps), and the walk ended through `halt` (both feet still) into standing.
     REQUIRE(o.switches.size() >= 20);
     CHECK(o.last_switch_to == "stand");
@@ -232,38 +257,46 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
   };
   // Up within 10 s (the torso above 1.15 m) and still standing at the end.
   const auto check_stands = [](const ScenarioOutcome& o) {
-    CHECK(o.measure.find("\"stood_up\":true") != std::string::npos);
-    CHECK(Field(o.measure, "time_to_stand_s") < 10);
-    CHECK(o.measure.find("\"standing_at_end\":true") != std::string::npos);
+    CHECK(o.measure.stood_up == true);
+    REQUIRE(o.measure.time_to_stand_s);
+    CHECK(*o.measure.time_to_stand_s < 10);
+    CHECK(o.measure.standing_at_end == true);
+    CHECK(o.missed.empty());
   };
   for (unsigned seed : {1u, 5u, 8u, 10u}) {
-    const ScenarioOutcome front = Run("getup-front", seed, 10);
-    INFO("front, seed " << seed << ": " << front.measure);
+    const ScenarioOutcome front = RunNamed("getup-front", seed, 10);
+    INFO("front, seed " << seed << ": " << Describe(front));
     check_stands(front);
     REQUIRE(names(front) == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
     // The bear stance hands over by its pose, or after 4 s where it stalls.
-    CHECK(front.switches[3].reason.find(seed == 10 ? "transition 2 of 'kneel': after 4 s" : "transition 1 of 'kneel'") == 0);
+    CHECK(TransitionNumber(library, front.switches[3]) == (seed == 10 ? 2 : 1));
+    if (seed == 10) {
+      CHECK(Taken(library, front.switches[3]).condition_dim == 0);  // on its dwell alone
+      CHECK(Taken(library, front.switches[3]).dwell == 4);
+    }
   }
   for (unsigned seed : {4u, 9u, 18u, 10u}) {
-    const ScenarioOutcome back = Run("getup-back", seed, 10);
-    INFO("back, seed " << seed << ": " << back.measure);
+    const ScenarioOutcome back = RunNamed("getup-back", seed, 10);
+    INFO("back, seed " << seed << ": " << Describe(back));
     check_stands(back);
     REQUIRE(names(back) == std::vector<std::string>{"lying", "roll_over", "prone", "push_up", "kneel_from_back",
                                                     "crouch_from_back", "stand"});
-    CHECK(back.switches[1].reason.find("transition 2 of 'lying'") == 0);
-    CHECK(back.switches[5].reason.find(seed == 4 ? "transition 2 of 'kneel_from_back': after 2 s"
-                                                 : "transition 1 of 'kneel_from_back'") == 0);
+    CHECK(TransitionNumber(library, back.switches[1]) == 2);
+    CHECK(TransitionNumber(library, back.switches[5]) == (seed == 4 ? 2 : 1));
+    if (seed == 4) {
+      CHECK(Taken(library, back.switches[5]).condition_dim == 0);
+      CHECK(Taken(library, back.switches[5]).dwell == 2);
+    }
     // Balanced over the feet (transition 2, inherited from the fold), or risen (transition 1, its own).
-    CHECK(back.switches[6].reason.find(seed == 10 ? "transition 1 of 'crouch_from_back'"
-                                                  : "transition 2 of 'crouch_from_back'") == 0);
+    CHECK(TransitionNumber(library, back.switches[6]) == (seed == 10 ? 1 : 2));
   }
 }
 
 TEST_CASE("shuffle: the cost machine alternates the stances every 800 ms", "[closed_loop][scenario]") {
-  const ScenarioOutcome o = Run("shuffle", 1, 2.5);
+  const ScenarioOutcome o = RunNamed("shuffle", 1, 2.5);
   // The operator's start in l_stance, then timed transitions, each at the first 20 ms cycle after 0.8 s.
   REQUIRE(o.switches.size() >= 4);
-  CHECK(o.switches[0].reason == "operator");
+  CHECK(o.switches[0].transition == -1);  // the operator's
   for (size_t i = 1; i < o.switches.size(); i++) {
     INFO("switch " << i << ": " << o.switches[i].reason);
     CHECK(o.switches[i].to != o.switches[i].from);

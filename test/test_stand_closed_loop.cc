@@ -2,46 +2,43 @@
 // pushes, and the same outcome, bit for bit, for the same seed.
 #include <catch2/catch.hpp>
 
-#include "runtime/sim/closed_loop.h"
-#include "runtime/sim/closed_loop_system.h"
-#include "runtime/sim/scenario.h"
+#include "runtime/sim/run_builder.h"
 #include "test/test_models.h"
 
 namespace hmpc {
 namespace {
 
-// The push size every direction is recovered from in lockstep at the default planning time (BENCHMARKS.md).
-constexpr double kPushForce = 50;  // N, for 0.1 s on the torso
+// The standing scenario's push (behaviors/scenarios/stand.yaml): the size every direction is recovered from in
+// lockstep at the default planning time.
+double PushForce() { return test::BuiltinScenario("stand").periodic_pushes->force; }
 
 struct Outcome {
   ClosedLoopResult result;
   std::vector<double> final_qpos;
 };
 
-Outcome Stand(unsigned seed, double seconds, const std::vector<Push>& pushes, double plan_time = 0.02) {
+Outcome Stand(unsigned seed, double seconds, const std::vector<Push>& pushes,
+              double plan_time = kDefaultLockstepIteration) {
+  RunRequest request;
+  request.planner.threads = 2;
+  request.planner.lockstep_iteration = plan_time;
+  request.seed = seed;
+  request.seconds = seconds;
+  request.pushes = pushes;
   std::string error;
-  ClosedLoopSystemOptions options;
-  options.planner.threads = 2;
-  ApplyScenarioPlanner(*FindScenario("stand"), &options.planner);
-  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(test::CompiledLibrary("stand"), options, &error);
+  std::unique_ptr<Run> run = BuildRun(test::BuiltinScenario("stand"), test::CompiledLibrary("stand"), request, &error);
   INFO(error);
-  REQUIRE(system);
-  system->robot->ResetStanding(seed);
-  system->robot->SetPushes(pushes);
-  ClosedLoopOptions loop;
-  loop.mode = ClosedLoopOptions::Mode::kLockstep;
-  loop.seconds = seconds;
-  loop.lockstep_plan_time = plan_time;
+  REQUIRE(run);
   Outcome outcome;
-  outcome.result = RunClosedLoop(*system->agent, *system->robot, loop, nullptr);
-  const mjData* d = system->robot->data();
-  outcome.final_qpos.assign(d->qpos, d->qpos + system->robot->model()->nq);
+  outcome.result = RunScenario(*run, nullptr, nullptr).result;
+  const SimulatedRobot& robot = *run->system->robot;
+  outcome.final_qpos.assign(robot.data()->qpos, robot.data()->qpos + robot.model()->nq);
   return outcome;
 }
 
 Push MakePush(double time, double dx, double dy) {
   Push p;
-  p.force = kPushForce;
+  p.force = PushForce();
   p.time = time;
   p.duration = 0.1;
   p.dx = dx;
@@ -51,7 +48,7 @@ Push MakePush(double time, double dx, double dy) {
 
 TEST_CASE("humanoid stands 10 s in lockstep without falling, pushed every 2 s", "[closed_loop][stand]") {
   for (unsigned seed : {1u, 2u}) {
-    const Outcome o = Stand(seed, 10, DefaultPushSchedule(10, kPushForce, seed));
+    const Outcome o = Stand(seed, 10, test::BuiltinScenario("stand").PushesFor(10, seed));
     INFO("seed " << seed << " lowest torso " << o.result.min_torso_height);
     CHECK_FALSE(o.result.fell);
     CHECK_FALSE(o.result.diverged);
@@ -66,7 +63,7 @@ TEST_CASE("humanoid stands 10 s, pushed every 2 s, when each plan takes 50 ms as
   // An iteration of the standing settings takes 45-55 ms of wall time on this 2-core machine, and the robot runs
   // on the previous policy meanwhile; the agent plans ahead by that lag.
   for (unsigned seed : {1u, 2u}) {
-    const Outcome o = Stand(seed, 10, DefaultPushSchedule(10, kPushForce, seed), 0.05);
+    const Outcome o = Stand(seed, 10, test::BuiltinScenario("stand").PushesFor(10, seed), 0.05);
     INFO("seed " << seed << " lowest torso " << o.result.min_torso_height);
     CHECK_FALSE(o.result.fell);
     CHECK(o.result.min_torso_height > 1.1);

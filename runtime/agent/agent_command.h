@@ -17,6 +17,13 @@ struct AgentCommand {
   unsigned long id = 0;   ///< echoed in the result
 };
 
+/// A command to submit once the robot's time reaches `time` (seconds from the start of a run; those at 0 are
+/// applied before the first planning iteration).
+struct ScheduledCommand {
+  double time = 0;
+  AgentCommand command;
+};
+
 /// What became of a command: accepted, or rejected with the reason.
 struct CommandResult {
   unsigned long id = 0;

@@ -47,7 +47,7 @@ std::vector<State> BenchmarkStates(const BehaviorLibrary& library, const ClosedL
   loop.seconds = 0.05;
   *lowest = system->robot->TorsoHeight();
   for (int i = 0; i < 40; i++) {
-    loop.warmup_iterations = i == 0 ? 20 : 0;
+    loop.warmup_iterations = i == 0 ? kWarmupIterations : 0;
     const ClosedLoopResult r = RunClosedLoop(*system->agent, *system->robot, loop, nullptr);
     *lowest = std::min(*lowest, r.min_torso_height);
     State s;
@@ -112,7 +112,7 @@ int BenchCommand(const std::vector<std::string>& args) {
 
   // Warm up on the first state, then one MPC iteration per state, in order, for every pass.
   agent.PublishState(states[0]);
-  for (int i = 0; i < 20; i++) agent.PlanIteration();
+  for (int i = 0; i < kWarmupIterations; i++) agent.PlanIteration();
   const size_t first = agent.IterationRecords().size();
   std::vector<double> fd_floor;
   for (int pass = 0; pass < passes; pass++) {

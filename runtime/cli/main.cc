@@ -2,14 +2,13 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "runtime/cli/commands.h"
 #include "runtime/cli/usage_error.h"
-#include "runtime/sim/scenario.h"
+#include "runtime/cli/scenario_catalog.h"
 
 namespace {
 
@@ -17,13 +16,15 @@ const char* kUsage =
     "usage: hmpc <command> [arguments]\n"
     "\n"
     "commands:\n"
-    "  run SCENARIO [--lockstep|--realtime] [--seconds S] [--seed N] [--push F@T[:D][:DX,DY]]... [--no-push]\n"
+    "  run SCENARIO|FILE.yaml [--lockstep|--realtime] [--seconds S] [--seed N] [--push F@T[:D][:DX,DY]]... [--no-push]\n"
     "            [--json] [--trace FILE.csv] [--threads N] [--plan-ms MS|measured] [--progress S] [--model FILE]\n"
     "            [--behaviors LIB] [--cost NAME] [--weight [COST.]TERM=W]... [--param NAME=V[,V...]]...\n"
     "            [--knots K] [--horizon H] [--fd-stride N] [--substep S] [--sweeps N] [--ls-batch N] [--no-predict]\n"
     "            [--no-plan-ahead]\n"
-    "      closed-loop MPC of the humanoid in simulation, SCENARIO one of those listed at the end; progress\n"
-    "      once a second, every cost switch as it happens\n"
+    "      closed-loop MPC of the humanoid in simulation, SCENARIO one of those listed at the end or a scenario\n"
+    "      file (spec/scenario.md); progress once a second, every cost switch as it happens\n"
+    "  run --list\n"
+    "      the built-in scenarios with their files\n"
     "  check FILE... [--format text|json] [--no-compile]\n"
     "      validate behavior specs against their robot model and test-compile the generated code\n"
     "  explain FILE [COST] [--format text|json]\n"
@@ -51,23 +52,22 @@ const char* kUsage =
     "Models are found as given or under HMPC_MODEL_PATH (colon-separated), then " HMPC_DEFAULT_MODEL_PATH ".\n";
 
 // MuJoCo warns on stderr whenever a simulation goes unstable. Planner rollouts of rejected line-search steps do
-// that routinely and harmlessly (the planner detects and discards them; the simulated robot reports its own), so
-// the warnings are counted rather than printed.
-std::atomic<long> g_mujoco_warnings{0};
-void CountWarning(const char*) { g_mujoco_warnings.fetch_add(1, std::memory_order_relaxed); }
+// that routinely and harmlessly (the planner detects and discards them), and the simulated robot reports its
+// own divergence (SimulatedRobot::Diverged), so the warnings are not printed.
+void IgnoreWarning(const char*) {}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  mju_user_warning = CountWarning;
+  mju_user_warning = IgnoreWarning;
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
     FILE* out = args.empty() ? stderr : stdout;
     std::fputs(kUsage, out);
     std::fputs("\nscenarios of hmpc run:\n", out);
     int width = 0;  // the longest name's, so that the descriptions line up
-    for (const hmpc::Scenario& s : hmpc::Scenarios()) width = std::max(width, static_cast<int>(s.name.size()));
-    for (const hmpc::Scenario& s : hmpc::Scenarios()) {
+    for (const hmpc::Scenario& s : hmpc::BuiltinScenarios()) width = std::max(width, static_cast<int>(s.name.size()));
+    for (const hmpc::Scenario& s : hmpc::BuiltinScenarios()) {
       std::fprintf(out, "  %-*s  %s\n", width, s.name.c_str(), s.description.c_str());
     }
     return args.empty() ? 2 : 0;

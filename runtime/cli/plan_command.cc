@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -24,8 +25,10 @@
 #include "runtime/lcm/planner_settings_message.h"
 #include "runtime/lcm/policy_message.h"
 #include "runtime/lcm/state_message.h"
-#include "runtime/sim/closed_loop_system.h"
-#include "runtime/sim/scenario.h"
+#include "runtime/agent/command_schedule.h"
+#include "runtime/cli/scenario_catalog.h"
+#include "runtime/lcm/operator_command_message.h"
+#include "runtime/sim/run_builder.h"
 #include "runtime/system/lcm_transport.h"
 
 namespace hmpc {
@@ -61,29 +64,18 @@ class PlannerInbox {
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    if (c.kind == lcmt_operator_command::PAUSE || c.kind == lcmt_operator_command::RESUME) {
-      paused_ = c.kind == lcmt_operator_command::PAUSE;
-      local_results_.push_back({static_cast<unsigned long>(c.id), true, paused_ ? "paused" : "resumed", 0});
-      return;
-    }
     AgentCommand a;
-    a.id = static_cast<unsigned long>(c.id);
-    a.cost = c.cost;
-    a.term = c.term;
-    a.parameter = c.parameter;
-    a.values = c.values;
-    if (c.kind == lcmt_operator_command::SWITCH_COST) {
-      a.kind = AgentCommand::Kind::kSwitchCost;
-    } else if (c.kind == lcmt_operator_command::SET_WEIGHT) {
-      a.kind = AgentCommand::Kind::kSetWeight;
-    } else if (c.kind == lcmt_operator_command::SET_PARAMETER) {
-      a.kind = AgentCommand::Kind::kSetParameter;
-    } else {
-      local_results_.push_back({static_cast<unsigned long>(c.id), false,
-                                "unknown command kind " + std::to_string(c.kind) + " (valid: 1 to 5)", 0});
-      return;
+    switch (FromOperatorMessage(c, &a)) {
+      case OperatorRequest::kPause:
+      case OperatorRequest::kResume:
+        paused_ = c.kind == lcmt_operator_command::PAUSE;
+        local_results_.push_back({static_cast<unsigned long>(c.id), true, paused_ ? "paused" : "resumed", 0});
+        return;
+      case OperatorRequest::kUnknown:
+        local_results_.push_back({static_cast<unsigned long>(c.id), false, UnknownKindMessage(c), 0});
+        return;
+      case OperatorRequest::kAgent: agent_->Submit(a); return;
     }
-    agent_->Submit(a);
   }
 
   bool paused() {
@@ -103,6 +95,11 @@ class PlannerInbox {
   }
   long malformed() const { return malformed_.load(); }
   long refused() const { return refused_.load(); }
+  /// Why the last refused state was refused ("" before any).
+  std::string last_refusal() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return last_refusal_;
+  }
 
  private:
   const mjModel* model_;
@@ -123,7 +120,7 @@ class PlannerInbox {
 int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
   ArgumentCursor cursor(args, "plan");
   std::string url, scenario_name = "stand", behaviors_file, start_cost;
-  ClosedLoopSystemOptions options;
+  std::string robot_model;
   PlannerFlagValues planner_flags;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
@@ -138,32 +135,37 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
     } else if (planner_flags.Parse(a, cursor)) {
       continue;
     } else if (a == "--model") {
-      options.robot_model = cursor.Value(a);
+      robot_model = cursor.Value(a);
     } else {
       std::vector<std::string> valid = PlannerFlags();
       valid.insert(valid.end(), {"--url", "--scenario", "--behaviors", "--cost", "--model"});
       cursor.Unknown(a, valid);
     }
   }
-  const Scenario* scenario = FindScenario(scenario_name);
-  if (!scenario) throw UsageError("plan: unknown scenario '" + scenario_name + "'");
-  ApplyScenarioPlanner(*scenario, &options.planner);
-  planner_flags.ApplyTo(&options.planner);
   std::string error;
-  const SelectedBehaviors behaviors = SelectBehaviors(scenario->library, behaviors_file, &error);
+  const std::optional<Scenario> scenario = FindScenario(scenario_name, &error);
+  if (!scenario) throw UsageError("plan: " + error);
+  const SelectedBehaviors behaviors = SelectBehaviors(scenario->behavior, behaviors_file, &error);
   if (!behaviors.library) {
     std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
     return 1;
   }
   const BehaviorLibrary& library = *behaviors.library;
-  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(library, options, &error);
-  if (!system) {
+  // The planner alone: the robot is another process's.
+  RunRequest request;
+  request.planner = planner_flags.settings();
+  request.start_cost = start_cost;
+  request.robot_model = robot_model;
+  request.with_robot = false;
+  std::unique_ptr<Run> run = BuildRun(*scenario, library, request, &error);
+  if (!run) {
     std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
     return 1;
   }
-  MpcAgent& agent = *system->agent;
-  PrepareScenario(*scenario, start_cost, 0, system.get());
-  const mjModel* m = system->planning_model.get();
+  MpcAgent& agent = *run->system->agent;
+  const mjModel* m = run->system->planning_model.get();
+  // The scenario's commands, timed from the first robot state.
+  std::optional<CommandSchedule> schedule;
 
   std::unique_ptr<lcm::LCM> owned;
   lcm::LCM* lcm = shared;
@@ -186,7 +188,7 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
       while (running.load()) lcm->handleTimeout(20);
     });
   }
-  const IlqgOptions& po = options.planner;
+  const IlqgOptions& po = run->planner;
   std::printf("hmpc plan: behaviors %s (hash %s), scenario %s, %d threads, %d knots over %g s, %s\n",
               library.name.c_str(), library.content_hash.c_str(), scenario->name.c_str(), agent.planner().threads(),
               po.schedule.knots, po.schedule.horizon, DescribeTuning(po).c_str());
@@ -196,14 +198,17 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
 
   // Per-term costs at the planned-from state, from the library's residual function on a data of our own.
   std::vector<int> ids;
-  ResolveObjects(m, library, &ids, &error);
+  if (!ResolveObjects(m, library, &ids, &error)) {
+    std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
+    return 1;
+  }
   UniqueData scratch(mj_makeData(m));
   std::vector<double> residual(library.residual_dim);
 
   lcmt_policy policy_msg{};  // generated LCM types leave members unset
   lcmt_planner_status status{};  // generated LCM types leave members unset
   FillPlannerSettings(agent.planner().options(), agent.planner().threads(), &status);
-  status.scenario = scenario->name;
+  status.scenario = scenario_name;  // as given: a built-in name or a scenario file, which replay reads again
   lcmt_heartbeat heartbeat{};  // generated LCM types leave members unset
   heartbeat.process = "plan";
   heartbeat.pid = static_cast<int32_t>(getpid());
@@ -216,7 +221,6 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
   int64_t last_sequence = 0;
   int64_t parameter_version = 0;
   long iterations = 0;
-  const long warmup_iterations = 20;
   auto next_heartbeat = std::chrono::steady_clock::now();
   auto next_paused_status = next_heartbeat;
   // An operator command's answer: printed (flushed: a planner killed later must not lose it from a log's
@@ -247,11 +251,13 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
       }
       continue;
     }
+    if (!schedule) schedule.emplace(run->loop.commands, from.time);
+    schedule->SubmitDue(from.time, agent);
     if (!agent.PlanIteration()) continue;
     iterations++;
     // The first iterations only warm the planner up (as the in-process loop does before its clock starts):
     // their policies, planned from scratch, are not worth following; the controller holds meanwhile.
-    if (iterations <= warmup_iterations) continue;
+    if (iterations <= kWarmupIterations) continue;
     const IterationRecord record = agent.LastIteration();
     const std::vector<double> parameters = agent.Parameters();
     if (parameters != last_parameters) {
@@ -327,9 +333,11 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
     if (now >= next_heartbeat) {
       next_heartbeat = now + std::chrono::seconds(1);
       char line[200];
-      std::snprintf(line, sizeof(line), "t=%.2f %s cost=%.3f iteration=%.1f ms, %ld iterations, %ld malformed, %ld refused states",
+      const std::string refusal = inbox.last_refusal();
+      std::snprintf(line, sizeof(line), "t=%.2f %s cost=%.3f iteration=%.1f ms, %ld iterations, %ld malformed, %ld refused states%s%s",
                     record.plan_time, cost.name.c_str(), record.report.cost_after, record.report.total_ms, iterations,
-                    inbox.malformed(), inbox.refused());
+                    inbox.malformed(), inbox.refused(), refusal.empty() ? "" : " (last: ",
+                    refusal.empty() ? "" : (refusal.substr(0, 80) + ")").c_str());
       heartbeat.utime = NowMicros();
       heartbeat.sequence++;
       heartbeat.status = line;

@@ -22,39 +22,27 @@ double Number(const std::string& flag, ArgumentCursor& cursor, RealRange range) 
 
 bool PlannerFlagValues::Parse(const std::string& flag, ArgumentCursor& cursor) {
   if (flag == "--threads") {
-    threads_ = Integer(flag, cursor, R::threads);
+    settings_.threads = Integer(flag, cursor, R::threads);
   } else if (flag == "--knots") {
-    knots_ = Integer(flag, cursor, R::knots);
+    settings_.knots = Integer(flag, cursor, R::knots);
   } else if (flag == "--horizon") {
-    horizon_ = Number(flag, cursor, R::horizon);
+    settings_.horizon = Number(flag, cursor, R::horizon);
   } else if (flag == "--fd-stride") {
-    fd_stride_ = Integer(flag, cursor, R::fd_stride);
+    settings_.fd_stride = Integer(flag, cursor, R::fd_stride);
   } else if (flag == "--substep") {
-    max_substep_ = Number(flag, cursor, R::max_substep);
+    settings_.max_substep = Number(flag, cursor, R::max_substep);
   } else if (flag == "--sweeps") {
-    sweeps_ = Integer(flag, cursor, R::sweeps);
+    settings_.sweeps = Integer(flag, cursor, R::sweeps);
   } else if (flag == "--ls-batch") {
-    line_search_batch_ = Integer(flag, cursor, R::line_search_batch);
+    settings_.line_search_batch = Integer(flag, cursor, R::line_search_batch);
   } else if (flag == "--no-predict") {
-    no_predict_ = true;
+    settings_.predict_transitions = false;
   } else if (flag == "--no-plan-ahead") {
-    no_plan_ahead_ = true;
+    settings_.plan_ahead = false;
   } else {
     return false;
   }
   return true;
-}
-
-void PlannerFlagValues::ApplyTo(IlqgOptions* options) const {
-  if (threads_) options->threads = *threads_;
-  if (knots_) options->schedule.knots = *knots_;
-  if (horizon_) options->schedule.horizon = *horizon_;
-  if (fd_stride_) options->fd_stride = *fd_stride_;
-  if (max_substep_) options->max_substep = *max_substep_;
-  if (sweeps_) options->sweeps = *sweeps_;
-  if (line_search_batch_) options->line_search_batch = *line_search_batch_;
-  if (no_predict_) options->predict_transitions = false;
-  if (no_plan_ahead_) options->plan_ahead = false;
 }
 
 std::vector<std::string> PlannerFlagValues::ToArguments() const {
@@ -64,15 +52,16 @@ std::vector<std::string> PlannerFlagValues::ToArguments() const {
     std::snprintf(text, sizeof(text), "%.17g", v);
     out.insert(out.end(), {flag, text});
   };
-  if (threads_) out.insert(out.end(), {"--threads", std::to_string(*threads_)});
-  if (knots_) out.insert(out.end(), {"--knots", std::to_string(*knots_)});
-  if (horizon_) number("--horizon", *horizon_);
-  if (fd_stride_) out.insert(out.end(), {"--fd-stride", std::to_string(*fd_stride_)});
-  if (max_substep_) number("--substep", *max_substep_);
-  if (sweeps_) out.insert(out.end(), {"--sweeps", std::to_string(*sweeps_)});
-  if (line_search_batch_) out.insert(out.end(), {"--ls-batch", std::to_string(*line_search_batch_)});
-  if (no_predict_) out.push_back("--no-predict");
-  if (no_plan_ahead_) out.push_back("--no-plan-ahead");
+  const PlannerSettings& p = settings_;
+  if (p.threads) out.insert(out.end(), {"--threads", std::to_string(*p.threads)});
+  if (p.knots) out.insert(out.end(), {"--knots", std::to_string(*p.knots)});
+  if (p.horizon) number("--horizon", *p.horizon);
+  if (p.fd_stride) out.insert(out.end(), {"--fd-stride", std::to_string(*p.fd_stride)});
+  if (p.max_substep) number("--substep", *p.max_substep);
+  if (p.sweeps) out.insert(out.end(), {"--sweeps", std::to_string(*p.sweeps)});
+  if (p.line_search_batch) out.insert(out.end(), {"--ls-batch", std::to_string(*p.line_search_batch)});
+  if (p.predict_transitions == false) out.push_back("--no-predict");
+  if (p.plan_ahead == false) out.push_back("--no-plan-ahead");
   return out;
 }
 

@@ -8,11 +8,12 @@
 
 #include "runtime/cli/usage_error.h"
 #include "runtime/planner/ilqg/ilqg_planner.h"
+#include "runtime/planner/ilqg/planner_settings.h"
 
 namespace hmpc {
 
-/// The planner settings named on one command line. They apply over the defaults and a scenario's own
-/// settings (`Scenario::planner`), whatever the order of the flags and the scenario on the line.
+/// The planner settings named on one command line: the top layer of robot defaults < behavior < scenario <
+/// flags, whatever the order of the flags and the scenario on the line.
 class PlannerFlagValues {
  public:
   /// When `flag` is one of PlannerFlags(), reads its value from `cursor` and returns true; otherwise returns
@@ -20,17 +21,16 @@ class PlannerFlagValues {
   /// keeps the last value.
   bool Parse(const std::string& flag, ArgumentCursor& cursor);
 
+  /// The named settings (the others unset).
+  const PlannerSettings& settings() const { return settings_; }
   /// Sets the named settings in `options`, leaving the others as they are.
-  void ApplyTo(IlqgOptions* options) const;
+  void ApplyTo(IlqgOptions* options) const { settings_.ApplyTo(options); }
 
   /// The named settings as flags again (numbers at full precision), for a command that hands them on.
   std::vector<std::string> ToArguments() const;
 
  private:
-  std::optional<int> threads_, knots_, fd_stride_, sweeps_, line_search_batch_;
-  std::optional<double> horizon_, max_substep_;
-  bool no_predict_ = false;
-  bool no_plan_ahead_ = false;
+  PlannerSettings settings_;
 };
 
 /// The settings the tuning flags set beyond threads and knots, as commands print them: "substep 0.01 s, fd stride

@@ -17,8 +17,10 @@
 #include "runtime/cli/usage_error.h"
 #include "runtime/lcm/planner_settings_message.h"
 #include "runtime/lcm/state_message.h"
-#include "runtime/sim/closed_loop_system.h"
-#include "runtime/sim/scenario.h"
+#include "runtime/agent/command_schedule.h"
+#include "runtime/cli/scenario_catalog.h"
+#include "runtime/lcm/operator_command_message.h"
+#include "runtime/sim/run_builder.h"
 #include "runtime/system/lcm_transport.h"
 #include "runtime/util/json_writer.h"
 #include "runtime/util/statistics.h"
@@ -30,7 +32,6 @@ int ReplayCommand(const std::vector<std::string>& args) {
   std::string file, scenario_name, behaviors_file;  // scenario: the flag's, else the log's
   double threshold = 1e-6;
   bool json = false;
-  ClosedLoopSystemOptions options;
   PlannerFlagValues planner_flags;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
@@ -54,9 +55,8 @@ int ReplayCommand(const std::vector<std::string>& args) {
     }
   }
   if (file.empty()) throw UsageError("replay: usage: hmpc replay FILE [--scenario NAME] [--threshold U] [--json]");
-  if (!scenario_name.empty() && !FindScenario(scenario_name)) {
-    throw UsageError("replay: unknown scenario '" + scenario_name + "'");
-  }
+  std::string error;
+  if (!scenario_name.empty() && !FindScenario(scenario_name, &error)) throw UsageError("replay: " + error);
 
   // The log: the first state (where the planner warmed up), the policies, the operator's commands.
   lcm::LogFile log(file, "r");
@@ -110,57 +110,53 @@ int ReplayCommand(const std::vector<std::string>& args) {
   const bool scenario_from_log = !scenario_given && have_status && !first_status.scenario.empty();
   if (scenario_from_log) scenario_name = first_status.scenario;
   if (scenario_name.empty()) scenario_name = "stand";
-  const Scenario* scenario = FindScenario(scenario_name);
+  const std::optional<Scenario> scenario = FindScenario(scenario_name, &error);
   if (!scenario) {
-    std::fprintf(stderr, "hmpc replay: error: the log's planner ran scenario '%s', which this hmpc does not know; name "
-                 "one with --scenario\n", scenario_name.c_str());
+    std::fprintf(stderr, "hmpc replay: error: the log's planner ran scenario '%s', which this hmpc cannot run (%s); "
+                 "name one with --scenario\n", scenario_name.c_str(), error.c_str());
     return 1;
   }
 
-  std::string error;
-  const SelectedBehaviors behaviors = SelectBehaviors(scenario->library, behaviors_file, &error);
+  const SelectedBehaviors behaviors = SelectBehaviors(scenario->behavior, behaviors_file, &error);
   if (!behaviors.library) {
     std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());
     return 1;
   }
   // Plan as the logged run's planner did: the scenario's settings, then those its status messages recorded,
   // then the flags given here.
-  ApplyScenarioPlanner(*scenario, &options.planner);
-  const bool settings_from_log = have_status && PlannerSettingsFromStatus(first_status, &options.planner);
-  planner_flags.ApplyTo(&options.planner);
-  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(*behaviors.library, options, &error);
-  if (!system) {
+  PlannerSettings logged;
+  const bool settings_from_log = have_status && PlannerSettingsFromStatus(first_status, &logged);
+  RunRequest request;
+  request.planner = planner_flags.settings().Over(logged);
+  request.with_robot = false;
+  std::unique_ptr<Run> run = BuildRun(*scenario, *behaviors.library, request, &error);
+  if (!run) {
     std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());
     return 1;
   }
-  MpcAgent& agent = *system->agent;
-  const mjModel* m = system->planning_model.get();
-  PrepareScenario(*scenario, "", 0, system.get());
+  MpcAgent& agent = *run->system->agent;
+  const mjModel* m = run->system->planning_model.get();
   State state;
   state.Allocate(m);
   if (!StateFromMessage(first_state, m, &state, &error)) {
     std::fprintf(stderr, "hmpc replay: error: the first state: %s\n", error.c_str());
     return 1;
   }
-  // As hmpc plan does: 20 iterations from the first state before the first published policy.
+  // As hmpc plan does: the scenario's commands due at the first state, then the warm-up from it before the first
+  // published policy.
+  CommandSchedule schedule(run->loop.commands, state.time);
   agent.PublishState(state);
-  for (int i = 0; i < 20; i++) agent.PlanIterationFrom(state.time);
+  schedule.SubmitDue(state.time, agent);
+  for (int i = 0; i < kWarmupIterations; i++) agent.PlanIterationFrom(state.time);
 
   std::vector<double> control_diff, reference_diff;
   std::vector<std::string> differing;
   long compared = 0, over = 0;
   for (const Logged& e : events) {
     if (!e.is_policy) {
+      // Pause and resume change no plan; an unknown kind the planner refused.
       AgentCommand c;
-      c.id = static_cast<unsigned long>(e.command.id);
-      c.cost = e.command.cost;
-      c.term = e.command.term;
-      c.parameter = e.command.parameter;
-      c.values = e.command.values;
-      if (e.command.kind == lcmt_operator_command::SWITCH_COST) c.kind = AgentCommand::Kind::kSwitchCost;
-      if (e.command.kind == lcmt_operator_command::SET_WEIGHT) c.kind = AgentCommand::Kind::kSetWeight;
-      if (e.command.kind == lcmt_operator_command::SET_PARAMETER) c.kind = AgentCommand::Kind::kSetParameter;
-      if (e.command.kind >= 1 && e.command.kind <= 3) agent.Submit(c);
+      if (FromOperatorMessage(e.command, &c) == OperatorRequest::kAgent) agent.Submit(c);
       continue;
     }
     const lcmt_policy& logged = e.policy;
@@ -172,6 +168,7 @@ int ReplayCommand(const std::vector<std::string>& args) {
     std::copy(logged.plan_qpos.begin(), logged.plan_qpos.end(), state.qpos.begin());
     std::copy(logged.plan_qvel.begin(), logged.plan_qvel.end(), state.qvel.begin());
     agent.PublishState(state);
+    schedule.SubmitDue(state.time, agent);
     // The planner planned from the logged state rolled ahead to the policy's first knot.
     agent.PlanIterationFrom(logged.knots > 0 ? logged.time[0] : logged.plan_time);
     const LinearFeedbackPolicy& replayed = agent.planner().policy();

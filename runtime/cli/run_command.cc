@@ -1,5 +1,8 @@
 // `hmpc run SCENARIO`: the closed loop in simulation.
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <optional>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -9,8 +12,8 @@
 #include "runtime/cli/planner_flags.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/sim/closed_loop.h"
-#include "runtime/sim/closed_loop_system.h"
-#include "runtime/sim/scenario.h"
+#include "runtime/cli/scenario_catalog.h"
+#include "runtime/sim/run_builder.h"
 #include "runtime/sim/state_trace.h"
 #include "runtime/util/json_writer.h"
 #include "runtime/util/statistics.h"
@@ -24,43 +27,69 @@ JsonObject Summary(const std::vector<double>& values) {
   return o;
 }
 
-// The pushes of the default schedule: the size the standing cost survives from every direction in lockstep
-// (see BENCHMARKS.md); larger ones are given with --push.
-constexpr double kDefaultPushForce = 50;
+// One operator command as people read it: "set look_target 0 5 1.4", "weight stand.face_look_at 1", "switch walk".
+std::string Describe(const AgentCommand& c) {
+  std::string text;
+  switch (c.kind) {
+    case AgentCommand::Kind::kSwitchCost: return "switch " + c.cost;
+    case AgentCommand::Kind::kSetWeight: text = "weight " + c.cost + "." + c.term; break;
+    case AgentCommand::Kind::kSetParameter: text = "set " + c.parameter; break;
+  }
+  for (double v : c.values) text += " " + JsonNumber(v);
+  return text;
+}
+
+// `hmpc run --list`: every built-in scenario with its file and description.
+void ListScenarios() {
+  int width = 0;  // the longest name's, so that the descriptions line up
+  for (const Scenario& s : BuiltinScenarios()) width = std::max(width, static_cast<int>(s.name.size()));
+  for (const Scenario& s : BuiltinScenarios()) {
+    std::printf("%-*s  %s  (%s)\n", width, s.name.c_str(), s.description.c_str(), s.source.c_str());
+  }
+  if (!BuiltinScenarioErrors().empty()) std::fprintf(stderr, "%s", BuiltinScenarioErrors().c_str());
+}
 
 }  // namespace
 
 int RunCommand(const std::vector<std::string>& args) {
   ArgumentCursor cursor(args, "run");
-  std::string names;
-  for (const Scenario& s : Scenarios()) names += (names.empty() ? "" : ", ") + s.name;
-  if (cursor.done()) throw UsageError("run: name a scenario (valid: " + names + ")");
+  if (cursor.done()) throw UsageError("run: name a scenario (valid: " + BuiltinScenarioNames() + ", or FILE.yaml)");
   const std::string scenario = cursor.Next();
-  const Scenario* setup = FindScenario(scenario);
-  if (!setup) throw UsageError("run: unknown scenario '" + scenario + "' (valid: " + names + ")");
+  if (scenario == "--list") {
+    if (!cursor.done()) throw UsageError("run: --list takes no other argument");
+    ListScenarios();
+    return 0;
+  }
+  std::string error;
+  const std::optional<Scenario> setup = FindScenario(scenario, &error);
+  if (!setup) {
+    // A file's errors are the user's spec errors (exit 1, as check's); an unknown name is bad usage.
+    if (scenario.find('/') != std::string::npos || scenario.find(".y") != std::string::npos) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return 1;
+    }
+    throw UsageError("run: " + error);
+  }
 
-  ClosedLoopOptions loop;
-  loop.seconds = setup->seconds;
-  ClosedLoopSystemOptions system_options;
-  unsigned seed = 0;
+  RunRequest request;
   bool json = false;
   bool no_pushes = false;
-  std::string behaviors_file, start_cost, trace_file;
-  std::vector<AgentCommand> extra_commands;
+  std::string behaviors_file, trace_file;
   std::vector<Push> pushes;
+  double progress_interval = ClosedLoopOptions().progress_interval;
+  std::optional<double> plan_ms;
   PlannerFlagValues planner_flags;
-  loop.lockstep_plan_time = ScenarioLockstepPlanTime(*setup);
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (planner_flags.Parse(a, cursor)) continue;
     if (a == "--lockstep") {
-      loop.mode = ClosedLoopOptions::Mode::kLockstep;
+      request.mode = ClosedLoopOptions::Mode::kLockstep;
     } else if (a == "--realtime") {
-      loop.mode = ClosedLoopOptions::Mode::kRealtime;
+      request.mode = ClosedLoopOptions::Mode::kRealtime;
     } else if (a == "--seconds") {
-      loop.seconds = cursor.Number(a, 0.001, 1e6);
+      request.seconds = cursor.Number(a, 0.001, 1e6);
     } else if (a == "--seed") {
-      seed = static_cast<unsigned>(cursor.Integer(a, 0, 1 << 30));
+      request.seed = static_cast<unsigned>(cursor.Integer(a, 0, 1 << 30));
     } else if (a == "--push") {
       Push p;
       std::string why;
@@ -75,23 +104,23 @@ int RunCommand(const std::vector<std::string>& args) {
     } else if (a == "--plan-ms") {
       const std::string v = cursor.Value(a);
       if (v == "measured") {
-        loop.measured_plan_time = true;
+        request.measured_plan_time = true;
       } else {
         char* end = nullptr;
         const double ms = std::strtod(v.c_str(), &end);
         if (v.empty() || *end != '\0' || !(ms >= 1 && ms <= 1000)) {
           throw UsageError("run: --plan-ms expects milliseconds in [1, 1000] or 'measured', got '" + v + "'");
         }
-        loop.lockstep_plan_time = ms / 1000;
+        plan_ms = ms;
       }
     } else if (a == "--progress") {
-      loop.progress_interval = cursor.Number(a, 0.01, 1e6);
+      progress_interval = cursor.Number(a, 0.01, 1e6);
     } else if (a == "--model") {
-      system_options.robot_model = cursor.Value(a);
+      request.robot_model = cursor.Value(a);
     } else if (a == "--behaviors") {
       behaviors_file = cursor.Value(a);
     } else if (a == "--cost") {
-      start_cost = cursor.Value(a);
+      request.start_cost = cursor.Value(a);
     } else if (a == "--weight") {
       // COST.TERM=VALUE (or TERM=VALUE for the starting cost), applied after the scenario's own commands.
       const std::string v = cursor.Value(a);
@@ -106,7 +135,7 @@ int RunCommand(const std::vector<std::string>& args) {
       if (dot != std::string::npos && dot < eq) c.cost = v.substr(0, dot);
       c.term = v.substr(dot != std::string::npos && dot < eq ? dot + 1 : 0, eq - (dot != std::string::npos && dot < eq ? dot + 1 : 0));
       c.values = {w};
-      extra_commands.push_back(c);
+      request.commands.push_back(c);
     } else if (a == "--param") {
       // NAME=V1[,V2...]
       const std::string v = cursor.Value(a);
@@ -126,7 +155,7 @@ int RunCommand(const std::vector<std::string>& args) {
         rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
       }
       if (c.values.empty()) throw UsageError("run: --param expects NAME=V1[,V2,...], got '" + v + "'");
-      extra_commands.push_back(c);
+      request.commands.push_back(c);
     } else {
       std::vector<std::string> valid = PlannerFlags();
       valid.insert(valid.end(), {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
@@ -135,55 +164,51 @@ int RunCommand(const std::vector<std::string>& args) {
       cursor.Unknown(a, valid);
     }
   }
-  ApplyScenarioPlanner(*setup, &system_options.planner);
-  planner_flags.ApplyTo(&system_options.planner);
+  request.planner = planner_flags.settings();
+  if (plan_ms) request.planner.lockstep_iteration = *plan_ms / 1000;
   // --push replaces the default schedule and --no-push drops it: together they contradict each other, and
   // dropping the given pushes silently would hide the mistake.
   if (no_pushes && !pushes.empty()) {
     throw UsageError("run: --no-push drops the default pushes and --push replaces them; give one or the other");
   }
-  if (pushes.empty() && !no_pushes && setup->pushes) pushes = DefaultPushSchedule(loop.seconds, kDefaultPushForce, seed);
+  if (no_pushes || !pushes.empty()) request.pushes = pushes;
 
-  std::string error;
-  const SelectedBehaviors behaviors = SelectBehaviors(setup->library, behaviors_file, &error);
+  const SelectedBehaviors behaviors = SelectBehaviors(setup->behavior, behaviors_file, &error);
   if (!behaviors.library) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
   }
   const BehaviorLibrary& library = *behaviors.library;
-  if (start_cost.empty()) start_cost = setup->start_cost;
-  if (!start_cost.empty() && library.CostIndex(start_cost) < 0) {
+  if (!request.start_cost.empty() && library.CostIndex(request.start_cost) < 0) {
     std::string costs;
     for (const CostDefinition& c : library.costs) costs += (costs.empty() ? "" : ", ") + c.name;
-    throw UsageError("run: --cost: library '" + library.name + "' has no cost '" + start_cost + "' (valid: " + costs + ")");
+    throw UsageError("run: --cost: library '" + library.name + "' has no cost '" + request.start_cost +
+                     "' (valid: " + costs + ")");
   }
-  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(library, system_options, &error);
-  if (!system) {
+  // The scenario's operator input (with --behaviors, what the library lacks is rejected and reported), then
+  // the command line's.
+  std::unique_ptr<Run> run = BuildRun(*setup, library, request, &error);
+  if (!run) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
   }
-  MpcAgent& agent = *system->agent;
-  // The scenario's operator input (with --behaviors, what the library lacks is rejected and reported), then
-  // the command line's.
-  PrepareScenario(*setup, start_cost, seed, system.get());
-  for (const AgentCommand& c : extra_commands) agent.Submit(c);
-  system->robot->SetPushes(pushes);
-  ScenarioObserver observer(*setup, system->robot->model(), loop.fall_height);
+  run->loop.progress_interval = progress_interval;
+  const ClosedLoopOptions& loop = run->loop;
+  const std::vector<Push>& run_pushes = run->pushes;
+  MpcAgent& agent = *run->system->agent;
+  const unsigned seed = request.seed;
   // The trace samples every 10 ms of sim time (its rows are allocated here, not at 1 kHz).
-  StateTrace trace(system->robot->model(), trace_file.empty() ? 0 : loop.seconds, 0.01);
-  loop.observer = [&](const mjData* d) {
-    observer.Observe(d);
-    if (!trace_file.empty()) trace.Record(d, agent.active_cost());
-  };
+  StateTrace trace(run->system->robot->model(), trace_file.empty() ? 0 : loop.seconds, 0.01);
+  const std::function<void(const mjData*)> record = [&](const mjData* d) { trace.Record(d, agent.active_cost()); };
 
   FILE* out = json ? stderr : stdout;
-  std::fprintf(out, "hmpc run %s: behaviors %s (%s, hash %s)\n", scenario.c_str(), library.name.c_str(),
-               library.source.c_str(), library.content_hash.c_str());
+  std::fprintf(out, "hmpc run %s: behaviors %s (%s, hash %s); scenario %s\n", scenario.c_str(), library.name.c_str(),
+               library.source.c_str(), library.content_hash.c_str(), setup->source.c_str());
   std::fprintf(out, "hmpc run %s: %s mode, %.1f s, seed %u, %d planner threads, %d knots over %.2f s, model %s\n",
                scenario.c_str(), loop.mode == ClosedLoopOptions::Mode::kLockstep ? "lockstep" : "realtime",
-               loop.seconds, seed, system->agent->planner().threads(), system_options.planner.schedule.knots,
-               system_options.planner.schedule.horizon, system->robot_path.c_str());
-  std::fprintf(out, "hmpc run %s: planner %s", scenario.c_str(), DescribeTuning(system_options.planner).c_str());
+               loop.seconds, seed, agent.planner().threads(), run->planner.schedule.knots,
+               run->planner.schedule.horizon, run->system->robot_path.c_str());
+  std::fprintf(out, "hmpc run %s: planner %s", scenario.c_str(), DescribeTuning(run->planner).c_str());
   if (loop.mode == ClosedLoopOptions::Mode::kLockstep) {
     if (loop.measured_plan_time) {
       std::fprintf(out, "; an iteration takes its measured time\n");
@@ -193,14 +218,17 @@ int RunCommand(const std::vector<std::string>& args) {
   } else {
     std::fprintf(out, "\n");
   }
-  const std::string cost_substeps = DescribeCostSubsteps(system->agent->planner(), library);
+  const std::string cost_substeps = DescribeCostSubsteps(agent.planner(), library);
   if (!cost_substeps.empty()) {
     std::fprintf(out, "hmpc run %s: costs with a substep of their own: %s\n", scenario.c_str(), cost_substeps.c_str());
   }
-  for (const Push& p : pushes) {
+  for (const Push& p : run_pushes) {
     const double n = std::hypot(p.dx, p.dy);
     std::fprintf(out, "  push scheduled: %.0f N for %.2f s at t=%.2f s toward (%.2f, %.2f)\n", p.force, p.duration,
                  p.time, p.dx / n, p.dy / n);
+  }
+  for (const ScheduledCommand& c : loop.commands) {
+    if (c.time > 0) std::fprintf(out, "  operator command scheduled at t=%.2f s: %s\n", c.time, Describe(c.command).c_str());
   }
   size_t next_push = 0;
   size_t printed_switches = 0;
@@ -215,13 +243,13 @@ int RunCommand(const std::vector<std::string>& args) {
                    library.costs[c.to].name.c_str(), c.reason.c_str());
     }
   };
-  const ClosedLoopResult result = RunClosedLoop(agent, *system->robot, loop, [&](const ClosedLoopProgress& p) {
+  const RunOutcome outcome = RunScenario(*run, trace_file.empty() ? nullptr : record, [&](const ClosedLoopProgress& p) {
     print_events();
     std::string events;
-    while (next_push < pushes.size() && pushes[next_push].time <= p.sim_time + 5e-4) {  // half a physics step
+    while (next_push < run_pushes.size() && run_pushes[next_push].time <= p.sim_time + 5e-4) {  // half a physics step
       char buffer[96];
-      std::snprintf(buffer, sizeof(buffer), "  <- pushed %.0f N at t=%.2f s", pushes[next_push].force,
-                    pushes[next_push].time);
+      std::snprintf(buffer, sizeof(buffer), "  <- pushed %.0f N at t=%.2f s", run_pushes[next_push].force,
+                    run_pushes[next_push].time);
       events += buffer;
       next_push++;
     }
@@ -230,6 +258,7 @@ int RunCommand(const std::vector<std::string>& args) {
                  p.active_cost.c_str(), events.c_str());
     std::fflush(out);
   });
+  const ClosedLoopResult& result = outcome.result;
 
   print_events();
   if (!trace_file.empty()) {
@@ -237,22 +266,38 @@ int RunCommand(const std::vector<std::string>& args) {
     for (const CostDefinition& c : library.costs) cost_names.push_back(c.name);
     if (!trace.Write(trace_file, cost_names, &error)) std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
   }
-  const std::string measure = observer.Summary();
+  const std::string measure = MeasureSummary(outcome.measure);
   std::fprintf(out, "%s after %.2f s sim (%.2f s wall, real-time factor %.2f): %d iterations, iteration median %.1f ms, "
                "lag median %.1f ms, lowest torso %.3f m, final cost %s%s%s\n",
                result.fell ? "FELL" : "did not fall", result.sim_seconds, result.wall_seconds,
                result.wall_seconds > 0 ? result.sim_seconds / result.wall_seconds : 0.0, result.iterations,
                Median(result.iteration_ms), Median(result.policy_lag_ms), result.min_torso_height,
                library.costs[agent.active_cost()].name.c_str(), measure.empty() ? "" : "; ", measure.c_str());
+  // The bounds hold for the scenario's whole run: a run shortened or lengthened with --seconds reports them but
+  // is not judged by them.
+  const bool judged = !setup->pass.empty() && loop.seconds == setup->seconds && !result.diverged;
+  if (!setup->pass.empty() && !judged) {
+    std::fprintf(out, "bounds of %s not judged: they hold for its %g s, this run lasted %g s%s\n", setup->source.c_str(),
+                 setup->seconds, result.sim_seconds, result.diverged ? " and diverged" : "");
+  } else if (judged) {
+    if (outcome.missed.empty()) {
+      std::fprintf(out, "PASS: every bound of %s holds\n", setup->source.c_str());
+    } else {
+      std::string missed;
+      for (const std::string& m : outcome.missed) missed += (missed.empty() ? "" : "; ") + m;
+      std::fprintf(out, "MISSED: %s (bounds of %s)\n", missed.c_str(), setup->source.c_str());
+    }
+  }
   if (json) {
     std::vector<std::string> push_list;
-    for (const Push& p : pushes) {
+    for (const Push& p : run_pushes) {
       JsonObject o;
       o.Add("force_n", p.force).Add("time_s", p.time).Add("duration_s", p.duration).Add("dx", p.dx).Add("dy", p.dy);
       push_list.push_back(o.str());
     }
     JsonObject o;
-    o.Add("scenario", scenario)
+    o.Add("scenario", setup->name)
+        .Add("scenario_file", setup->source)
         .Add("mode", loop.mode == ClosedLoopOptions::Mode::kLockstep ? "lockstep" : "realtime")
         .Add("seed", static_cast<int>(seed))
         .Add("fell", result.fell)
@@ -274,10 +319,14 @@ int RunCommand(const std::vector<std::string>& args) {
       switch_list.push_back(sw.str());
     }
     o.AddRaw("switches", switch_list);
-    o.Add("measure", observer.Report());
+    o.Add("measure", MeasureJson(outcome.measure));
+    std::vector<std::string> missed_list;
+    for (const std::string& m : outcome.missed) missed_list.push_back(JsonQuote(m));
+    o.Add("bounds_judged", judged).Add("passed", outcome.missed.empty()).AddRaw("missed", missed_list);
     std::printf("%s\n", o.str().c_str());
   }
-  return result.fell || result.diverged ? 3 : 0;
+  if (result.fell || result.diverged) return 3;
+  return judged && !outcome.missed.empty() ? 4 : 0;
 }
 
 }  // namespace hmpc

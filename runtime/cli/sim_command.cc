@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -20,7 +21,7 @@
 #include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/sim/push.h"
-#include "runtime/sim/scenario.h"
+#include "runtime/cli/scenario_catalog.h"
 #include "runtime/sim/simulated_robot.h"
 #include "runtime/system/lcm_transport.h"
 #include "runtime/util/statistics.h"
@@ -177,11 +178,15 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared) {
                          "--contact-timeconst", "--push", "--pushes", "--harness", "--lockstep-plan-ms"});
     }
   }
-  const Scenario* scenario = FindScenario(scenario_name);
-  if (!scenario) throw UsageError("sim: unknown scenario '" + scenario_name + "'");
-  if (default_pushes) pushes = DefaultPushSchedule(seconds > 0 ? seconds : 3600, 50, seed);
-
   std::string path, error;
+  const std::optional<Scenario> scenario = FindScenario(scenario_name, &error);
+  if (!scenario) throw UsageError("sim: " + error);
+  if (default_pushes) {
+    // The scenario's periodic pushes, or the standing scenario's schedule where it has none.
+    const PeriodicPushes p = scenario->periodic_pushes.value_or(PeriodicPushes());
+    pushes = PeriodicPushSchedule(seconds > 0 ? seconds : 3600, p.every, p.force, p.duration, seed);
+  }
+
   if (!ResolveModelPath(model_file, &path, &error)) {
     std::fprintf(stderr, "hmpc sim: error: %s\n", error.c_str());
     return 1;

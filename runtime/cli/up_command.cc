@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -23,7 +24,8 @@
 #include "runtime/cli/commands.h"
 #include "runtime/cli/planner_flags.h"
 #include "runtime/cli/usage_error.h"
-#include "runtime/sim/scenario.h"
+#include "runtime/cli/scenario_catalog.h"
+#include "runtime/sim/run_constants.h"
 #include "runtime/system/lcm_transport.h"
 
 namespace hmpc {
@@ -164,11 +166,12 @@ int UpCommand(const std::vector<std::string>& args) {
   }
   // The planner process gets the planner's flags as given; it applies them over the scenario's settings.
   plan_extra = planner_flags.ToArguments();
-  const Scenario* scenario = FindScenario(scenario_name);
-  if (!scenario) throw UsageError("up: unknown scenario '" + scenario_name + "'");
+  std::string error;
+  const std::optional<Scenario> scenario = FindScenario(scenario_name, &error);
+  if (!scenario) throw UsageError("up: " + error);
   if (lockstep) {
     sim_extra.push_back("--lockstep-plan-ms");
-    sim_extra.push_back(std::to_string(ScenarioLockstepPlanTime(*scenario) * 1000));
+    sim_extra.push_back(std::to_string(scenario->planning.lockstep_iteration.value_or(kDefaultLockstepIteration) * 1000));
   }
   if (url.rfind("memq", 0) == 0 && !in_process) {
     throw UsageError("up: memq:// reaches one process only: give --in-process, or a udpm URL");
@@ -206,7 +209,6 @@ int UpCommand(const std::vector<std::string>& args) {
                                              : result == 3 ? "the robot fell" : "a component failed");
     return result;
   }
-  std::string error;
   std::unique_ptr<lcm::LCM> lcm = OpenLcm(url, &error);
   if (!lcm) {
     std::fprintf(stderr, "hmpc up: error: %s\n", error.c_str());

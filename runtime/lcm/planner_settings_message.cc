@@ -15,19 +15,19 @@ void FillPlannerSettings(const IlqgOptions& options, int threads, lcmt_planner_s
   status->predict_transitions = options.predict_transitions;
 }
 
-bool PlannerSettingsFromStatus(const lcmt_planner_status& status, IlqgOptions* options) {
+bool PlannerSettingsFromStatus(const lcmt_planner_status& status, PlannerSettings* settings) {
   using R = IlqgOptionRanges;
   const bool valid = R::knots.Contains(status.knots) && R::horizon.Contains(status.horizon) &&
                      R::max_substep.Contains(status.max_substep) && R::fd_stride.Contains(status.fd_stride) &&
                      R::sweeps.Contains(status.sweeps) && R::line_search_batch.Contains(status.line_search_batch);
   if (!valid) return false;
-  options->schedule.knots = status.knots;
-  options->schedule.horizon = status.horizon;
-  options->max_substep = status.max_substep;
-  options->fd_stride = status.fd_stride;
-  options->sweeps = status.sweeps;
-  options->line_search_batch = status.line_search_batch;
-  options->predict_transitions = status.predict_transitions;
+  settings->knots = status.knots;
+  settings->horizon = status.horizon;
+  settings->max_substep = status.max_substep;
+  settings->fd_stride = status.fd_stride;
+  settings->sweeps = status.sweeps;
+  settings->line_search_batch = status.line_search_batch;
+  settings->predict_transitions = status.predict_transitions;
   return true;
 }
 

@@ -1,10 +1,12 @@
 #include "runtime/sim/closed_loop.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <thread>
 
+#include "runtime/agent/command_schedule.h"
 #include "runtime/util/triple_buffer.h"
 
 namespace hmpc {
@@ -75,6 +77,10 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
   Ticker ticker(agent, robot, options, &result);
   const double dt = robot.model()->opt.timestep;
 
+  // The operator's commands; those at the start go in before the warm-up.
+  CommandSchedule commands(options.commands, robot.time());
+  commands.SubmitDue(robot.time(), agent);
+
   // Warm-up: plan from the initial state while the robot waits, so the first policy is a good one and every
   // buffer of the hot path has been touched.
   ticker.PublishOnly();
@@ -92,6 +98,7 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
     int iterations = 0;
     while (robot.time() < end - 0.5 * dt && !result.diverged) {
       ticker.PublishOnly();
+      commands.SubmitDue(robot.time(), agent);
       agent.PlanIteration();
       iterations++;
       // The robot runs on the old policy for the planning time, then the new policy takes over.
@@ -116,12 +123,14 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
       bool done = false;
     };
     TripleBuffer<Sample> samples{Sample()};
+    std::atomic<double> now{robot.time()};  // the robot's time, for the commands due (lock-free)
     agent.StartPlanningThread();
     std::thread policy_thread([&] {
       const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
       auto next = Clock::now();
       while (robot.time() < end - 0.5 * dt && !result.diverged) {
         ticker.Tick();
+        now.store(robot.time(), std::memory_order_relaxed);
         if (robot.time() >= next_report - 0.5 * dt) {
           samples.write_buffer() = Sample{robot.time(), robot.TorsoHeight(), false};
           samples.Publish();
@@ -135,6 +144,7 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
     });
     for (bool done = false; !done;) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      commands.SubmitDue(now.load(std::memory_order_relaxed), agent);
       if (!samples.Fetch()) continue;
       const Sample& sample = samples.read_buffer();
       done = sample.done;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "runtime/agent/mpc_agent.h"
+#include "runtime/sim/run_constants.h"
 #include "runtime/sim/simulated_robot.h"
 
 namespace hmpc {
@@ -17,12 +18,13 @@ struct ClosedLoopOptions {
   /// Lockstep: virtual planning time per iteration (the robot runs this long on the old policy while the
   /// planner works). When `measured_plan_time` is set, the iteration's measured wall time is used instead
   /// (then a run is no longer reproducible).
-  double lockstep_plan_time = 0.02;
+  double lockstep_plan_time = kDefaultLockstepIteration;
   bool measured_plan_time = false;
-  int warmup_iterations = 20;   ///< planning iterations from the initial state before the clock starts
-  /// The robot has fallen when its torso goes below this (m) after having been above it (so a get-up from the
-  /// floor counts a fall only once the robot has been up).
-  double fall_height = 0.8;
+  int warmup_iterations = kWarmupIterations;  ///< planning iterations from the initial state before the clock starts
+  double fall_height = kFallHeight;           ///< see kFallHeight
+  /// Operator commands submitted once the robot's time has run `time` seconds past the start, before the
+  /// planning iteration that follows (lockstep), or within 5 ms (realtime). Those at 0 go in before the warm-up.
+  std::vector<ScheduledCommand> commands;
   /// Called after every physics step with the robot's data (on the 1 kHz thread in realtime mode: it must not
   /// block or allocate).
   std::function<void(const mjData*)> observer;

@@ -12,6 +12,9 @@ std::unique_ptr<ClosedLoopSystem> BuildClosedLoopSystem(const BehaviorLibrary& l
   if (!ResolveModelPath(file, &system->robot_path, error)) return nullptr;
   system->planning_model = LoadPlanningModel(system->robot_path, library, options.planning_model, error);
   if (!system->planning_model) return nullptr;
+  system->agent = MpcAgent::Create(system->planning_model.get(), library, options.planner, error);
+  if (!system->agent) return nullptr;
+  if (!options.with_robot) return system;
   UniqueModel simulation = LoadSimulationModel(system->robot_path, options.simulation_model, error);
   if (!simulation) return nullptr;
   if (simulation->nq != system->planning_model->nq || simulation->nv != system->planning_model->nv ||
@@ -19,8 +22,6 @@ std::unique_ptr<ClosedLoopSystem> BuildClosedLoopSystem(const BehaviorLibrary& l
     *error = "the simulation and planning models differ in their state or control layout";
     return nullptr;
   }
-  system->agent = MpcAgent::Create(system->planning_model.get(), library, options.planner, error);
-  if (!system->agent) return nullptr;
   system->robot = std::make_unique<SimulatedRobot>(std::move(simulation), options.push_body);
   return system;
 }

@@ -17,6 +17,7 @@ struct ClosedLoopSystemOptions {
   PlanningModelOptions planning_model;
   SimulationModelOptions simulation_model;
   std::string push_body = "torso";
+  bool with_robot = true;  ///< false: the planner alone (`hmpc plan`, `hmpc replay`), no simulation model
 };
 
 /// Owns the pieces; members are destroyed agent first, so nothing outlives what it points to.
@@ -24,7 +25,7 @@ struct ClosedLoopSystem {
   std::string robot_path;
   UniqueModel planning_model;
   std::unique_ptr<MpcAgent> agent;
-  std::unique_ptr<SimulatedRobot> robot;
+  std::unique_ptr<SimulatedRobot> robot;  ///< null when built without one
 };
 
 /// Resolves the model path, loads both models, and builds agent and robot. Null and why on failure.

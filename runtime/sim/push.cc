@@ -56,15 +56,16 @@ bool ParsePush(const std::string& text, Push* push, std::string* why) {
   return true;
 }
 
-std::vector<Push> DefaultPushSchedule(double seconds, double force, unsigned seed) {
+std::vector<Push> PeriodicPushSchedule(double seconds, double every, double force, double duration, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> angle(0, 2 * M_PI);
   std::vector<Push> pushes;
-  for (double t = 2.0; t + 0.5 < seconds; t += 2.0) {
+  if (!(every > 0)) return pushes;
+  for (double t = every; t + 0.5 < seconds; t += every) {
     Push p;
     p.force = force;
     p.time = t;
-    p.duration = 0.1;
+    p.duration = duration;
     const double a = angle(rng);
     p.dx = std::cos(a);
     p.dy = std::sin(a);

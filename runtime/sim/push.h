@@ -18,8 +18,9 @@ struct Push {
 /// Parses FORCE_N@TIME_S[:DURATION_S][:DX,DY], e.g. "150@2.0:0.1:0,1". False and why on bad input.
 bool ParsePush(const std::string& text, Push* push, std::string* why);
 
-/// The default schedule of `run stand`: one push every 2 s from 2 s on, until `seconds`, of `force` for
-/// 0.1 s, each from a direction drawn from `seed` (so a seed reproduces the schedule).
-std::vector<Push> DefaultPushSchedule(double seconds, double force, unsigned seed);
+/// A periodic schedule (a scenario's `pushes: {every, force, duration}`): one push every `every` seconds from
+/// `every` on, while it starts at least half a second before `seconds`, of `force` newtons for `duration`
+/// seconds, each from a horizontal direction drawn from `seed` (so a seed reproduces the schedule).
+std::vector<Push> PeriodicPushSchedule(double seconds, double every, double force, double duration, unsigned seed);
 
 }  // namespace hmpc

@@ -56,6 +56,34 @@ expect 0 "hmpc run stand: planner substep 0.01 s, fd stride 1, sweeps 1, line-se
   "$hmpc" run stand --seconds 0.02
 expect 0 "hmpc run walk: planner substep none, fd stride 2, sweeps 5, .*; an iteration takes 5 ms of sim time" -- \
   "$hmpc" run walk --seconds 0.01 --substep 0 --fd-stride 2
+# A user's scenario file runs by its path and is judged by its pass bounds (exit 4 when one is missed); a broken
+# one gets every error with its place (exit 1); --list names the built-in files.
+cat > "$work/still.yaml" <<'YAML'
+description: stand a moment
+behavior: stand
+start: {pose: standing}
+seconds: 0.1
+pass: {fell: false}
+YAML
+expect 0 "PASS: every bound of .*still.yaml holds" -- "$hmpc" run "$work/still.yaml"
+cat > "$work/reach.yaml" <<'YAML'
+description: reach far too well
+behavior: humanoid
+start: {pose: standing, cost: stand}
+seconds: 0.1
+commands:
+  - {set: right_hand_target, value: [0.45, -0.15, 1.2]}
+  - {weight: stand.right_hand_reach, value: 10}
+measure: {kind: reach, target: right_hand_target}
+pass: {hand_error_m: {max: 0.0001}}
+YAML
+expect 4 "MISSED: hand_error_m 0\\.[0-9]+ above 0\\.0001" -- "$hmpc" run "$work/reach.yaml"
+expect 0 "bounds of .*reach.yaml not judged: they hold for its 0.1 s, this run lasted 0.05 s" -- \
+  "$hmpc" run "$work/reach.yaml" --seconds 0.05
+sed 's/stand.right_hand_reach/stand.right_hand_rech/' "$work/reach.yaml" > "$work/broken.yaml"
+expect 1 "broken.yaml:7:14: error: commands\\[1\\]: weight: cost 'stand' has no term 'right_hand_rech'" -- \
+  "$hmpc" run "$work/broken.yaml"
+expect 0 "^walk +walk to a goal 3 m ahead, then stand  \\(behaviors/scenarios/walk.yaml\\)" -- "$hmpc" run --list
 # hmpc help lists every scenario of hmpc run with its description, from the scenarios themselves.
 expect 0 "^  shuffle-turn   in-place shuffle with face look-at" -- "$hmpc" help
 expect 0 "^  getup-front    get up from lying on the front" -- "$hmpc" help
