@@ -27,12 +27,10 @@ find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra)
-# -march=native is off by default: it makes the planner's iteration no faster at its default settings on this
-# project's AMD EPYC (about 10 % faster with 10 ms dynamics), and our code built for the baseline x86-64 does the
-# same arithmetic on every x86-64 (the math library may still pick routines by processor), which the lockstep
-# tests' pinned seeds rely on. (A native build that fell standing
-# was the stand's fragile planner settings, not a defect of the build: BENCHMARKS.md, eleventh round.) Never
-# -ffast-math: the derivative tests pin exact arithmetic.
+# -march=native is off by default: it makes the planner's iteration little faster, and code built for the
+# baseline x86-64 does the same arithmetic on every x86-64 (the math library may still pick routines by
+# processor), which the lockstep tests' pinned seeds rely on. Never -ffast-math: the derivative tests pin exact
+# arithmetic.
 option(HMPC_NATIVE_ARCH "Compile for the build machine's processor (-march=native)" OFF)
 if(HMPC_NATIVE_ARCH)
   include(CheckCXXCompilerFlag)

@@ -50,25 +50,24 @@ residuals:
   # down again from 0.6 s to 0.75 s.
   swing_lift: clamp(min((time_in_cost - 0.1) / 0.2, (0.75 - time_in_cost) / 0.15), 0, 1)
   # The swing foot's lift in a walking step, 0 to 1 over the step's 0.4 s: up by 0.096 s, down from 0.264 s to
-  # 0.368 s, so that it lands before the stance state takes over. (0.6 s steps reached the goal at 18 of 20
-  # seeds at 0.22-0.24 m/s; 0.5 s steps at 20 of 20 at 0.28-0.32 m/s with the twelfth round's planner; 0.4 s
-  # steps fell at 2 of 4 seeds before that planner and reach it at 20 of 20 with it, at 0.38-0.44 m/s:
-  # BENCHMARKS.md, tenth and fourteenth rounds.)
+  # 0.368 s, so that it lands before the stance state takes over. Longer steps walk slower; 0.4 s steps need the
+  # planner's 10 ms substeps and several sweeps per iteration to hold single support.
   step_lift: clamp(min(time_in_cost / 0.096, (0.368 - time_in_cost) / 0.104), 0, 1)
-  # The landing's share of a walking step, 0 to 1 from 0.25 s to 0.35 s: the touchdown term's weight. Held to the
-  # target over the whole step alone, the foot landed 5-9 cm short of it (the early error, with the foot behind
-  # the stance foot, dominates that term; landing short is cheap) (BENCHMARKS.md, fifteenth round).
+  # The landing's share of a walking step, 0 to 1 from 0.25 s to 0.35 s: the touchdown term's weight. A foot held
+  # to the target over the whole step lands short of it: the early error, with the foot behind the stance foot,
+  # dominates that term, and landing short is cheap.
   landing_phase: clamp((time_in_cost - 0.25) / 0.1, 0, 1)
   # How far the capture point leads a step, as a fraction of the way from the stance foot to foot_target: 0 when
   # the step starts, growing to 0.38 when the step ends (0.4 s). The robot falls toward where its foot will land
-  # instead of stopping over the stance foot at every step (BENCHMARKS.md, eighth to tenth rounds).
+  # instead of stopping over the stance foot at every step.
   step_lead: 0.38 * clamp(time_in_cost / 0.4, 0, 1)
   # The robot's left in the ground plane, from the torso's heading.
   lateral: cross([0, 0, 1], heading(torso))
   # Unit direction from the torso to the look-at target, in the ground plane.
   to_look_target: normalize((look_target - pos(torso)).xy)
   # The torso's height as the fall exit of the costs on their feet reads it: 0.3 m above the torso on entering a
-  # cost, coming down to it over the first 0.2 s (BENCHMARKS.md, twenty-sixth round).
+  # cost, coming down to it over the first 0.2 s, so that a get-up's `stand` may rise from a fold whose torso is
+  # still low.
   torso_height_after_entry: pos(torso).z + 0.3 * clamp(1 - time_in_cost / 0.2, 0, 1)
   # The get-up's hand-overs, shared by the front's costs and the back's: how far the robot is from all fours
   # (knees down, torso at 0.55 m), from the bear stance (feet down, pelvis at 0.75 m), and from balance over
@@ -145,9 +144,9 @@ classes:
     abstract: true
     description: What every cost on its feet shares (V-B).
     # Balance on the feet is planned in 10 ms dynamics substeps (the knot intervals run to 36 ms). The scenarios
-    # on their feet set this for the whole planner; the get-ups plan their poses on the ground in whole
-    # intervals, which they need, and their `stand` took the coarse dynamics along: 3 of the front's 18 robots
-    # that rose walked off and fell in it (BENCHMARKS.md, twenty-fourth round).
+    # on their feet set this for the whole planner; the get-ups plan their poses on the ground in whole intervals,
+    # which they need, and without this their `stand` plans on coarse dynamics too, and a robot that has risen can
+    # walk off and fall.
     planning: {max_substep: 0.01}
     terms:
       stand_upright:
@@ -196,13 +195,10 @@ classes:
   # hand's reach and its target is more than 0.65 m from the centre of mass in the ground plane (shoulder to
   # hand is 0.62 m, the shoulder 0.17 m beside the torso), `stand` hands over to the walking cycle with the goal
   # 0.4 m short of the target, on the line from the centre of mass; the walk halts with the centre of mass within
-  # 0.3 m of the goal, and `stand` takes over again with the target in reach. With the goal at the target the
-  # walk carried the body almost under it (6 cm at one seed) and the hand ended 2.3-6.7 cm off at seeds 1-4;
-  # 0.4 m short, 0.3-5.2 mm at seeds 1-8, as when the target starts in reach; 0.3 m short, one of 8 seeds fell
-  # in `halt` (BENCHMARKS.md, sixteenth round).
+  # 0.3 m of the goal, and `stand` takes over again with the target in reach. A goal at the target carries the
+  # body almost under it, and the hand misses by centimetres; a goal much shorter leaves `halt` too little room.
   # The first left_stance holds the left foot where it is.
-  # Standing alone never steps: the standing costs have no term that makes a step pay (BENCHMARKS.md, fourth
-  # and fourteenth rounds).
+  # Standing alone never steps: the standing costs have no term that makes a step pay.
   stand:
     extends: standing
     description: Stand still and recover from pushes; step toward a hand target out of reach.
@@ -303,12 +299,11 @@ classes:
   # A step is a shuffle stance whose swing foot goes to foot_target: the capture point held over the stance foot
   # and drawn step_lead of the way toward the target, the stance foot down and still, the swing foot lifted by a
   # profile that lands it before the step ends, and held firmly on the target as it lands. With that pull the
-  # lift's weight is 50: at 30 the plan slid the foot along the ground to its target instead of lifting it in
-  # 30 of 296 steps over 20 seeds, and 3 seeds stumbled on from there (BENCHMARKS.md, fifteenth round).
+  # lift's weight is 50: at 30 the plan sometimes slides the foot along the ground to its target instead of
+  # lifting it, and the robot stumbles.
   # `feet_flat` keeps the stance foot's sole level and levels the swing foot's as it lands (its z axis upright;
-  # the `upright` class asks this at weight 10 together with the torso's). Without it 15 of 281 steps over 20
-  # seeds landed on a toe or an edge, and the one fall of those seeds began with two such landings; with it 4 of
-  # 289, and none fell (BENCHMARKS.md, sixteenth round). The stances and `halt` keep both soles level the same way.
+  # the `upright` class asks this at weight 10 together with the torso's): without it some steps land on a toe or
+  # an edge, which is how a walk's falls begin. The stances and `halt` keep both soles level the same way.
   right_step:
     extends: walking
     description: Left foot carries the robot; the right foot swings to foot_target and lands there.
@@ -329,10 +324,9 @@ classes:
   # A stance is double support: the capture point moves onto the foot that just landed, which stays on its
   # target (without `landed` the plan lands the foot short, where the transfer is cheaper), both feet down and
   # still. It hands over to the next step when the capture point is over the new stance foot (after 0.02 s at
-  # least, 0.4 s at most; after 0.4 s steps the capture point is there almost at once, and a 0.05 s minimum
-  # walked up to 6 % slower: BENCHMARKS.md, fourteenth round), and to `halt` once the centre of mass is within
-  # 0.3 m of the goal. Only a stance stops the walk: from a step, `stand` took the robot with a foot in the air
-  # and it staggered on (BENCHMARKS.md, sixth round).
+  # least, 0.4 s at most: after 0.4 s steps the capture point is there almost at once, and a longer minimum only
+  # slows the walk), and to `halt` once the centre of mass is within 0.3 m of the goal. Only a stance stops the
+  # walk: a step handed to `stand` has a foot in the air, and the robot staggers on.
   right_stance:
     extends: walking
     description: Both feet down; the centre of mass moves onto the right foot.
@@ -396,9 +390,9 @@ classes:
 
   # The walk ends on both feet: the capture point comes over their midpoint while both stay down and still, and
   # only then does `stand` take over. `stand` holds no foot still, and handed a robot still moving at walking
-  # speed it swung a foot 0.35 m aside and fell (BENCHMARKS.md, tenth round). It hands over when the capture point
-  # is within 3 cm of the midpoint, once 0.3 s have passed, or after 1.5 s in any case. No heading term: at the
-  # goal the direction to it turns fast as the robot passes it.
+  # speed it swings a foot far aside and falls. It hands over when the capture point is within 3 cm of the
+  # midpoint, once 0.3 s have passed, or after 1.5 s in any case. No heading term: at the goal the direction to it
+  # turns fast as the robot passes it.
   halt:
     extends: walking
     description: Stop the walk on both feet, then hand over to standing.
@@ -416,8 +410,8 @@ classes:
 
   # Walking starts here: a weight transfer onto the left foot, then the cycle. That first left_stance holds the
   # left foot on foot_target's default (the origin, where the scenarios start the robot, 4 cm from the left
-  # foot). Setting foot_target to left_foot_centre on this transition is the cleaner start; measured at two
-  # seeds only (seed 2 fell, as it does without), it is not adopted untested (BENCHMARKS.md).
+  # foot). Setting foot_target to left_foot_centre on this transition would be the cleaner start; it is left for
+  # a change measured over many seeds.
   walk:
     extends: standing
     entry: true
@@ -433,12 +427,12 @@ classes:
       com_velocity: {residual: subtree_linvel(torso).xy, norm: quadratic, weight: 2}
 
   # The poses of a get-up, as classes: the front's costs and the back's extend the same poses and differ in what
-  # they add (BENCHMARKS.md, twenty-first round).
+  # they add.
   #
   # From the front `all_fours` is the push-up onto hands and knees, which lasts its 0.5 s dwell. Its spine term
-  # asks the torso's long axis vertical (upright or head-down), not level: that is what the front's 15 of 20
-  # stand with. A level spine (`axis_z(torso).z` -> 0) changed which front seeds stand and, from the back, left
-  # robots on all fours with the torso at 0.3-0.4 m or on a side (BENCHMARKS.md, eighteenth and nineteenth rounds).
+  # asks the torso's long axis vertical (upright or head-down), not level: that is what the front's robots stand
+  # up with. A level spine (`axis_z(torso).z` -> 0) leaves robots from the back on all fours with the torso low,
+  # or on a side.
   on_all_fours:
     extends: getting_up
     abstract: true
@@ -451,10 +445,9 @@ classes:
       torso_height: {residual: pos(torso).z - 0.55, norm: {type: smooth_abs, a: 0.1}, weight: 30}
 
   # The seed's kneel and crouch, as this robot manages them. Kneeling upright (torso over the knees at 0.8 m) it
-  # toppled sideways or stalled on its knees, and from there no plan brought the feet under it (BENCHMARKS.md,
-  # third to sixth rounds). So the kneel is a bear stance, hands and feet down with the pelvis up, which it
-  # reaches from all fours within 0.5 s from the front, and the crouch, a fold, brings the capture point over
-  # the feet from it.
+  # topples sideways or stalls on its knees, and from there no plan brings the feet under it. So the kneel is a
+  # bear stance, hands and feet down with the pelvis up, which it reaches from all fours within 0.5 s from the
+  # front, and the crouch, a fold, brings the capture point over the feet from it.
   bear_stance:
     extends: getting_up
     abstract: true
@@ -474,10 +467,9 @@ classes:
       capture_over_feet: {residual: (capture_point - feet_midpoint).xy, norm: {type: smooth_abs, a: 0.05}, weight: 40}
 
   # From the front's bear stance the centre of mass is 0.2-0.3 m ahead of the feet. A squat (the torso upright at
-  # 0.9 m) raised the torso before the weight was over the feet and dropped into a kneel, sitting on the heels
-  # with the shins down and the knees bent 2.0-2.8 rad, from which it did not rise (seeds 5, 12, 18 stayed there
-  # to 10 s). The fold keeps the pelvis up as the bear stance had it and lets the torso hang until the weight is
-  # over the feet; `stand` then rises from it (BENCHMARKS.md, twenty-third round).
+  # 0.9 m) raises the torso before the weight is over the feet and drops into a kneel, sitting on the heels with
+  # the shins down, from which it does not rise. The fold keeps the pelvis up as the bear stance had it and lets
+  # the torso hang until the weight is over the feet; `stand` then rises from it.
   fold:
     extends: over_the_feet
     abstract: true
@@ -497,7 +489,7 @@ classes:
     abstract: true
     description: Lying on the ground, turning face down.
     terms:
-      # At weight 10, two of four seeds stayed on their backs for 10 s; at 30 all four roll over in 1.0-1.6 s.
+      # At weight 30 the robot rolls over within about 1.5 s; at 10 it can stay on its back.
       roll_over: {residual: axis_x(torso).z + 1, norm: {type: smooth_abs, a: 0.1}, weight: 30}
 
   lying:
@@ -512,14 +504,12 @@ classes:
 
   # The get-up from the front. The plan under `crouch` sees the switch to `stand` coming, so the whole fold
   # depends on what that hand-over asks: `stand` takes over only with the centre of mass within 6 cm of the feet
-  # as well as the capture point (on the capture point alone it took a robot whose centre of mass was still ahead
-  # of its feet, and it fell forward). It does not look at the torso's height: a squat that sat down met it, and
-  # so does a fold whose torso hangs low. `stand` rises from a torso at 0.49 and 0.58 m (the first tries of back
-  # seeds 11 and 18, twenty-sixth round); from a fold collapsed onto the head (the torso at 0.21-0.26 m, back
-  # seeds 5, 8, 16, twenty-seventh round) its fall exit starts the get-up again at `lying`. Asking the torso
-  # above 0.77 m as well cost the front 4 of 16 seeds (BENCHMARKS.md, eighteenth round). The get-up scenarios
-  # plan an iteration every 5 ms of robot time for this (sixteenth round), every knot differentiated
-  # (seventeenth round).
+  # as well as the capture point (on the capture point alone it takes a robot whose centre of mass is still ahead
+  # of its feet, and it falls forward). It does not look at the torso's height: a squat that sat down meets it,
+  # and so does a fold whose torso hangs low. `stand` rises from a torso as low as 0.5 m; from a fold collapsed
+  # onto the head (the torso under 0.3 m) its fall exit starts the get-up again at `lying`. Asking the torso high
+  # as well costs robots that would have stood. The get-up scenarios plan an iteration every 5 ms of robot time
+  # for this, every knot differentiated (behaviors/scenarios/getup-*.yaml).
   all_fours:
     extends: on_all_fours
     description: Hands and knees on the ground, the torso pushed up to 0.55 m (from the front).
@@ -528,11 +518,9 @@ classes:
         when: {residual: all_fours_offset, norm: max_abs, below: 0.08}
         after: 0.5
 
-  # A bear stance can stall short of its hand-over: a foot behind on its toes, the ankle at its 50-degree limit
-  # and the foot's centre 0.13 m up (seed 10), or the torso down at 0.24 m under a pelvis at 0.5 m (seed 19);
-  # both stayed so to 10 s. After 4 s it folds anyway, and from the fold both stand. The longest bear stance that
-  # met its hand-over took 4.6 s (seed 7); with the exit in view its plan meets the hand-over at 4.46 s instead
-  # of 5.11 s (BENCHMARKS.md, twenty-fourth round).
+  # A bear stance can stall short of its hand-over: a foot behind on its toes at the ankle's limit, or the torso
+  # down under a raised pelvis; either can last to the end of a run. After 4 s it folds anyway, and from the fold
+  # it stands. With the exit in view, a slow bear stance's plan meets its hand-over sooner.
   kneel:
     extends: bear_stance
     description: Bear stance, hands and feet on the ground, pelvis up (from the front).
@@ -548,10 +536,9 @@ classes:
 
   # The get-up from the back. The roll-over arrives moving, twisted, the legs crossed, where the front's starts
   # still with the limbs in the model's reference pose; `prone` settles the first toward the second. All fours
-  # entered from the back sat down (pelvis on the ground, feet ahead) where the front's does not, so the back's
-  # adds a floor under the pelvis (one-sided, 0.35 m) (BENCHMARKS.md, nineteenth and twentieth rounds). A back
-  # get-up that lands on its back again before the bear stance starts over at `roll_over`: nothing of these
-  # costs rolls it, and it lay still to the end.
+  # entered from the back sits down (pelvis on the ground, feet ahead) where the front's does not, so the back's
+  # adds a floor under the pelvis (one-sided, 0.35 m). A back get-up that lands on its back again before the bear
+  # stance starts over at `roll_over`: nothing of these costs rolls it, and it would lie still to the end.
   roll_over:
     extends: on_the_ground
     description: On the back, roll over to face down.
@@ -570,15 +557,15 @@ classes:
       - to: push_up
         when: {residual: "[face_down_axes, 0.3 * qvel[0:6]]", norm: max_abs, below: 0.2}
         after: 0.3
-      # The pose rarely meets that hand-over; after 0.7 s the push-up starts anyway (1.5 s stood 3 back seeds of
-      # 20, 0.7 s 4: BENCHMARKS.md, twenty-second round).
+      # The pose rarely meets that hand-over; after 0.7 s the push-up starts anyway (waiting longer stands fewer
+      # robots).
       - {to: push_up, after: 0.7}
 
   # A get-up from the front starts dropped onto the hands with the legs in the air (the torso at 0.40 m, the
   # pelvis at 0.42 m, the feet at 0.45 m), so its all fours is a landing on the knees. Prone lies flat (the pelvis
   # at 0.14 m), and all fours pushed up from there sits back on the heels. So the back pushes up into a plank and
   # raises the hips from it straight into the bear stance, as a burpee does; a push-up that has not risen in
-  # 2 s tries all fours (BENCHMARKS.md, twenty-second round).
+  # 2 s tries all fours.
   push_up:
     extends: getting_up
     description: Face down, push up onto the hands into a plank, the torso and the pelvis at 0.42 m.
@@ -612,12 +599,9 @@ classes:
         when: {residual: back_down, norm: value, above: 0}
         predict: false
 
-  # From the plank the back's get-up takes the front's bear stance and fold. The back's own, a bear stance with
-  # the pelvis floor handing over at a pelvis of 0.65 m to a squat, stood 5 of 20 seeds: the squat stalled with
-  # the feet split 0.6-1.3 m, or the bear stance with the head down, starting over at `roll_over` again and
-  # again. With the front's, 4 s timeout and all, 8 of 20 stand; a bear stance reached from the plank meets its
-  # hand-over within 1.2 s or stalls, so the back's folds after 2 s, and 11 stand (BENCHMARKS.md, twenty-fifth
-  # round).
+  # From the plank the back's get-up takes the front's bear stance and fold. A bear stance reached from the plank
+  # meets its hand-over within about a second or stalls, so the back's folds after 2 s. (A bear stance of the
+  # back's own handing over to a squat stalls with the feet split, or with the head down.)
   kneel_from_back:
     extends: bear_stance
     description: Bear stance, hands and feet on the ground, pelvis up (from the back's plank).
@@ -628,13 +612,11 @@ classes:
       - {to: crouch_from_back, after: 2.0}
 
   # The back's fold is the front's with a second way to `stand`: a fold that has risen (the torso above 1.05 m)
-  # without meeting the balance hand-over. From the back's plank the feet often land far apart (1 m fore and aft
-  # at seeds 1 and 10); the centre of mass then stays off their midpoint for seconds with the torso up at
-  # 1.0-1.2 m, until the fold sinks back (10, 13). `stand` holds such folds: with this hand-over 15 of 20 back
-  # seeds stand at 10 s against 11. At 0.95 m two folds (6, 12) were handed over still bent and fell in `stand`
-  # 1 s later; at 1.05 m 6 stands up and 12 is on its feet at 10 s (BENCHMARKS.md, twenty-sixth round, p1). The
-  # front's fold rises so too (16 of its 20 runs) and stands without it; with it front seeds 3 and 10 fall in
-  # `stand` (m1). Not predicted: until it fires the plans are the front fold's, which meet the balance hand-over.
+  # without meeting the balance hand-over. From the back's plank the feet often land far apart (up to 1 m fore
+  # and aft); the centre of mass then stays off their midpoint for seconds with the torso up at 1.0-1.2 m, until
+  # the fold sinks back. `stand` holds such folds. Lower, at 0.95 m, a fold is handed over still bent and falls
+  # in `stand`. The front's fold rises so too and stands without it, and does worse with it. Not predicted: until
+  # it fires the plans are the front fold's, which meet the balance hand-over.
   crouch_from_back:
     extends: fold
     description: Fold, feet down, centre of mass over them, the pelvis up (from the back's bear stance); risen, it stands.

@@ -31,8 +31,8 @@ classes:
     description: Balance over both feet (V-B.1).
     terms:
       # The seed's static stability (CoM to the segment between the feet) is kept at weight 0: it costs
-      # nothing for lateral CoM motion between the feet, and with it the humanoid fell in 3 of 5 seeds under
-      # 50 N pushes; with support_centre, the CoM to the segment's midpoint, 0 of 10 fell (BENCHMARKS.md).
+      # nothing for lateral CoM motion between the feet, so pushes carry the CoM to the edge of the support;
+      # support_centre, the CoM to the segment's midpoint, holds it over the middle.
       static_stability:
         residual: segment_offset_xy(subtree_com(torso), right_foot_centre, left_foot_centre)
         norm: {type: smooth_abs, a: 0.1}

@@ -66,9 +66,9 @@ class Recorder {
   long count_ = 0;
 };
 
-// The 1 kHz robot and controller must not wait for the planner, whose threads fill both cores of this machine:
-// the planner runs at a lower priority (nice 10). (SCHED_FIFO for the other two made things far worse in this
-// container, whose real-time budget throttles them.)
+// The 1 kHz robot and controller must not wait for the planner, whose threads fill every core: the planner runs
+// at a lower priority (nice 10). SCHED_FIFO for the other two is no alternative in a container whose real-time
+// budget throttles them.
 pid_t Spawn(const std::string& self, const std::vector<std::string>& args, int niceness) {
   const pid_t pid = fork();
   if (pid != 0) return pid;

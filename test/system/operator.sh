@@ -8,7 +8,7 @@ set -uo pipefail
 hmpc=$1
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
-source "$(dirname "$0")/../lib/expect.sh"
+source "$(dirname "$0")/../fixtures/expect.sh"
 expect 1 "no answer from the planner" -- "$hmpc" op --timeout 0.5 weight stand_height 90
 "$hmpc" up --lockstep --seconds 6 --scenario turn > "$work/up.log" 2>&1 &
 up=$!

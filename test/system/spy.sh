@@ -7,7 +7,7 @@ hmpc=$1
 inject=$2
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
-source "$(dirname "$0")/../lib/expect.sh"
+source "$(dirname "$0")/../fixtures/expect.sh"
 "$inject" write-log "$work/test.lcmlog"
 expect 0 '"channel":"HMPC_STATE","type":"hmpc.lcmt_robot_state","count":3' -- "$hmpc" spy --log "$work/test.lcmlog" --json
 expect 0 '"channel":"HMPC_CONTROL","type":"\?","count":1,.*"undecodable":1' -- "$hmpc" spy --log "$work/test.lcmlog" --json

@@ -35,7 +35,7 @@ struct IlqgOptions {
   /// one not finite, has differenced across a contact or joint limit that switched inside the perturbation;
   /// its derivatives are interpolated from the trusted knots around it, as a skipped knot's are. Ordinary
   /// knots of the standing humanoid peak at a few hundred; switched ones reach 1e6 to 1e12 once substeps are
-  /// composed, and a single such knot makes every backward pass fail (BENCHMARKS.md, twelfth round).
+  /// composed, and a single such knot makes every backward pass fail.
   double fd_jump_limit = 1e4;
   /// Line-search step sizes, rolled out in parallel. A step is acceptable when its actual cost reduction is
   /// at least min_reduction_ratio times the reduction the backward pass expected for it; the cheapest
@@ -57,8 +57,8 @@ struct IlqgOptions {
   double mu_decrease = 0.5;
   int max_regularization_attempts = 12;
   /// A failed line search raises mu no higher than this; only a backward pass that fails raises it further.
-  /// Without the bound, the warm-up (one state replanned until nothing improves) drove mu to mu_max, and the
-  /// first second of control ran on weak gains (BENCHMARKS.md, twelfth round).
+  /// Without the bound, the warm-up (one state replanned until nothing improves) drives mu to mu_max, and the
+  /// first second of control runs on weak gains.
   double mu_line_search_max = 1;
   /// Besides the open-loop shift of the previous controls, roll the warm start out with the previous policy's
   /// feedback and keep the cheaper of the two. Feedback alone is not safe: gains made for one knot grid, applied

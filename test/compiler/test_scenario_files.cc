@@ -9,8 +9,8 @@
 #include "runtime/cli/scenario_catalog.h"
 #include "runtime/cost/compiled_behaviors.h"
 #include "runtime/sim/run_builder.h"
-#include "test/compiler_fixtures.h"
-#include "test/test_models.h"
+#include "test/fixtures/compiler_fixtures.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

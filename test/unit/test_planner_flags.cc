@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "runtime/cli/planner_flags.h"
-#include "test/test_models.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

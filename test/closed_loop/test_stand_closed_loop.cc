@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "runtime/sim/run_builder.h"
-#include "test/test_models.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

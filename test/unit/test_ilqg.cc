@@ -5,7 +5,7 @@
 
 #include "runtime/model/robot_models.h"
 #include "runtime/planner/ilqg/ilqg_planner.h"
-#include "test/test_models.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

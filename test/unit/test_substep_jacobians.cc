@@ -8,7 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include "runtime/planner/substep_jacobians.h"
-#include "test/test_models.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

@@ -6,8 +6,8 @@
 
 #include "runtime/model/robot_models.h"
 #include "runtime/policy/linear_feedback_policy.h"
-#include "test/allocation_counter.h"
-#include "test/test_models.h"
+#include "test/fixtures/allocation_counter.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

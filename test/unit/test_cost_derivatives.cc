@@ -9,7 +9,7 @@
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/sim/simulated_robot.h"
-#include "test/test_models.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

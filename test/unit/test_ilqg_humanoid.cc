@@ -7,7 +7,7 @@
 
 #include "runtime/sim/closed_loop_system.h"
 #include "runtime/sim/run_constants.h"
-#include "test/test_models.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

@@ -22,8 +22,8 @@
 #include "runtime/lcm/state_message.h"
 #include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
-#include "test/allocation_counter.h"
-#include "test/test_models.h"
+#include "test/fixtures/allocation_counter.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

@@ -6,7 +6,7 @@ hmpc=$1
 src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-source "$(dirname "$0")/../lib/expect.sh"
+source "$(dirname "$0")/../fixtures/expect.sh"
 
 expect 0 "stand.yaml: ok: 1 costs, 10 terms, 70 residual rows" -- "$hmpc" check "$src"/behaviors/stand.yaml
 expect 0 '"errors":0,"warnings":0,"compiled":true' -- "$hmpc" check --format json "$src"/behaviors/stand.yaml

@@ -1,11 +1,9 @@
-// The scenarios of hmpc run, in lockstep, judged by physical outcome: the robot does not fall and the
-// scenario's measure is within its bound (turn: heading error under 10 degrees; reach: hand within 5 cm, and
-// reach-far within 2 cm after stepping toward a target out of reach; the
-// shuffle: 6 alternating single-support phases in 6 s; shuffle-turn: 40 degrees toward a target 90 degrees to
-// the side at two of six seeds; shuffle-creep: 4 cm toward a head target in 12 s; walk: at the goal within
-// 0.3 m, at 0.4 m/s; get-up: standing within 10 s and still at the end, from the front and from the back, which
-// stand at 20 and 15 of 20 seeds), at two seeds each or more; the shuffle's costs alternate every 800 ms through the
-// cost machine.
+// The built-in scenarios (behaviors/scenarios/*.yaml), in lockstep, judged by physical outcome: the pass bounds of
+// their files (the robot does not fall; turn within 10 degrees; reach within 5 cm, reach-far within 2 cm after
+// stepping toward a target out of reach; the shuffle's 6 alternating single-support phases in 6 s; shuffle-turn
+// within 50 degrees of a target 90 degrees to the side; shuffle-creep 4 cm toward a head target in 12 s; walk at
+// the goal within 0.3 m in 7.5 s; the get-ups standing within 10 s and still at the end), at two seeds each or
+// more, and the sequence of costs the cost machine takes them through.
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -14,7 +12,7 @@
 #include "runtime/model/robot_models.h"
 #include "runtime/cli/scenario_catalog.h"
 #include "runtime/sim/run_builder.h"
-#include "test/test_models.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {
@@ -86,6 +84,23 @@ ScenarioOutcome RunShuffleCombination(const std::string& name, unsigned seed, do
   return o;
 }
 
+// The costs a run switched into, in order.
+std::vector<std::string> SwitchedTo(const ScenarioOutcome& o) {
+  const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
+  std::vector<std::string> sequence;
+  for (const CostSwitch& w : o.switches) sequence.push_back(library.costs[w.to].name);
+  return sequence;
+}
+
+// A get-up judged by getup-*.yaml's bounds: up within 10 s (the torso above 1.15 m) and still standing at the end.
+void CheckStands(const ScenarioOutcome& o) {
+  CHECK(o.measure.stood_up == true);
+  REQUIRE(o.measure.time_to_stand_s);
+  CHECK(*o.measure.time_to_stand_s < 10);
+  CHECK(o.measure.standing_at_end == true);
+  CHECK(o.missed.empty());
+}
+
 }  // namespace
 
 TEST_CASE("walk measure: a robot falling through the goal has not reached it", "[scenario_measure]") {
@@ -139,10 +154,10 @@ TEST_CASE("reach: standing with right-hand reach puts the hand on a target in fr
 TEST_CASE("reach-far: standing with hand reach steps toward a target out of reach, then reaches it",
           "[closed_loop][scenario]") {
   // The seed's "stand + hand reach forces a step": the target is 1 m ahead and the arm 0.62 m from shoulder to
-  // hand, so a hand within 5 cm of it (the issue's bound) has stepped. With the walking goal 0.4 m short of the
-  // target, seeds 1-8 take three steps, stand again at 2.09-2.15 s and end with the hand 0.3-5.2 mm off, as when
-  // the target starts in reach; with the goal at the target the body ended nearly under it and the hand 2.3-6.7 cm
-  // off (BENCHMARKS.md, sixteenth round). The bound here is 2 cm, to catch that.
+  // hand, so a hand on it has stepped. With the walking goal 0.4 m short of the target the robot takes three steps,
+  // stands again after about 2 s and ends with the hand within millimetres, as when the target starts in reach;
+  // with the goal at the target the body ends nearly under it and the hand centimetres off, which the 2 cm bound
+  // of reach-far.yaml catches.
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   for (unsigned seed : {1u, 2u}) {
     const ScenarioOutcome o = RunNamed("reach-far", seed, 6);
@@ -163,10 +178,9 @@ TEST_CASE("reach-far: standing with hand reach steps toward a target out of reac
 }
 
 TEST_CASE("shuffle: the humanoid shuffles 6 s on alternating feet without falling", "[closed_loop][scenario]") {
-  // The issue's bound, at two seeds or more: at least 6 alternating single-support phases in 6 s. Which seeds
-  // reach it moves with any change of the planner's arithmetic (a chaotic gait: seed 3 went from 6 phases to 5
-  // in the twelfth round while the count over seeds 1-8 rose from 4 to 5 and the falls went from 2 to 0;
-  // BENCHMARKS.md), so the test takes seeds 1-4: none may fall, at least two must reach the bound.
+  // shuffle.yaml's bound, at two seeds or more: at least 6 alternating single-support phases in 6 s. Which seeds
+  // reach it moves with any change of the planner's arithmetic (a chaotic gait), so the test takes seeds 1-4:
+  // none may fall, at least two must reach the bound.
   int at_bound = 0;
   std::string runs;
   for (unsigned seed = 1; seed <= 4; ++seed) {
@@ -183,11 +197,9 @@ TEST_CASE("shuffle: the humanoid shuffles 6 s on alternating feet without fallin
 
 TEST_CASE("shuffle-turn: the shuffle with face look-at turns gradually toward a target 90 degrees to the side",
           "[closed_loop][scenario]") {
-  // The seed's combination, and not a robust one yet. On an Intel Xeon (native build), of seeds 1-6 four held
-  // 8 s and three turned more than half way (seeds 2, 3 and 5: 84, 48 and 48 degrees); on an AMD EPYC (baseline
-  // build) four hold and two turn 40 degrees or more (seeds 3 and 6: 45 and 51), seed 2 not at all
-  // (BENCHMARKS.md, tenth round). Which seeds turn depends on the processor's last bits, so this pins the rate
-  // over seeds 1-6: at least two hold 8 s, shuffling on, and turn 40 degrees or more toward the target.
+  // The seed's combination, and not a robust one yet: which seeds turn depends on the processor's last bits, so
+  // this pins the rate over seeds 1-6: at least two hold 8 s, shuffling on, and turn 40 degrees or more toward the
+  // target.
   int turned = 0;
   std::string runs;
   for (unsigned seed = 1; seed <= 6; ++seed) {
@@ -203,8 +215,7 @@ TEST_CASE("shuffle-turn: the shuffle with face look-at turns gradually toward a 
 
 TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head target ahead", "[closed_loop][scenario]") {
   // The seed's combination: slow walking (about 5 mm/s) toward the head target. The shuffle alone drifts
-  // backward here (5.5-7.1 cm in 12 s at seeds 1-3); with the head drawn forward, seeds 2 and 3 creep 7 and
-  // 10 cm forward in 12 s (BENCHMARKS.md).
+  // backward; with the head drawn forward, seeds 2 and 3 creep forward.
   for (unsigned seed : {2u, 3u}) {
     const ScenarioOutcome o = RunShuffleCombination("shuffle-creep", seed, 12);
     CHECK(*o.measure.progress_m > 0.04);
@@ -213,12 +224,9 @@ TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head targe
 }
 
 TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
-  // The walk scenario's lockstep models an iteration every 5 ms (this machine's baseline build takes about 100 ms).
-  // With 0.4 s steps of 0.24 m that land on their targets with level soles, all of seeds 1-20 reach the goal at
-  // 0.42-0.47 m/s and none falls (BENCHMARKS.md, sixteenth round). This pins the first two, and the issue's
-  // pace: 3 m in under 7.5 s, 0.4 m/s (they take 6.53 and 6.63 s), where steps that landed short took 6.88 and
-  // 6.97 s, 0.5 s steps of 0.2 m 10.1-10.4 s, the ninth round's costs 11.0-11.1 s and the costs before the
-  // step's lead 16-17 s.
+  // walk.yaml's lockstep models an iteration every 5 ms. With 0.4 s steps of 0.24 m that land on their targets
+  // with level soles the robot walks at over 0.4 m/s: 3 m in under 7.5 s, the pass bound. This pins the first two
+  // seeds.
   for (unsigned seed : {1u, 2u}) {
     const ScenarioOutcome o = RunNamed("walk", seed, 10);
     INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
@@ -235,39 +243,17 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
   }
 }
 
-TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch, and from the back through a roll-over, prone, a push-up, a bear stance and a fold",
+TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch",
           "[closed_loop][scenario]") {
-  // With a bear stance for `kneel` that folds after 4 s where it stalls, a fold for `crouch`, an iteration every
-  // 5 ms of robot time, every knot differentiated, and `stand` planned in 10 ms substeps (upright's `planning`),
-  // 20 of seeds 1-20 from the front stand up and are standing at 10 s (BENCHMARKS.md, twenty-fourth round);
-  // from the back, whose plank hands over to a bear stance that folds after 2 s, and whose fold stands once risen
-  // as well, 14 stand up and 15 are standing at 10 s (twenty-sixth round). This pins four of the front's (1 and 5
-  // in 1.78 and 1.98 s; 8, which stood at 2.08 s and walked off and fell while `stand` was planned in whole knot
-  // intervals; 10, whose bear stance stalls with a foot on its toes and folds after 4 s, up at 8.77 s) and four
-  // of the back's, each on its first try (4, whose bear stance folds after 2 s, up at 4.24 s; 9, whose bear
-  // stance meets its hand-over, up at 5.03 s; 18, whose fold hands `stand` a torso still rising at 0.58 m, which
-  // the fall exit's first 0.2 s allow, up at 4.56 s; 10, whose fold hands over risen, the torso above 1.05 m, up
-  // at 3.71 s).
-  // Starting over where the back's get-up lands on its back again is pinned by the cost machine's tests.
+  // Four seeds that take each way through the sequence: 1 and 5 up in about 2 s; 8, whose stand walks off and
+  // falls unless `stand` plans in 10 ms substeps (upright's `planning`); 10, whose bear stance stalls with a foot
+  // on its toes and folds on its 4 s dwell, up at about 8.8 s.
   const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
-  const auto names = [&](const ScenarioOutcome& o) {
-    std::vector<std::string> sequence;
-    for (const CostSwitch& w : o.switches) sequence.push_back(library.costs[w.to].name);
-    return sequence;
-  };
-  // Up within 10 s (the torso above 1.15 m) and still standing at the end.
-  const auto check_stands = [](const ScenarioOutcome& o) {
-    CHECK(o.measure.stood_up == true);
-    REQUIRE(o.measure.time_to_stand_s);
-    CHECK(*o.measure.time_to_stand_s < 10);
-    CHECK(o.measure.standing_at_end == true);
-    CHECK(o.missed.empty());
-  };
   for (unsigned seed : {1u, 5u, 8u, 10u}) {
     const ScenarioOutcome front = RunNamed("getup-front", seed, 10);
     INFO("front, seed " << seed << ": " << Describe(front));
-    check_stands(front);
-    REQUIRE(names(front) == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
+    CheckStands(front);
+    REQUIRE(SwitchedTo(front) == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
     // The bear stance hands over by its pose, or after 4 s where it stalls.
     CHECK(TransitionNumber(library, front.switches[3]) == (seed == 10 ? 2 : 1));
     if (seed == 10) {
@@ -275,11 +261,20 @@ TEST_CASE("get-up: the humanoid stands up from the front through all fours, knee
       CHECK(Taken(library, front.switches[3]).dwell == 4);
     }
   }
+}
+
+TEST_CASE("get-up: the humanoid stands up from the back through a roll-over, prone, a push-up, a bear stance and a fold",
+          "[closed_loop][scenario]") {
+  // Four seeds, each up on its first try: 4, whose bear stance folds on its 2 s dwell; 9, whose bear stance meets
+  // its hand-over; 18, whose fold hands `stand` a torso still rising at 0.58 m, which the fall exit's first 0.2 s
+  // allow; 10, whose fold hands over risen (the torso above 1.05 m). Starting over where the back's get-up lands
+  // on its back again is pinned by the cost machine's tests.
+  const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
   for (unsigned seed : {4u, 9u, 18u, 10u}) {
     const ScenarioOutcome back = RunNamed("getup-back", seed, 10);
     INFO("back, seed " << seed << ": " << Describe(back));
-    check_stands(back);
-    REQUIRE(names(back) == std::vector<std::string>{"lying", "roll_over", "prone", "push_up", "kneel_from_back",
+    CheckStands(back);
+    REQUIRE(SwitchedTo(back) == std::vector<std::string>{"lying", "roll_over", "prone", "push_up", "kneel_from_back",
                                                     "crouch_from_back", "stand"});
     CHECK(TransitionNumber(library, back.switches[1]) == 2);
     CHECK(TransitionNumber(library, back.switches[5]) == (seed == 4 ? 2 : 1));

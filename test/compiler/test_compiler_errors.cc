@@ -4,7 +4,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "test/compiler_fixtures.h"
+#include "test/fixtures/compiler_fixtures.h"
 
 namespace hmpc {
 namespace {

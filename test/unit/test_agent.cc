@@ -6,7 +6,7 @@
 
 #include "runtime/agent/mpc_agent.h"
 #include "runtime/model/robot_models.h"
-#include "test/test_models.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

@@ -12,8 +12,8 @@
 #include <catch2/catch.hpp>
 
 #include "runtime/model/robot_models.h"
-#include "test/allocation_counter.h"
-#include "test/test_models.h"
+#include "test/fixtures/allocation_counter.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

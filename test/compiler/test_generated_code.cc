@@ -19,7 +19,7 @@
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/cost/transition_condition.h"
 #include "runtime/model/robot_models.h"
-#include "test/test_models.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "compiler/code_generator.h"
 #include "compiler/explain.h"
-#include "test/compiler_fixtures.h"
+#include "test/fixtures/compiler_fixtures.h"
 
 namespace hmpc {
 namespace {

@@ -1,5 +1,5 @@
 // Golden test: behaviors/stand.yaml, compiled, reproduces the hand-written standing cost of the core issue
-// (test/reference/) in residuals, cost, gradient and Hessian.
+// (test/fixtures/reference/) in residuals, cost, gradient and Hessian.
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -15,8 +15,8 @@
 #include "runtime/model/robot_models.h"
 #include "runtime/model/state.h"
 #include "runtime/sim/simulated_robot.h"
-#include "test/reference/reference_stand_cost.h"
-#include "test/test_models.h"
+#include "test/fixtures/reference/reference_stand_cost.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

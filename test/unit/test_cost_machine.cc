@@ -21,7 +21,7 @@
 #include "runtime/planner/ilqg/ilqg_planner.h"
 #include "runtime/cost/behavior_loader.h"
 #include "runtime/model/robot_models.h"
-#include "test/test_models.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 namespace {

@@ -1,4 +1,4 @@
-// Benchmark (hidden from ctest; run `build/bin/hmpc_tests "[.benchmark]"`): the generated standing residual
+// Benchmark (not a test; run `build/bin/hmpc_bench`): the generated standing residual
 // against the hand-written one, per evaluation, on the same states. Figures go to BENCHMARKS.md.
 #include <mujoco/mujoco.h>
 
@@ -13,12 +13,12 @@
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/util/statistics.h"
-#include "test/reference/reference_stand_cost.h"
-#include "test/test_models.h"
+#include "test/fixtures/reference/reference_stand_cost.h"
+#include "test/fixtures/test_models.h"
 
 namespace hmpc {
 
-TEST_CASE("benchmark: generated against hand-written standing residual", "[.benchmark]") {
+TEST_CASE("benchmark: generated against hand-written standing residual", "[benchmark]") {
   const BehaviorLibrary& generated = test::CompiledLibrary("stand");
   const BehaviorLibrary& reference = test::ReferenceStandLibrary();
   UniqueModel m = test::LibraryPlanningModel(generated);

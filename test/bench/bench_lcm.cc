@@ -1,4 +1,4 @@
-// Benchmark (hidden from ctest; run `build/bin/hmpc_tests "[.benchmark]"`): the policy message of the standing
+// Benchmark (not a test; run `build/bin/hmpc_bench`): the policy message of the standing
 // humanoid (16 knots): its size, encode and decode times, the controller's check and hand-over, and one control
 // tick. Figures go to BENCHMARKS.md.
 #include <algorithm>
@@ -18,7 +18,7 @@
 
 namespace hmpc {
 
-TEST_CASE("benchmark: policy message and control tick", "[.benchmark]") {
+TEST_CASE("benchmark: policy message and control tick", "[benchmark]") {
   std::string path, error;
   REQUIRE(ResolveModelPath(kDefaultRobotModel, &path, &error));
   UniqueModel m = LoadSimulationModel(path, SimulationModelOptions(), &error);
