@@ -67,30 +67,6 @@ std::string CamelCase(const std::string& s) {
   return out;
 }
 
-const char* NormTypeName(NormType type) {
-  switch (type) {
-    case NormType::kQuadratic: return "kQuadratic";
-    case NormType::kSmoothAbs: return "kSmoothAbs";
-    case NormType::kL2Power: return "kL2Power";
-    case NormType::kSmoothAbsSum: return "kSmoothAbsSum";
-    case NormType::kCosh: return "kCosh";
-    case NormType::kPower: return "kPower";
-    case NormType::kSoftplus: return "kSoftplus";
-    case NormType::kQuadraticBarrier: return "kQuadraticBarrier";
-  }
-  return "kQuadratic";
-}
-
-const char* MeasureName(ConditionMeasure m) {
-  switch (m) {
-    case ConditionMeasure::kL2: return "kL2";
-    case ConditionMeasure::kMaxAbs: return "kMaxAbs";
-    case ConditionMeasure::kValue: return "kValue";
-    case ConditionMeasure::kNorm: return "kNorm";
-  }
-  return "kL2";
-}
-
 const char* MjObjName(mjtObj type) {
   switch (type) {
     case mjOBJ_BODY: return "mjOBJ_BODY";
@@ -622,7 +598,7 @@ class Generator {
       for (const CompiledTerm& t : c.terms) {
         const TermDefinition& d = t.definition;
         out_ += "    cost.terms.push_back({" + Quote(d.name) + ", " + Int(d.residual_offset) + ", " + Int(d.dim) +
-                ", MakeNorm(hmpc::NormType::" + NormTypeName(d.norm.type) + ", " + Number(d.norm.parameter[0]) + ", " +
+                ", MakeNorm(hmpc::NormType::" + NormEnumerator(d.norm.type) + ", " + Number(d.norm.parameter[0]) + ", " +
                 Number(d.norm.parameter[1]) + "), " + Number(d.weight) + ", " + Number(d.weight_min) + ", " +
                 Number(d.weight_max) + ", " + Quote(d.origin) + "});\n";
       }
@@ -632,8 +608,8 @@ class Generator {
         out_ += "      t.index = " + Int(t.index) + ";\n      t.from_cost = " + Int(t.from_cost) + ";\n      t.to_cost = " +
                 Int(t.to_cost) + ";  // " + b_.costs[t.to_cost].name + "\n";
         out_ += "      t.condition_dim = " + Int(t.condition_dim) + ";\n      t.condition = " + Quote(t.condition) + ";\n";
-        out_ += "      t.measure = hmpc::ConditionMeasure::" + std::string(MeasureName(t.measure)) + ";\n";
-        out_ += "      t.norm = MakeNorm(hmpc::NormType::" + std::string(NormTypeName(t.norm.type)) + ", " +
+        out_ += "      t.measure = hmpc::ConditionMeasure::" + std::string(ConditionMeasureEnumerator(t.measure)) + ";\n";
+        out_ += "      t.norm = MakeNorm(hmpc::NormType::" + std::string(NormEnumerator(t.norm.type)) + ", " +
                 Number(t.norm.parameter[0]) + ", " + Number(t.norm.parameter[1]) + ");\n";
         out_ += std::string("      t.below = ") + (t.below ? "true" : "false") + ";\n      t.threshold = " + Number(t.threshold) +
                 ";\n      t.dwell = " + Number(t.dwell) + ";\n      t.predicted = " + (t.predicted ? "true" : "false") +

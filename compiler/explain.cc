@@ -19,16 +19,6 @@ std::string Origin(const CompiledTerm& t) {
   return origin;
 }
 
-const char* MeasureWord(ConditionMeasure m) {
-  switch (m) {
-    case ConditionMeasure::kL2: return "l2";
-    case ConditionMeasure::kMaxAbs: return "max_abs";
-    case ConditionMeasure::kValue: return "value";
-    case ConditionMeasure::kNorm: return "norm";
-  }
-  return "l2";
-}
-
 }  // namespace
 
 std::string DescribeNorm(const Norm& norm) {
@@ -47,7 +37,7 @@ std::string EnablingTermName(const CompiledCost& cost, const TransitionDefinitio
 std::string DescribeCondition(const CompiledCost& cost, const TransitionDefinition& t) {
   std::string s;
   if (t.condition_dim > 0) {
-    const std::string measure = t.measure == ConditionMeasure::kNorm ? DescribeNorm(t.norm) : MeasureWord(t.measure);
+    const std::string measure = t.measure == ConditionMeasure::kNorm ? DescribeNorm(t.norm) : ConditionMeasureName(t.measure);
     s = measure + "(" + t.condition + ") " + (t.below ? "below " : "above ") + FormatNumber(t.threshold);
   }
   if (t.dwell > 0) s += (s.empty() ? "" : ", ") + std::string("after ") + FormatNumber(t.dwell) + " s in the cost";
@@ -129,7 +119,7 @@ std::string ExplainCostJson(const CompiledBehavior& b, int index) {
     o.Add("to", b.costs[t.to_cost].name)
         .Add("condition", t.condition)
         .Add("condition_dim", t.condition_dim)
-        .Add("measure", t.measure == ConditionMeasure::kNorm ? DescribeNorm(t.norm) : MeasureWord(t.measure))
+        .Add("measure", t.measure == ConditionMeasure::kNorm ? DescribeNorm(t.norm) : ConditionMeasureName(t.measure))
         .Add("comparison", t.below ? "below" : "above")
         .Add("threshold", t.threshold)
         .Add("after_s", t.dwell)

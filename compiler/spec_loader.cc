@@ -323,16 +323,12 @@ class SpecReader {
     t->measure_location = source_.Where(node);
     if (measure.IsDefined()) {
       t->measure_location = source_.Where(measure);
-      if (measure.IsScalar() && measure.Scalar() == "l2") {
-        t->measure = ConditionMeasure::kL2;
-      } else if (measure.IsScalar() && measure.Scalar() == "max_abs") {
-        t->measure = ConditionMeasure::kMaxAbs;
-      } else if (measure.IsScalar() && measure.Scalar() == "value") {
-        t->measure = ConditionMeasure::kValue;
+      if (measure.IsScalar() && ConditionMeasureFromName(measure.Scalar(), &t->measure)) {
+        // l2, max_abs or value: measured as named
       } else if (measure.IsScalar() && !measure.Scalar().empty()) {
         NormType type;
         if (!NormTypeFromName(measure.Scalar(), &type)) {
-          std::vector<std::string> valid = {"l2", "max_abs", "value"};
+          std::vector<std::string> valid = ConditionMeasureNames();
           for (const std::string& n : AllNormNames()) valid.push_back(n);
           d_->Error(source_.Where(measure), what + ": unknown condition norm '" + measure.Scalar() + "'" +
                                                 SuggestName(measure.Scalar(), valid));

@@ -45,10 +45,7 @@ bool CostMachine::Step(State* state, CostState* cost_state, const double* weight
   if (t.condition_dim > 0) {
     std::snprintf(reason, sizeof(reason), "transition %d of '%s': %s(%s) %s %g (%.4g) after %.2f s",
                   fired.position + 1, cost.name.c_str(),
-                  t.measure == ConditionMeasure::kL2       ? "l2"
-                  : t.measure == ConditionMeasure::kMaxAbs ? "max_abs"
-                  : t.measure == ConditionMeasure::kValue  ? "value"
-                                                           : NormName(t.norm.type),
+                  t.measure == ConditionMeasure::kNorm ? NormName(t.norm.type) : ConditionMeasureName(t.measure),
                   t.condition.c_str(), t.below ? "below" : "above", t.threshold, fired.measure, fired.time_in_cost);
   } else {
     std::snprintf(reason, sizeof(reason), "transition %d of '%s': after %g s", fired.position + 1, cost.name.c_str(),

@@ -157,7 +157,7 @@ bool MpcAgent::PlanIterationStartingAt(std::optional<double> start_time) {
       active_cost_ = cost_state_.cost;
       std::copy(state.mocap_pos.begin(), state.mocap_pos.end(), mocap_pos_.begin());
       std::copy(state.mocap_quat.begin(), state.mocap_quat.end(), mocap_quat_.begin());
-      switches_.push_back(event);
+      RecordSwitch(event);
     }
   }
   ApplyCommands(state.time, switched);
@@ -187,7 +187,17 @@ bool MpcAgent::PlanIterationStartingAt(std::optional<double> start_time) {
 
   std::lock_guard<std::mutex> lock(mutex_);
   records_.push_back(record);
+  if (records_.size() > kHistoryCapacity) records_.pop_front();
+  last_record_ = record;
+  iteration_count_++;
   return true;
+}
+
+void MpcAgent::RecordSwitch(const CostSwitch& event) {
+  switches_.push_back(event);
+  if (switches_.size() > kHistoryCapacity) switches_.pop_front();
+  last_switch_ = event;
+  switch_count_++;
 }
 
 void MpcAgent::PublishPolicy() {
@@ -226,14 +236,26 @@ std::vector<CommandResult> MpcAgent::TakeCommandResults() {
   return out;
 }
 
-std::vector<IterationRecord> MpcAgent::IterationRecords() const {
+std::vector<IterationRecord> MpcAgent::TakeIterationRecords() {
   std::lock_guard<std::mutex> lock(mutex_);
-  return records_;
+  std::vector<IterationRecord> out(records_.begin(), records_.end());
+  records_.clear();
+  return out;
+}
+
+long MpcAgent::iteration_count() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return iteration_count_;
 }
 
 IterationRecord MpcAgent::LastIteration() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return records_.empty() ? IterationRecord() : records_.back();
+  return last_record_;
+}
+
+double MpcAgent::LastPolicyLag() const {
+  const size_t count = lag_count_.load(std::memory_order_acquire);
+  return count == 0 ? 0.0 : lags_[(count - 1) % kLagCapacity].load(std::memory_order_relaxed);
 }
 
 std::vector<double> MpcAgent::PolicyLags() const {
@@ -247,9 +269,21 @@ std::vector<double> MpcAgent::PolicyLags() const {
 
 double MpcAgent::BareFiniteDifferenceMs() { return planner_->BareFiniteDifferenceMs(); }
 
-std::vector<CostSwitch> MpcAgent::Switches() const {
+std::vector<CostSwitch> MpcAgent::TakeSwitches() {
   std::lock_guard<std::mutex> lock(mutex_);
-  return switches_;
+  std::vector<CostSwitch> out(switches_.begin(), switches_.end());
+  switches_.clear();
+  return out;
+}
+
+long MpcAgent::switch_count() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return switch_count_;
+}
+
+CostSwitch MpcAgent::LastSwitch() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_switch_;
 }
 
 std::vector<double> MpcAgent::Parameters() const {
@@ -303,7 +337,7 @@ CommandResult MpcAgent::Apply(const AgentCommand& c, double time) {
         return r;
       }
       if (index != cost_state_.cost) {
-        switches_.push_back({time, cost_state_.cost, index, -1, "operator"});
+        RecordSwitch({time, cost_state_.cost, index, -1, "operator"});
         cost_state_.cost = index;
         cost_state_.entered_time = time;
         active_cost_ = index;

@@ -76,13 +76,27 @@ class MpcAgent {
   /// Queues a command; it is applied before the next iteration.
   void Submit(const AgentCommand& command);
   std::vector<CommandResult> TakeCommandResults();
-  std::vector<IterationRecord> IterationRecords() const;
-  /// Policy lags (seconds) seen by the policy thread: time of first use minus plan time, per policy.
+  /// The records of the iterations since the last take, oldest first. The agent keeps at most
+  /// kHistoryCapacity untaken records (the oldest go first), so a process that never takes them (hmpc plan)
+  /// does not grow.
+  std::vector<IterationRecord> TakeIterationRecords();
+  /// Iterations run so far.
+  long iteration_count() const;
+  /// Policy lags (seconds) seen by the policy thread: time of first use minus plan time, per policy (the last
+  /// kLagCapacity).
   std::vector<double> PolicyLags() const;
+  /// The newest of them (0 before the first).
+  double LastPolicyLag() const;
   /// The newest iteration's record (zeros before the first).
   IterationRecord LastIteration() const;
-  /// Every cost switch so far, by transition or by the operator, in order.
-  std::vector<CostSwitch> Switches() const;
+  /// The cost switches since the last take, by transition or by the operator, in order (at most
+  /// kHistoryCapacity kept, as the records).
+  std::vector<CostSwitch> TakeSwitches();
+  /// Switches so far, and the newest (valid when switch_count() > 0).
+  long switch_count() const;
+  CostSwitch LastSwitch() const;
+
+  static constexpr size_t kHistoryCapacity = 1 << 16;
   /// The current parameter vector (planning thread's view; a copy).
   std::vector<double> Parameters() const;
   /// Seconds the active cost has been active at state time `time`.
@@ -138,8 +152,13 @@ class MpcAgent {
   std::atomic<int> active_cost_{0};
   std::deque<AgentCommand> commands_;
   std::vector<CommandResult> results_;
-  std::vector<IterationRecord> records_;
-  std::vector<CostSwitch> switches_;
+  std::deque<IterationRecord> records_;  // untaken
+  IterationRecord last_record_;
+  long iteration_count_ = 0;
+  std::deque<CostSwitch> switches_;      // untaken
+  CostSwitch last_switch_;
+  long switch_count_ = 0;
+  void RecordSwitch(const CostSwitch& event);  // with mutex_ held
 
   // Policy lags, written by the policy thread into preallocated slots.
   static constexpr size_t kLagCapacity = 1 << 16;

@@ -113,7 +113,7 @@ int BenchCommand(const std::vector<std::string>& args) {
   // Warm up on the first state, then one MPC iteration per state, in order, for every pass.
   agent.PublishState(states[0]);
   for (int i = 0; i < kWarmupIterations; i++) agent.PlanIteration();
-  const size_t first = agent.IterationRecords().size();
+  agent.TakeIterationRecords();  // the warm-up's
   std::vector<double> fd_floor;
   for (int pass = 0; pass < passes; pass++) {
     for (const State& s : states) {
@@ -123,11 +123,11 @@ int BenchCommand(const std::vector<std::string>& args) {
     }
     fd_floor.push_back(agent.BareFiniteDifferenceMs() / threads);
   }
-  const std::vector<IterationRecord> records = agent.IterationRecords();
+  const std::vector<IterationRecord> records = agent.TakeIterationRecords();
   std::vector<double> total, rollout, derivatives, backward, line_search;
   int improved = 0;
   double sweeps = 0, line_search_rollouts = 0;
-  for (size_t i = first; i < records.size(); i++) {
+  for (size_t i = 0; i < records.size(); i++) {
     const IterationReport& r = records[i].report;
     total.push_back(r.total_ms);
     rollout.push_back(r.rollout_ms);

@@ -28,11 +28,13 @@ class LCM;
 }  // namespace lcm
 
 namespace hmpc {
-/// The same three processes on an LCM instance shared within one process (hmpc up --in-process, memq://): its
-/// owner runs the one thread that handles messages; they stop when g_stop_requested is set (sim: at its end).
-int RunSim(const std::vector<std::string>& args, lcm::LCM* shared);
-int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared);
-int RunControl(const std::vector<std::string>& args, lcm::LCM* shared);
+class StopToken;
+/// The same three processes, also on an LCM instance shared within one process (hmpc up --in-process, memq://),
+/// whose owner runs the one thread that handles messages (null: their own). They stop when `stop` says so (sim
+/// also at its end).
+int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopToken& stop);
+int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopToken& stop);
+int RunControl(const std::vector<std::string>& args, lcm::LCM* shared, const StopToken& stop);
 /// `hmpc op ...`: the operator console.
 int OpCommand(const std::vector<std::string>& args);
 /// `hmpc spy ...`: the monitor.

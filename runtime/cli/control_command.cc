@@ -18,6 +18,7 @@
 #include "runtime/lcm/state_message.h"
 #include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
+#include "runtime/system/lcm_process.h"
 #include "runtime/system/lcm_transport.h"
 #include "runtime/util/statistics.h"
 
@@ -127,7 +128,7 @@ class ControlProcess {
 
 }  // namespace
 
-int RunControl(const std::vector<std::string>& args, lcm::LCM* shared) {
+int RunControl(const std::vector<std::string>& args, lcm::LCM* shared, const StopToken& stop) {
   ArgumentCursor cursor(args, "control");
   std::string url, model_file = kDefaultRobotModel;
   ControllerOptions options;
@@ -153,36 +154,26 @@ int RunControl(const std::vector<std::string>& args, lcm::LCM* shared) {
     std::fprintf(stderr, "hmpc control: error: %s\n", error.c_str());
     return 1;
   }
-  std::unique_ptr<lcm::LCM> owned;
-  lcm::LCM* lcm = shared;
-  if (!lcm) {
-    owned = OpenLcm(url, &error);
-    if (!owned) {
-      std::fprintf(stderr, "hmpc control: error: %s\n", error.c_str());
-      return 1;
-    }
-    lcm = owned.get();
-    InstallStopSignals();
+  std::unique_ptr<LcmEndpoint> endpoint = LcmEndpoint::Open(shared, url, &error);
+  if (!endpoint) {
+    std::fprintf(stderr, "hmpc control: error: %s\n", error.c_str());
+    return 1;
   }
-  ControlProcess process(model.get(), lcm, options);
-  lcm::Subscription* policies = lcm->subscribe(kPolicyChannel, &ControlProcess::OnPolicy, &process);
-  lcm::Subscription* states = lcm->subscribe(kStateChannel, &ControlProcess::OnState, &process);
-  std::printf("hmpc control: %s; a policy older than %.0f ms falls back to its final knot's law\n", path.c_str(),
-              1000 * options.max_policy_age);
-  std::fflush(stdout);
-  while (!g_stop_requested.load()) {
-    if (shared) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the instance's owner handles the messages
-    } else {
-      lcm->handleTimeout(50);
-    }
+  {
+    ControlProcess process(model.get(), &endpoint->lcm(), options);
+    endpoint->Subscribe(kPolicyChannel, &ControlProcess::OnPolicy, &process);
+    endpoint->Subscribe(kStateChannel, &ControlProcess::OnState, &process);
+    endpoint->StartHandling();
+    std::printf("hmpc control: %s; a policy older than %.0f ms falls back to its final knot's law\n", path.c_str(),
+                1000 * options.max_policy_age);
+    std::fflush(stdout);
+    while (!stop.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    endpoint.reset();  // no handler runs after this: the process may go
+    process.Summary();
   }
-  lcm->unsubscribe(policies);
-  lcm->unsubscribe(states);
-  process.Summary();
   return 0;
 }
 
-int ControlCommand(const std::vector<std::string>& args) { return RunControl(args, nullptr); }
+int ControlCommand(const std::vector<std::string>& args) { return RunControl(args, nullptr, StopToken()); }
 
 }  // namespace hmpc

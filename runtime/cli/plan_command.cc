@@ -29,6 +29,7 @@
 #include "runtime/cli/scenario_catalog.h"
 #include "runtime/lcm/operator_command_message.h"
 #include "runtime/sim/run_builder.h"
+#include "runtime/system/lcm_process.h"
 #include "runtime/system/lcm_transport.h"
 
 namespace hmpc {
@@ -117,7 +118,7 @@ class PlannerInbox {
 
 }  // namespace
 
-int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
+int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopToken& stop) {
   ArgumentCursor cursor(args, "plan");
   std::string url, scenario_name = "stand", behaviors_file, start_cost;
   std::string robot_model;
@@ -167,27 +168,16 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
   // The scenario's commands, timed from the first robot state.
   std::optional<CommandSchedule> schedule;
 
-  std::unique_ptr<lcm::LCM> owned;
-  lcm::LCM* lcm = shared;
-  if (!lcm) {
-    owned = OpenLcm(url, &error);
-    if (!owned) {
-      std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
-      return 1;
-    }
-    lcm = owned.get();
-    InstallStopSignals();
+  std::unique_ptr<LcmEndpoint> endpoint = LcmEndpoint::Open(shared, url, &error);
+  if (!endpoint) {
+    std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
+    return 1;
   }
+  lcm::LCM* lcm = &endpoint->lcm();
   PlannerInbox inbox(m, &agent);
-  lcm::Subscription* states = lcm->subscribe(kStateChannel, &PlannerInbox::OnState, &inbox);
-  lcm::Subscription* commands = lcm->subscribe(kCommandChannel, &PlannerInbox::OnCommand, &inbox);
-  std::atomic<bool> running{true};
-  std::thread receiver;
-  if (!shared) {
-    receiver = std::thread([&] {
-      while (running.load()) lcm->handleTimeout(20);
-    });
-  }
+  endpoint->Subscribe(kStateChannel, &PlannerInbox::OnState, &inbox);
+  endpoint->Subscribe(kCommandChannel, &PlannerInbox::OnCommand, &inbox);
+  endpoint->StartHandling();
   const IlqgOptions& po = run->planner;
   std::printf("hmpc plan: behaviors %s (hash %s), scenario %s, %d threads, %d knots over %g s, %s\n",
               library.name.c_str(), library.content_hash.c_str(), scenario->name.c_str(), agent.planner().threads(),
@@ -235,7 +225,7 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
     status.utime = NowMicros();
     lcm->publish(kStatusChannel, &status);
   };
-  while (!g_stop_requested.load()) {
+  while (!stop.stop_requested()) {
     // What the inbox answers itself (pause, resume, an unknown kind) is answered at once, not after the next
     // iteration, which a slow plan (a fallen robot's contacts) may take long to finish.
     for (const CommandResult& r : inbox.TakeLocalResults()) answer(r);
@@ -316,10 +306,13 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
     status.policy_lag_ms = 1000 * (newest.time - record.plan_time);
     // The controller runs in another process: this age is the lag the next iteration plans ahead by.
     agent.ReportPolicyLag(newest.time - record.plan_time);
-    const std::vector<CostSwitch> switches = agent.Switches();
-    status.switch_count = static_cast<int32_t>(switches.size());
-    if (!switches.empty()) {
-      const CostSwitch& s = switches.back();
+    for (const CostSwitch& s : agent.TakeSwitches()) {
+      std::printf("hmpc plan: t=%.2f switch %s -> %s (%s)\n", s.time, library.costs[s.from].name.c_str(),
+                  library.costs[s.to].name.c_str(), s.reason.c_str());
+    }
+    status.switch_count = static_cast<int32_t>(agent.switch_count());
+    if (status.switch_count > 0) {
+      const CostSwitch s = agent.LastSwitch();
       char line[600];
       std::snprintf(line, sizeof(line), "t=%.2f %s -> %s (%s)", s.time, library.costs[s.from].name.c_str(),
                     library.costs[s.to].name.c_str(), s.reason.c_str());
@@ -346,14 +339,11 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared) {
       std::fflush(stdout);
     }
   }
-  running.store(false);
-  if (receiver.joinable()) receiver.join();
-  lcm->unsubscribe(states);
-  lcm->unsubscribe(commands);
+  endpoint.reset();  // no handler runs after this
   std::printf("hmpc plan: stopped after %ld iterations\n", iterations);
   return 0;
 }
 
-int PlanCommand(const std::vector<std::string>& args) { return RunPlan(args, nullptr); }
+int PlanCommand(const std::vector<std::string>& args) { return RunPlan(args, nullptr, StopToken()); }
 
 }  // namespace hmpc

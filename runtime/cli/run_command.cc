@@ -231,16 +231,15 @@ int RunCommand(const std::vector<std::string>& args) {
     if (c.time > 0) std::fprintf(out, "  operator command scheduled at t=%.2f s: %s\n", c.time, Describe(c.command).c_str());
   }
   size_t next_push = 0;
-  size_t printed_switches = 0;
+  std::vector<CostSwitch> switches;  // every switch of the run, for --json
   auto print_events = [&]() {
     for (const CommandResult& r : agent.TakeCommandResults()) {
       std::fprintf(out, "  operator: %s%s\n", r.accepted ? "" : "REJECTED: ", r.message.c_str());
     }
-    const std::vector<CostSwitch> switches = agent.Switches();
-    for (; printed_switches < switches.size(); printed_switches++) {
-      const CostSwitch& c = switches[printed_switches];
+    for (const CostSwitch& c : agent.TakeSwitches()) {
       std::fprintf(out, "  t=%6.2f s  switch %s -> %s  (%s)\n", c.time, library.costs[c.from].name.c_str(),
                    library.costs[c.to].name.c_str(), c.reason.c_str());
+      switches.push_back(c);
     }
   };
   const RunOutcome outcome = RunScenario(*run, trace_file.empty() ? nullptr : record, [&](const ClosedLoopProgress& p) {
@@ -313,7 +312,7 @@ int RunCommand(const std::vector<std::string>& args) {
         .Add("final_cost", library.costs[agent.active_cost()].name)
         .AddRaw("pushes", push_list);
     std::vector<std::string> switch_list;
-    for (const CostSwitch& c : agent.Switches()) {
+    for (const CostSwitch& c : switches) {
       JsonObject sw;
       sw.Add("time_s", c.time).Add("from", library.costs[c.from].name).Add("to", library.costs[c.to].name).Add("reason", c.reason);
       switch_list.push_back(sw.str());

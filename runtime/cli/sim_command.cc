@@ -23,6 +23,7 @@
 #include "runtime/sim/push.h"
 #include "runtime/cli/scenario_catalog.h"
 #include "runtime/sim/simulated_robot.h"
+#include "runtime/system/lcm_process.h"
 #include "runtime/system/lcm_transport.h"
 #include "runtime/util/statistics.h"
 
@@ -133,7 +134,7 @@ class ControlInbox {
 
 }  // namespace
 
-int RunSim(const std::vector<std::string>& args, lcm::LCM* shared) {
+int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopToken& stop) {
   ArgumentCursor cursor(args, "sim");
   double seconds = 0;
   unsigned seed = 0;
@@ -207,29 +208,17 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared) {
   const mjModel* m = robot.model();
   mjData* d = const_cast<mjData*>(robot.data());
 
-  std::unique_ptr<lcm::LCM> owned;
-  lcm::LCM* lcm = shared;
-  if (!lcm) {
-    owned = OpenLcm(url, &error);
-    if (!owned) {
-      std::fprintf(stderr, "hmpc sim: error: %s\n", error.c_str());
-      return 1;
-    }
-    lcm = owned.get();
-    InstallStopSignals();
+  std::unique_ptr<LcmEndpoint> endpoint = LcmEndpoint::Open(shared, url, &error);
+  if (!endpoint) {
+    std::fprintf(stderr, "hmpc sim: error: %s\n", error.c_str());
+    return 1;
   }
+  lcm::LCM* lcm = &endpoint->lcm();
   ControlInbox inbox(m->nu);
   int64_t sequence = 0;
-  lcm::Subscription* controls = lcm->subscribe(kControlChannel, &ControlInbox::OnControl, &inbox);
-  lcm::Subscription* statuses = lcm->subscribe(kStatusChannel, &ControlInbox::OnStatus, &inbox);
-  // With a shared instance (hmpc up --in-process) its owner handles the messages; alone, a thread of ours does.
-  std::atomic<bool> running{true};
-  std::thread receiver;
-  if (!shared) {
-    receiver = std::thread([&] {
-      while (running.load()) lcm->handleTimeout(20);
-    });
-  }
+  endpoint->Subscribe(kControlChannel, &ControlInbox::OnControl, &inbox);
+  endpoint->Subscribe(kStatusChannel, &ControlInbox::OnStatus, &inbox);
+  endpoint->StartHandling();
 
   std::printf("hmpc sim: %s, 1 kHz %s, %s, seed %u, mass x%g, friction x%g%s\n", path.c_str(),
               lockstep > 0 ? ("in lockstep (" + std::to_string(lockstep * 1000).substr(0, 4) + " ms planning time)").c_str()
@@ -243,7 +232,7 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared) {
   {
     int64_t waiting_sequence = 0;
     const auto give_up = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(harness));
-    while (!g_stop_requested.load() && !inbox.policy_seen() && Clock::now() < give_up) {
+    while (!stop.stop_requested() && !inbox.policy_seen() && Clock::now() < give_up) {
       mj_forward(m, d);
       FillStateMessage(m, d, ++waiting_sequence, NowMicros(), &state_msg);
       lcm->publish(kStateChannel, &state_msg);
@@ -267,12 +256,12 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared) {
   bool up = false, fell = false;
   double lowest = robot.TorsoHeight();
   bool stalled = false;
-  while (!g_stop_requested.load() && (seconds <= 0 || d->time - start < seconds - 0.5 * dt)) {
+  while (!stop.stop_requested() && (seconds <= 0 || d->time - start < seconds - 0.5 * dt)) {
     if (lockstep > 0) {
       // Lockstep: time advances only when the controller has answered the last state, and the planner has
       // planned from a state at most `lockstep` old, whatever the load of the machine.
       const auto give_up = Clock::now() + std::chrono::seconds(10);
-      while (!g_stop_requested.load() && (inbox.answered() < sequence || inbox.plan_time() < d->time - lockstep - 0.5 * dt)) {
+      while (!stop.stop_requested() && (inbox.answered() < sequence || inbox.plan_time() < d->time - lockstep - 0.5 * dt)) {
         if (Clock::now() > give_up) {
           stalled = true;
           break;
@@ -316,10 +305,7 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared) {
       std::this_thread::sleep_until(next);
     }
   }
-  running.store(false);
-  if (receiver.joinable()) receiver.join();
-  lcm->unsubscribe(controls);
-  lcm->unsubscribe(statuses);
+  endpoint.reset();  // no handler runs after this
   const ControlInbox::Counts c = inbox.Take();
   std::printf("hmpc sim: %s after %.2f s: lowest torso %.3f m, %ld controls (%ld malformed, %ld refused), "
               "state-to-control latency median %.0f us p90 %.0f us\n",
@@ -329,6 +315,6 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared) {
   return fell ? 3 : 0;
 }
 
-int SimCommand(const std::vector<std::string>& args) { return RunSim(args, nullptr); }
+int SimCommand(const std::vector<std::string>& args) { return RunSim(args, nullptr, StopToken()); }
 
 }  // namespace hmpc

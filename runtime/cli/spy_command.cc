@@ -15,6 +15,7 @@
 #include "runtime/cli/usage_error.h"
 #include "runtime/spy/generic_decoder.h"
 #include "runtime/spy/lcm_schema.h"
+#include "runtime/system/lcm_process.h"
 #include "runtime/system/lcm_transport.h"
 #include "runtime/util/json_writer.h"
 
@@ -220,7 +221,7 @@ int SpyCommand(const std::vector<std::string>& args) {
   for (;;) {
     lcm->handleTimeout(20);
     const auto now = std::chrono::steady_clock::now();
-    const bool done = g_stop_requested.load() || (count > 0 && spy.counted() >= count) ||
+    const bool done = StopToken().stop_requested() || (count > 0 && spy.counted() >= count) ||
                       (timeout > 0 && std::chrono::duration<double>(now - start).count() >= timeout);
     // Text: a fresh table every second; JSON: one object, at the end.
     if (table && ((!json && now >= next_table) || done)) {

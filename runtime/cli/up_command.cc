@@ -26,6 +26,7 @@
 #include "runtime/cli/usage_error.h"
 #include "runtime/cli/scenario_catalog.h"
 #include "runtime/sim/run_constants.h"
+#include "runtime/system/lcm_process.h"
 #include "runtime/system/lcm_transport.h"
 
 namespace hmpc {
@@ -195,11 +196,13 @@ int UpCommand(const std::vector<std::string>& args) {
       while (handling.load()) shared.handleTimeout(10);
     });
     int control_status = 0, plan_status = 0;
-    std::thread control([&] { control_status = RunControl({}, &shared); });
-    std::thread plan([&] { plan_status = RunPlan(plan_args, &shared); });
+    std::atomic<bool> robot_done{false};  // the planner and the controller stop once the robot's run ends
+    const StopToken after_robot(&robot_done);
+    std::thread control([&] { control_status = RunControl({}, &shared, after_robot); });
+    std::thread plan([&] { plan_status = RunPlan(plan_args, &shared, after_robot); });
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    const int sim_status = RunSim(sim_args, &shared);
-    g_stop_requested.store(true);
+    const int sim_status = RunSim(sim_args, &shared, StopToken());
+    robot_done.store(true);
     plan.join();
     control.join();
     handling.store(false);
@@ -278,7 +281,7 @@ int UpCommand(const std::vector<std::string>& args) {
     // The run ends with the sim (its --seconds) or when any child fails or on Ctrl-C: then stop the rest.
     bool failed = false;
     for (const Child& c : children) failed = failed || (c.exited && c.name != "sim");
-    if (!stopping && (sim_done || failed || g_stop_requested.load())) {
+    if (!stopping && (sim_done || failed || StopToken().stop_requested())) {
       stopping = true;
       for (Child& c : children) {
         if (!c.exited) kill(c.pid, SIGTERM);

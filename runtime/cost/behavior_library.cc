@@ -1,6 +1,51 @@
 #include "runtime/cost/behavior_library.h"
 
 namespace hmpc {
+namespace {
+
+struct ConditionMeasureInfo {
+  ConditionMeasure measure;
+  const char* name;
+  const char* enumerator;
+};
+constexpr ConditionMeasureInfo kConditionMeasures[] = {{ConditionMeasure::kL2, "l2", "kL2"},
+                                                       {ConditionMeasure::kMaxAbs, "max_abs", "kMaxAbs"},
+                                                       {ConditionMeasure::kValue, "value", "kValue"},
+                                                       {ConditionMeasure::kNorm, "norm", "kNorm"}};
+
+}  // namespace
+
+const char* ConditionMeasureName(ConditionMeasure measure) {
+  for (const ConditionMeasureInfo& m : kConditionMeasures) {
+    if (m.measure == measure) return m.name;
+  }
+  return "l2";
+}
+
+const char* ConditionMeasureEnumerator(ConditionMeasure measure) {
+  for (const ConditionMeasureInfo& m : kConditionMeasures) {
+    if (m.measure == measure) return m.enumerator;
+  }
+  return "kL2";
+}
+
+bool ConditionMeasureFromName(const std::string& name, ConditionMeasure* measure) {
+  for (const ConditionMeasureInfo& m : kConditionMeasures) {
+    if (m.measure != ConditionMeasure::kNorm && name == m.name) {
+      *measure = m.measure;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::string> ConditionMeasureNames() {
+  std::vector<std::string> names;
+  for (const ConditionMeasureInfo& m : kConditionMeasures) {
+    if (m.measure != ConditionMeasure::kNorm) names.push_back(m.name);
+  }
+  return names;
+}
 
 int BehaviorLibrary::CostIndex(const std::string& cost_name) const {
   for (size_t i = 0; i < costs.size(); i++) {

@@ -30,6 +30,15 @@ enum class ConditionMeasure {
   kNorm,    ///< one of the cost norms (TransitionDefinition::norm)
 };
 
+/// The measures by their names in specs ("l2", "max_abs", "value"; kNorm is named by its norm), and by their
+/// enumerators in generated C++ ("kL2").
+const char* ConditionMeasureName(ConditionMeasure measure);
+const char* ConditionMeasureEnumerator(ConditionMeasure measure);
+/// The measure named `name` (not kNorm); false when there is none.
+bool ConditionMeasureFromName(const std::string& name, ConditionMeasure* measure);
+/// "l2", "max_abs", "value", for messages.
+std::vector<std::string> ConditionMeasureNames();
+
 /// An assignment applied when a transition fires (for explain and logs; the code is in AlterationFunction).
 struct AlterationDefinition {
   std::string target;      ///< a parameter name, or mocap_pos(body) / mocap_quat(body)

@@ -8,20 +8,21 @@ namespace {
 
 struct NormInfo {
   NormType type;
-  const char* name;
+  const char* name;        // in specs
+  const char* enumerator;  // in generated C++
   std::vector<std::string> parameters;
 };
 
 const std::vector<NormInfo>& Norms() {
   static const std::vector<NormInfo> norms = {
-      {NormType::kQuadratic, "quadratic", {}},
-      {NormType::kSmoothAbs, "smooth_abs", {"a"}},
-      {NormType::kL2Power, "l2_power", {"a", "p"}},
-      {NormType::kSmoothAbsSum, "smooth_abs_sum", {"a"}},
-      {NormType::kCosh, "cosh", {"a"}},
-      {NormType::kPower, "power", {"p"}},
-      {NormType::kSoftplus, "softplus", {"a"}},
-      {NormType::kQuadraticBarrier, "quadratic_barrier", {"lower", "upper"}},
+      {NormType::kQuadratic, "quadratic", "kQuadratic", {}},
+      {NormType::kSmoothAbs, "smooth_abs", "kSmoothAbs", {"a"}},
+      {NormType::kL2Power, "l2_power", "kL2Power", {"a", "p"}},
+      {NormType::kSmoothAbsSum, "smooth_abs_sum", "kSmoothAbsSum", {"a"}},
+      {NormType::kCosh, "cosh", "kCosh", {"a"}},
+      {NormType::kPower, "power", "kPower", {"p"}},
+      {NormType::kSoftplus, "softplus", "kSoftplus", {"a"}},
+      {NormType::kQuadraticBarrier, "quadratic_barrier", "kQuadraticBarrier", {"lower", "upper"}},
   };
   return norms;
 }
@@ -57,6 +58,13 @@ bool NormTypeFromName(const std::string& name, NormType* type) {
   return false;
 }
 
+const char* NormEnumerator(NormType type) {
+  for (const NormInfo& info : Norms()) {
+    if (info.type == type) return info.enumerator;
+  }
+  return "kQuadratic";
+}
+
 std::vector<std::string> AllNormNames() {
   std::vector<std::string> names;
   for (const NormInfo& info : Norms()) names.push_back(info.name);
@@ -71,8 +79,9 @@ std::vector<std::string> NormParameterNames(NormType type) {
 }
 
 bool ValidateNorm(const Norm& norm, std::string* why) {
-  const double a = norm.parameter[0];
-  const double p = norm.parameter[1];
+  // The parameters by slot; what each slot means depends on the type (Norm::parameter).
+  const double first = norm.parameter[0], second = norm.parameter[1];
+  const double a = first;
   switch (norm.type) {
     case NormType::kQuadratic:
       return true;
@@ -85,24 +94,30 @@ bool ValidateNorm(const Norm& norm, std::string* why) {
         return false;
       }
       return true;
-    case NormType::kL2Power:
+    case NormType::kL2Power: {
+      const double p = second;
       if (!(a > 0) || !std::isfinite(a) || !(p > 0) || !std::isfinite(p)) {
         *why = "l2_power needs a > 0 and p > 0";
         return false;
       }
       return true;
-    case NormType::kPower:
-      if (!(a >= 2) || !std::isfinite(a)) {
+    }
+    case NormType::kPower: {
+      const double p = first;
+      if (!(p >= 2) || !std::isfinite(p)) {
         *why = "power needs p >= 2 (smaller exponents have no Hessian at zero)";
         return false;
       }
       return true;
-    case NormType::kQuadraticBarrier:
-      if (!std::isfinite(a) || !std::isfinite(p) || !(a <= p)) {
+    }
+    case NormType::kQuadraticBarrier: {
+      const double lower = first, upper = second;
+      if (!std::isfinite(lower) || !std::isfinite(upper) || !(lower <= upper)) {
         *why = "quadratic_barrier needs finite lower <= upper";
         return false;
       }
       return true;
+    }
   }
   *why = "unknown norm type";
   return false;
@@ -115,8 +130,10 @@ double NormValue(const Norm& norm, const double* r, int n) {
 double NormDerivatives(const Norm& norm, const double* r, int n, double* g, double* H) {
   Zero(g, n);
   Zero(H, n * n);
-  const double a = norm.parameter[0];
-  const double p = norm.parameter[1];
+  // The parameters by slot; what each slot means depends on the type (Norm::parameter): `a` where the first
+  // is a smoothing width, and each case names its own otherwise.
+  const double first = norm.parameter[0], second = norm.parameter[1];
+  const double a = first;
   double rr = 0;
   for (int i = 0; i < n; i++) rr += r[i] * r[i];
 
@@ -145,6 +162,7 @@ double NormDerivatives(const Norm& norm, const double* r, int n, double* g, doub
     case NormType::kL2Power: {
       // f = q^(p/2) - a^p, q = r'r + a^2;  g = p q^(p/2-1) r;
       // H = p q^(p/2-1) I + p (p-2) q^(p/2-2) r r'
+      const double p = second;
       const double q = rr + a * a;
       const double c1 = p * std::pow(q, 0.5 * p - 1);
       const double c2 = p * (p - 2) * std::pow(q, 0.5 * p - 2);
@@ -180,13 +198,13 @@ double NormDerivatives(const Norm& norm, const double* r, int n, double* g, doub
     }
     case NormType::kPower: {
       // f = sum_i |r_i|^p;  g_i = p |r_i|^(p-1) sign(r_i);  H_ii = p (p-1) |r_i|^(p-2)
-      const double e = a;  // the exponent is the only parameter
+      const double p = first;
       double f = 0;
       for (int i = 0; i < n; i++) {
         const double x = std::fabs(r[i]);
-        f += std::pow(x, e);
-        if (g) g[i] = e * std::pow(x, e - 1) * (r[i] < 0 ? -1.0 : 1.0);
-        if (H) H[i * n + i] = e * (e - 1) * std::pow(x, e - 2);
+        f += std::pow(x, p);
+        if (g) g[i] = p * std::pow(x, p - 1) * (r[i] < 0 ? -1.0 : 1.0);
+        if (H) H[i * n + i] = p * (p - 1) * std::pow(x, p - 2);
       }
       return f;
     }
@@ -205,7 +223,7 @@ double NormDerivatives(const Norm& norm, const double* r, int n, double* g, doub
     case NormType::kQuadraticBarrier: {
       // f = sum_i 0.5 v_i^2, v_i = r_i - upper above, lower - r_i below, else 0;  g_i = r_i - bound;
       // H_ii = 1 outside [lower, upper], 0 inside
-      const double lower = a, upper = p;
+      const double lower = first, upper = second;
       double f = 0;
       for (int i = 0; i < n; i++) {
         double v = 0;

@@ -31,6 +31,9 @@ struct Norm {
 /// The name used in specs and on the command line ("quadratic", "smooth_abs", ...).
 const char* NormName(NormType type);
 
+/// The type's enumerator as generated C++ names it ("kSmoothAbs").
+const char* NormEnumerator(NormType type);
+
 /// Looks a norm type up by name; false when the name is unknown.
 bool NormTypeFromName(const std::string& name, NormType* type);
 

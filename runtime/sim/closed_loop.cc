@@ -55,14 +55,13 @@ void Report(MpcAgent& agent, double sim_time, double torso_height, int iteration
             const std::function<void(const ClosedLoopProgress&)>& progress) {
   if (!progress) return;
   const IterationRecord last = agent.LastIteration();
-  const std::vector<double> lags = agent.PolicyLags();
   ClosedLoopProgress p;
   p.sim_time = sim_time;
   p.cost = last.report.cost_after;
   p.iteration_ms = last.report.total_ms;
   p.mu = last.report.mu;
   p.alpha = last.report.alpha;
-  p.policy_lag_ms = lags.empty() ? 0 : 1000 * lags.back();
+  p.policy_lag_ms = 1000 * agent.LastPolicyLag();
   p.torso_height = torso_height;
   p.iterations = iterations;
   p.active_cost = agent.library().costs[agent.active_cost()].name;
@@ -88,7 +87,14 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
     agent.PlanIteration();
     agent.PublishPolicy();
   }
-  const size_t warmup_records = agent.IterationRecords().size();
+  agent.TakeIterationRecords();  // the warm-up's
+  const long warmup_iterations = agent.iteration_count();
+  // The loop's iteration records, taken from the agent as they come so that it keeps few.
+  std::vector<IterationRecord> records;
+  const auto collect = [&] {
+    const std::vector<IterationRecord> taken = agent.TakeIterationRecords();
+    records.insert(records.end(), taken.begin(), taken.end());
+  };
   // The clock starts with the closed loop: the real-time factor does not count the warm-up.
   const auto wall_start = Clock::now();
   double next_report = robot.time() + options.progress_interval;
@@ -109,6 +115,7 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
         ticker.Tick();
         if (robot.time() >= next_report - 0.5 * dt) {
           Report(agent, robot.time(), robot.TorsoHeight(), iterations, progress);
+          collect();
           next_report += options.progress_interval;
         }
       }
@@ -150,7 +157,8 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
       done = sample.done;
       if (!done) {
         Report(agent, sample.sim_time, sample.torso_height,
-               static_cast<int>(agent.IterationRecords().size() - warmup_records), progress);
+               static_cast<int>(agent.iteration_count() - warmup_iterations), progress);
+        collect();
       }
     }
     policy_thread.join();
@@ -159,8 +167,8 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
 
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   result.sim_seconds = options.seconds - std::max(0.0, end - robot.time());
-  const std::vector<IterationRecord> records = agent.IterationRecords();
-  for (size_t i = warmup_records; i < records.size(); i++) {
+  collect();
+  for (size_t i = 0; i < records.size(); i++) {
     const IterationReport& r = records[i].report;
     result.iteration_ms.push_back(r.total_ms);
     result.rollout_ms.push_back(r.rollout_ms);

@@ -6,17 +6,6 @@
 
 namespace hmpc {
 
-std::atomic<bool> g_stop_requested{false};
-
-namespace {
-void OnStopSignal(int) { g_stop_requested.store(true); }
-}  // namespace
-
-void InstallStopSignals() {
-  std::signal(SIGINT, OnStopSignal);
-  std::signal(SIGTERM, OnStopSignal);
-}
-
 std::string ResolveLcmUrl(const std::string& url) {
   std::string resolved = url;
   if (resolved.empty()) {

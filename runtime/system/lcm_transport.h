@@ -39,8 +39,4 @@ bool Decode(const lcm::ReceiveBuffer* rbuf, T* msg) {
 /// Wall clock, microseconds since the epoch (LCM's utime).
 int64_t NowMicros();
 
-/// Set by SIGINT and SIGTERM once InstallStopSignals has run.
-extern std::atomic<bool> g_stop_requested;
-void InstallStopSignals();
-
 }  // namespace hmpc

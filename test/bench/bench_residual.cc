@@ -53,7 +53,9 @@ TEST_CASE("benchmark: generated against hand-written standing residual", "[bench
               "hand-written median %.3f (p10 %.3f, p90 %.3f); per-round ratio median %.3f (p10 %.3f, p90 %.3f)\n",
               Median(gen_us), Quantile(gen_us, 0.1), Quantile(gen_us, 0.9), Median(ref_us), Quantile(ref_us, 0.1),
               Quantile(ref_us, 0.9), Median(ratio), Quantile(ratio, 0.1), Quantile(ratio, 0.9));
-  CHECK(gen_us.size() == 61);
+  // The target (BENCHMARKS.md): generated code as fast as hand-written, within the rounds' noise.
+  constexpr double kParity = 1.05;
+  CHECK(Median(ratio) <= kParity);
 }
 
 }  // namespace hmpc

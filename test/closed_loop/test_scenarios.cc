@@ -32,7 +32,9 @@ ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds)
   const Scenario& scenario = Builtin(name);
   const BehaviorLibrary& library = test::CompiledLibrary(scenario.behavior);
   RunRequest request;
-  request.planner.threads = 2;
+  // One planner thread: ctest runs two tests at a time on two cores, and a lockstep run's outcome does not
+  // depend on the thread count.
+  request.planner.threads = 1;
   request.seed = seed;
   request.seconds = seconds;
   std::string error;
@@ -44,7 +46,7 @@ ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds)
   outcome.result = o.result;
   outcome.measure = o.measure;
   outcome.missed = o.missed;
-  outcome.switches = run->system->agent->Switches();
+  outcome.switches = run->system->agent->TakeSwitches();
   if (!outcome.switches.empty()) outcome.last_switch_to = library.costs[outcome.switches.back().to].name;
   outcome.commands = run->system->agent->TakeCommandResults();
   return outcome;

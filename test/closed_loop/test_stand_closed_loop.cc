@@ -20,7 +20,9 @@ struct Outcome {
 Outcome Stand(unsigned seed, double seconds, const std::vector<Push>& pushes,
               double plan_time = kDefaultLockstepIteration) {
   RunRequest request;
-  request.planner.threads = 2;
+  // One planner thread: ctest runs two tests at a time on two cores, and a lockstep run's outcome does not
+  // depend on the thread count.
+  request.planner.threads = 1;
   request.planner.lockstep_iteration = plan_time;
   request.seed = seed;
   request.seconds = seconds;

@@ -90,13 +90,18 @@ TEST_CASE("the compiler survives random mutations of the project's behavior file
       } else {
         rejected++;
         REQUIRE(diagnostics.error_count() > 0);
-        for (const compiler::Diagnostic& d : diagnostics.all()) CHECK(d.location.file == file);
+        for (const compiler::Diagnostic& d : diagnostics.all()) {
+          CHECK(d.location.file == file);
+          CHECK_FALSE(d.message.empty());
+        }
       }
     }
   }
   INFO("compiled " << compiled << ", rejected " << rejected);
   CHECK(rejected > compiled);  // most mutants are broken, and were caught
-  CHECK(compiled + rejected == per_file * static_cast<int>(files.size()));
+  // Some survive (a changed number, a comment): the compiler's accepting path is exercised on mutants too, and a
+  // mutator that only ever broke the files would show here.
+  CHECK(compiled > 0);
 }
 
 }  // namespace hmpc

@@ -213,7 +213,9 @@ TEST_CASE("scenario files: a command with a time is applied once the run reaches
   INFO(p.diagnostics.FormatText());
   REQUIRE(p.ok);
   RunRequest request;
-  request.planner.threads = 2;
+  // One planner thread: ctest runs two tests at a time on two cores, and a lockstep run's outcome does not
+  // depend on the thread count.
+  request.planner.threads = 1;
   std::string error;
   std::unique_ptr<Run> run = BuildRun(p.scenario, test::CompiledLibrary("humanoid"), request, &error);
   INFO(error);

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The operator console against a running system (inside a network namespace, via scripts/netns-run.sh): every
 # command is acknowledged in the planner's status, or refused with the reason. The system runs in lockstep: on
-# the wall clock this machine's planner is too slow for the turn (it falls at about 2 s, BENCHMARKS.md), and a
-# fallen robot's cost switches to the get-up, which the status checks below would misread.
+# the wall clock a 2-core machine's planner is too slow for the turn (it can fall within seconds), and a fallen
+# robot's cost switches to the get-up, which the status checks below would misread.
 # Usage: operator.sh HMPC
 set -uo pipefail
 hmpc=$1
@@ -12,7 +12,13 @@ source "$(dirname "$0")/../fixtures/expect.sh"
 expect 1 "no answer from the planner" -- "$hmpc" op --timeout 0.5 weight stand_height 90
 "$hmpc" up --lockstep --seconds 6 --scenario turn > "$work/up.log" 2>&1 &
 up=$!
-sleep 3
+# Wait for the event the checks need: a planner status with the turn's commands applied (each try waits at
+# most 0.5 s for an answer; at most 120 tries, and none once hmpc up has ended).
+for try in $(seq 120); do
+  "$hmpc" op --timeout 0.5 status 2>/dev/null | grep -qE "face_look_at +1 " && break
+  kill -0 "$up" 2>/dev/null || break
+  sleep 0.1
+done
 expect 0 "planner at t=.*cost 'stand'" -- "$hmpc" op status
 expect 0 "face_look_at +1 " -- "$hmpc" op status
 expect 0 "costs: stand \(active\) l_stance r_stance right_step right_stance" -- "$hmpc" op status

@@ -102,6 +102,33 @@ TEST_CASE("agent switches cost between iterations and keeps the warm start", "[a
   CHECK(agent.active_cost() == 1);
 }
 
+TEST_CASE("agent hands its iteration records and switches over once, and keeps counting", "[agent]") {
+  PendulumAgent p = MakeAgent();
+  MpcAgent& agent = *p.agent;
+  agent.PublishState(p.state);
+  for (int i = 0; i < 3; i++) REQUIRE(agent.PlanIteration());
+  AgentCommand sw;
+  sw.kind = AgentCommand::Kind::kSwitchCost;
+  sw.cost = "down";
+  agent.Submit(sw);
+  REQUIRE(agent.PlanIteration());
+  const std::vector<IterationRecord> first = agent.TakeIterationRecords();
+  REQUIRE(first.size() == 4);
+  CHECK(first.back().cost_index == 1);
+  CHECK(first.back().sequence == agent.LastIteration().sequence);
+  CHECK(agent.TakeIterationRecords().empty());  // taken: the agent keeps none of them
+  REQUIRE(agent.PlanIteration());
+  CHECK(agent.TakeIterationRecords().size() == 1);
+  CHECK(agent.iteration_count() == 5);
+  const std::vector<CostSwitch> switches = agent.TakeSwitches();
+  REQUIRE(switches.size() == 1);
+  CHECK(switches[0].transition == -1);
+  CHECK(switches[0].to == 1);
+  CHECK(agent.TakeSwitches().empty());
+  CHECK(agent.switch_count() == 1);
+  CHECK(agent.LastSwitch().to == 1);
+}
+
 TEST_CASE("policy thread sees a policy only once published and records its lag", "[agent]") {
   PendulumAgent p = MakeAgent();
   MpcAgent& agent = *p.agent;

@@ -9,6 +9,7 @@
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/sim/simulated_robot.h"
+#include "test/fixtures/numerical_differentiation.h"
 #include "test/fixtures/test_models.h"
 
 namespace hmpc {
@@ -56,20 +57,9 @@ TEST_CASE("cost derivatives match finite differences for linear residuals", "[co
   std::vector<double> z(nz, 0.0);
   CHECK(l == Approx(value(z)));
   const double h = 1e-4;
-  auto gradient = [&](int a) {
-    std::vector<double> zp = z, zm = z;
-    zp[a] += h;
-    zm[a] -= h;
-    return (value(zp) - value(zm)) / (2 * h);
-  };
-  auto hessian = [&](int a, int b) {
-    std::vector<double> zpp = z, zpm = z, zmp = z, zmm = z;
-    zpp[a] += h, zpp[b] += h;
-    zpm[a] += h, zpm[b] -= h;
-    zmp[a] -= h, zmp[b] += h;
-    zmm[a] -= h, zmm[b] -= h;
-    return (value(zpp) - value(zpm) - value(zmp) + value(zmm)) / (4 * h * h);
-  };
+  const std::vector<double> g = test::CentralGradient(value, z, h), H = test::CentralHessian(value, z, h);
+  auto gradient = [&](int a) { return g[a]; };
+  auto hessian = [&](int a, int b) { return H[a * nz + b]; };
   for (int a = 0; a < ndx; a++) CHECK(lx[a] == Approx(gradient(a)).margin(1e-8));
   for (int a = 0; a < nu; a++) CHECK(lu[a] == Approx(gradient(ndx + a)).margin(1e-8));
   for (int a = 0; a < ndx; a++)
@@ -119,13 +109,9 @@ TEST_CASE("residual Jacobians from mjd_transitionFD equal finite differences of 
   const double h = 1e-6;
   int checked = 0;
   for (int c : {2, 4, 8, 15, 30, 40}) {  // root height, root rotation, joint angles, velocities
-    std::vector<double> dx(ndx, 0.0);
-    dx[c] = h;
-    const std::vector<double> rp = residual_at(dx);
-    dx[c] = -h;
-    const std::vector<double> rm = residual_at(dx);
+    const std::vector<double> column = test::CentralJacobianColumn(residual_at, std::vector<double>(ndx, 0.0), c, h);
     for (int i = 0; i < nr; i++) {
-      const double fd = (rp[i] - rm[i]) / (2 * h);
+      const double fd = column[i];
       INFO("residual row " << i << " state column " << c);
       CHECK(C[(adr + i) * ndx + c] == Approx(fd).epsilon(1e-3).margin(1e-4));
       checked++;

@@ -466,7 +466,7 @@ TEST_CASE("agent: switches are recorded, weight changes wait a cycle after a tra
   f.state.time = 0.14;
   agent->PublishState(f.state);
   REQUIRE(agent->PlanIteration());
-  const std::vector<CostSwitch> switches = agent->Switches();
+  const std::vector<CostSwitch> switches = agent->TakeSwitches();
   REQUIRE(switches.size() == 2);
   CHECK(switches[0].time == 0.1);
   CHECK(switches[0].from == f.Cost("a"));

@@ -34,7 +34,7 @@ WarmUp PlanFromSeed2(double fd_jump_limit) {
   system->agent->PublishState(state);
   for (int i = 0; i < kWarmupIterations; i++) REQUIRE(system->agent->PlanIteration());
   WarmUp out;
-  for (const IterationRecord& r : system->agent->IterationRecords()) out.reports.push_back(r.report);
+  for (const IterationRecord& r : system->agent->TakeIterationRecords()) out.reports.push_back(r.report);
   out.differentiated_knots = system->agent->planner().differentiated_knots();
   return out;
 }

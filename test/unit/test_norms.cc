@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "runtime/cost/norm.h"
+#include "test/fixtures/numerical_differentiation.h"
 
 namespace hmpc {
 namespace {
@@ -57,21 +58,24 @@ TEST_CASE("norm gradients and Hessians match finite differences", "[norm]") {
             if (std::fabs(v - norm.parameter[0]) < 1e-3 || std::fabs(v - norm.parameter[1]) < 1e-3) v += 0.01;
           }
         }
-        std::vector<double> g(n), H(n * n), gp(n), gm(n);
+        std::vector<double> g(n), H(n * n);
         const double f = NormDerivatives(norm, r.data(), n, g.data(), H.data());
         INFO("norm " << NormName(norm.type) << " n " << n << " trial " << trial);
         CHECK(f == Approx(NormValue(norm, r.data(), n)));
+        // The gradient against differences of the value, the Hessian against differences of the gradient.
+        const std::vector<double> fd = test::CentralGradient(
+            [&](const std::vector<double>& x) { return NormValue(norm, x.data(), n); }, r, h);
+        const std::vector<double> hd = test::CentralJacobian(
+            [&](const std::vector<double>& x) {
+              std::vector<double> gx(n);
+              NormDerivatives(norm, x.data(), n, gx.data(), nullptr);
+              return gx;
+            },
+            r, h);
         for (int i = 0; i < n; i++) {
-          std::vector<double> rp = r, rm = r;
-          rp[i] += h;
-          rm[i] -= h;
-          const double fd = (NormValue(norm, rp.data(), n) - NormValue(norm, rm.data(), n)) / (2 * h);
-          CHECK(g[i] == Approx(fd).epsilon(1e-5).margin(1e-7));
-          NormDerivatives(norm, rp.data(), n, gp.data(), nullptr);
-          NormDerivatives(norm, rm.data(), n, gm.data(), nullptr);
+          CHECK(g[i] == Approx(fd[i]).epsilon(1e-5).margin(1e-7));
           for (int j = 0; j < n; j++) {
-            const double hd = (gp[j] - gm[j]) / (2 * h);
-            CHECK(H[j * n + i] == Approx(hd).epsilon(1e-4).margin(1e-6));
+            CHECK(H[j * n + i] == Approx(hd[j * n + i]).epsilon(1e-4).margin(1e-6));
             CHECK(H[i * n + j] == H[j * n + i]);
           }
         }

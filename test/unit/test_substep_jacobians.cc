@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include "runtime/planner/substep_jacobians.h"
+#include "test/fixtures/numerical_differentiation.h"
 #include "test/fixtures/test_models.h"
 
 namespace hmpc {
@@ -54,21 +55,19 @@ TEST_CASE("substep Jacobians: A^n and (I + ... + A^(n-1)) B match finite differe
                           &scratch);
 
   // The n-substep map's Jacobians by central differences (hinge and slide joints: qpos and qvel are tangent).
-  const double eps = 1e-6;
-  std::vector<double> plus, minus;
+  std::vector<double> xu = x;
+  xu.insert(xu.end(), u.begin(), u.end());
+  const std::vector<double> J = test::CentralJacobian(
+      [&](const std::vector<double>& z) {
+        std::vector<double> next;
+        StepN(m, d, std::vector<double>(z.begin(), z.begin() + nx), std::vector<double>(z.begin() + nx, z.end()), n,
+              &next);
+        return next;
+      },
+      xu, 1e-6);
   for (int c = 0; c < nx + nu; c++) {
-    std::vector<double> xp = x, xm = x, up = u, um = u;
-    if (c < nx) {
-      xp[c] += eps;
-      xm[c] -= eps;
-    } else {
-      up[c - nx] += eps;
-      um[c - nx] -= eps;
-    }
-    StepN(m, d, xp, up, n, &plus);
-    StepN(m, d, xm, um, n, &minus);
     for (int r = 0; r < nx; r++) {
-      const double fd = (plus[r] - minus[r]) / (2 * eps);
+      const double fd = J[r * (nx + nu) + c];
       const double composed = c < nx ? A[r * nx + c] : B[r * nu + (c - nx)];
       INFO("row " << r << " column " << c);
       // Holding the linearization over 4 substeps of 3 ms errs by O(h^2) of the interval.

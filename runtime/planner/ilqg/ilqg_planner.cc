@@ -15,6 +15,18 @@
 namespace hmpc {
 namespace {
 
+// The integration half of mj_step, after a forward pass already run: the planning model's own integrator.
+// MuJoCo 2.2 exports no implicit integration step alone, so the implicit integrator takes a whole mj_step
+// (the same forward pass again, then its integration).
+void IntegrateAfterForward(const mjModel* m, mjData* d) {
+  switch (m->opt.integrator) {
+    case mjINT_EULER: mj_Euler(m, d); break;
+    case mjINT_RK4: mj_RungeKutta(m, d, 4); break;
+    default: mj_step(m, d); break;
+  }
+}
+
+
 double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -239,7 +251,7 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
       m->opt.timestep = substeps_->length[i];
       if (try_transitions) {
         std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
-        mj_Euler(m, d);
+        IntegrateAfterForward(m, d);
       } else {
         mj_step(m, d);
         std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
@@ -370,6 +382,26 @@ void IlqgPlanner::CostDerivativesAt(Worker& worker, int i, const CostSnapshot& s
 }
 
 IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& snapshot) {
+  CheckSnapshot(snapshot);
+  const auto start = std::chrono::steady_clock::now();
+  IterationReport report;
+  // The whole iteration (warm start, derivatives, line search) integrates in its starting cost's substeps,
+  // also past a switch it predicts inside the horizon: the policy's knots then share one set of dynamics.
+  substeps_ = &substeps_by_cost_[snapshot.cost_index];
+  report.max_substep = substeps_->longest;
+  RolloutWarmStart(state, snapshot, &report);       // 1) rollout
+  Differentiate(snapshot, &report);                  // 2) derivatives
+  const bool have_gains = Sweeps(state, snapshot, &report);  // 3-4) backward pass and line search
+  if (!have_gains) gains_.assign(static_cast<size_t>(nominal_.knots) * nu_ * ndx_, 0.0);
+  report.cost_after = nominal_.total_cost;
+  report.predicted_switch_knot = nominal_.FirstSwitchKnot();
+  report.predicted_cost = nominal_.cost_index[nominal_.knots - 1];
+  MakePolicy(state, snapshot);                       // 5) the new policy
+  report.total_ms = MillisecondsSince(start);
+  return report;
+}
+
+void IlqgPlanner::CheckSnapshot(const CostSnapshot& snapshot) const {
   bool weights_fit = snapshot.weights.size() == library_.costs.size();
   for (size_t c = 0; weights_fit && c < library_.costs.size(); c++) {
     weights_fit = snapshot.weights[c].size() == library_.costs[c].terms.size();
@@ -380,17 +412,12 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
                                 "' (a weight per term of every cost, " + std::to_string(np_) +
                                 " parameters, a valid cost index)");
   }
-  const auto start = std::chrono::steady_clock::now();
-  IterationReport report;
-  const int T = nominal_.knots;
-  // The whole iteration (warm start, derivatives, line search) integrates in its starting cost's substeps,
-  // also past a switch it predicts inside the horizon: the policy's knots then share one set of dynamics.
-  substeps_ = &substeps_by_cost_[snapshot.cost_index];
-  report.max_substep = substeps_->longest;
+}
 
-  // 1) Rollout of the warm start: the previous policy, shifted to the new start time by evaluating it at the
-  //    knot times, with its feedback (or open loop), from the new state.
-  auto phase = std::chrono::steady_clock::now();
+void IlqgPlanner::RolloutWarmStart(const State& state, const CostSnapshot& snapshot, IterationReport* report) {
+  // The previous policy, shifted to the new start time by evaluating it at the knot times, with its feedback
+  // (or open loop), from the new state.
+  const auto phase = std::chrono::steady_clock::now();
   if (have_policy_) {
     // Both warm starts, in parallel: the previous controls shifted open loop, and the previous policy with its
     // feedback; the cheaper one that did not blow up becomes the nominal.
@@ -409,27 +436,31 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
     });
     if (ways == 2 && !candidates_[0].diverged && candidates_[0].total_cost < nominal_.total_cost) {
       std::swap(nominal_, candidates_[0]);
-      report.warm_start_feedback = true;
+      report->warm_start_feedback = true;
     }
   } else {
     Rollout(*workers_[0], state, snapshot, [&](int, const mjData*, double* u) { std::fill(u, u + nu_, 0.0); },
             &nominal_);
   }
-  report.cost_before = nominal_.total_cost;
-  report.rollout_ms = MillisecondsSince(phase);
+  report->cost_before = nominal_.total_cost;
+  report->rollout_ms = MillisecondsSince(phase);
+}
 
-  // 2) Derivatives: finite differences at the differentiated knots in parallel, linear interpolation in time
-  //    at the others, then the cost derivatives of every knot.
-  phase = std::chrono::steady_clock::now();
+void IlqgPlanner::Differentiate(const CostSnapshot& snapshot, IterationReport* report) {
+  // Finite differences at the differentiated knots in parallel, linear interpolation in time at the others,
+  // then the cost derivatives of every knot.
+  const auto phase = std::chrono::steady_clock::now();
   pool_.ParallelFor(static_cast<int>(fd_knots_.size()),
                     [&](int k, int worker) { FiniteDifference(*workers_[worker], fd_knots_[k]); });
-  report.jumped_knots = InterpolateSkippedKnots();
-  pool_.ParallelFor(T, [&](int knot, int worker) { CostDerivativesAt(*workers_[worker], knot, snapshot); });
-  report.derivatives_ms = MillisecondsSince(phase);
+  report->jumped_knots = InterpolateSkippedKnots();
+  pool_.ParallelFor(nominal_.knots, [&](int knot, int worker) { CostDerivativesAt(*workers_[worker], knot, snapshot); });
+  report->derivatives_ms = MillisecondsSince(phase);
+}
 
-  // 3-4) Backward pass and line search; the passes after the first keep the dynamics and residual Jacobians
-  //      of the first (finite differences are most of an iteration) and recompute only the cost derivatives
-  //      at the new nominal, as long as each pass improves.
+bool IlqgPlanner::Sweeps(const State& state, const CostSnapshot& snapshot, IterationReport* report) {
+  // The sweeps after the first keep the dynamics and residual Jacobians of the first (finite differences are
+  // most of an iteration) and recompute only the cost derivatives at the new nominal, as long as each improves.
+  const int T = nominal_.knots;
   LqModel lq;
   lq.knots = T;
   lq.ndx = ndx_;
@@ -444,101 +475,108 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   lq.ctrl_lower = ctrl_lower_.data();
   lq.ctrl_upper = ctrl_upper_.data();
   BackwardPassResult backward;
-  std::vector<double>& gains = gains_;  // the last successful backward pass's K, for the policy
   bool have_gains = false;
   for (int pass = 0; pass < std::max(1, options_.sweeps); pass++) {
     if (pass > 0) {
-      if (!report.improved) break;
-      phase = std::chrono::steady_clock::now();
+      if (!report->improved) break;
+      const auto phase = std::chrono::steady_clock::now();
       pool_.ParallelFor(T, [&](int knot, int worker) { CostDerivativesAt(*workers_[worker], knot, snapshot); });
-      report.derivatives_ms += MillisecondsSince(phase);
+      report->derivatives_ms += MillisecondsSince(phase);
     }
-    phase = std::chrono::steady_clock::now();
     lq.ctrl = nominal_.ctrl.data();
-    bool success = false;
-    for (int attempt = 0; attempt < options_.max_regularization_attempts; attempt++) {
-      backward = BackwardPass(lq, mu_, warm_k_);
-      report.backward_attempts++;
-      if (backward.success) {
-        success = true;
-        break;
-      }
-      mu_ = std::min(options_.mu_max, std::max(options_.mu_min, mu_ * options_.mu_increase));
-    }
-    report.mu = mu_;
-    report.backward_ms += MillisecondsSince(phase);
-    if (!success) {
-      if (pass == 0) report.backward_failed = true;
+    if (!RegularizedBackwardPass(lq, &backward, report)) {
+      if (pass == 0) report->backward_failed = true;
       break;
     }
-    gains.swap(backward.K);
+    gains_.swap(backward.K);  // the last successful backward pass's K, for the policy
     have_gains = true;
+    if (!LineSearch(state, snapshot, backward, pass, report)) break;
+  }
+  return have_gains;
+}
 
-    // Forward pass: every line-search step rolled out in parallel; the best that lowers the cost wins.
-    phase = std::chrono::steady_clock::now();
-    report.clamped_controls = backward.clamped_controls;
-    warm_k_ = backward.k;
-    const int alphas = static_cast<int>(options_.line_search.size());
-    const int batch = options_.line_search_batch > 0 ? std::min(options_.line_search_batch, alphas) : alphas;
-    auto expected = [&](double alpha) {
-      return -(alpha * backward.expected_linear + alpha * alpha * backward.expected_quadratic);
-    };
-    int best = -1;
-    // A later sweep only refines what the first found: it tries the first batch and no smaller steps.
-    const int tried = pass > 0 && batch < alphas ? batch : alphas;
-    for (int first = 0; first < tried && best < 0; first += batch) {
-      const int count = std::min(batch, tried - first);
-      pool_.ParallelFor(count, [&](int b, int worker) {
-        Worker& w = *workers_[worker];
-        const double alpha = options_.line_search[first + b];
-        Rollout(w, state, snapshot,
-                [&](int i, const mjData* d, double* u) {
-                  w.evaluator.StateDifference(d->qpos, d->qvel, d->act, nominal_.qpos.data() + i * nominal_.nq,
-                                              nominal_.qvel.data() + i * nominal_.nv,
-                                              nominal_.act.data() + i * nominal_.na, w.dx.data());
-                  const double* K = gains.data() + static_cast<size_t>(i) * nu_ * ndx_;
-                  for (int r = 0; r < nu_; r++) {
-                    double v = nominal_.ctrl[i * nu_ + r] + alpha * backward.k[i * nu_ + r];
-                    for (int c = 0; c < ndx_; c++) v += K[r * ndx_ + c] * w.dx[c];
-                    u[r] = v;
-                  }
-                },
-                &candidates_[first + b]);
-      });
-      report.line_search_rollouts += count;
-      for (int a = first; a < first + count; a++) {
-        const Trajectory& c = candidates_[a];
-        const double actual = nominal_.total_cost - c.total_cost;
-        if (c.diverged || !(actual > 0)) continue;
-        if (actual < options_.min_reduction_ratio * expected(options_.line_search[a])) continue;
-        if (best < 0 || c.total_cost < candidates_[best].total_cost) best = a;
-      }
-    }
-    report.sweeps++;
-    if (best >= 0) {
-      const double alpha = options_.line_search[best];
-      report.improved = true;
-      report.alpha = alpha;
-      report.expected_reduction = expected(alpha);
-      report.reduction_ratio = (nominal_.total_cost - candidates_[best].total_cost) / report.expected_reduction;
-      std::swap(nominal_, candidates_[best]);
-      mu_ = std::max(options_.mu_min, mu_ * options_.mu_decrease);
-    } else {
-      // No step improved: the quadratic model was poor, or the plan has converged on a state that moves on
-      // next iteration. A larger mu shortens the next steps but also weakens the policy's gains, so a failed
-      // line search raises it only up to mu_line_search_max.
-      mu_ = std::max(mu_, std::min(options_.mu_line_search_max, mu_ * options_.mu_increase));
-      report.line_search_ms += MillisecondsSince(phase);
+bool IlqgPlanner::RegularizedBackwardPass(const LqModel& lq, BackwardPassResult* backward, IterationReport* report) {
+  const auto phase = std::chrono::steady_clock::now();
+  bool success = false;
+  for (int attempt = 0; attempt < options_.max_regularization_attempts; attempt++) {
+    *backward = BackwardPass(lq, mu_, warm_k_);
+    report->backward_attempts++;
+    if (backward->success) {
+      success = true;
       break;
     }
-    report.line_search_ms += MillisecondsSince(phase);
+    mu_ = std::min(options_.mu_max, std::max(options_.mu_min, mu_ * options_.mu_increase));
   }
-  if (!have_gains) gains.assign(static_cast<size_t>(T) * nu_ * ndx_, 0.0);
-  report.cost_after = nominal_.total_cost;
-  report.predicted_switch_knot = nominal_.FirstSwitchKnot();
-  report.predicted_cost = nominal_.cost_index[T - 1];
+  report->mu = mu_;
+  report->backward_ms += MillisecondsSince(phase);
+  return success;
+}
 
-  // 5) The new policy: the nominal trajectory with the backward pass's gains (zero if it failed).
+bool IlqgPlanner::LineSearch(const State& state, const CostSnapshot& snapshot, const BackwardPassResult& backward,
+                             int pass, IterationReport* report) {
+  // Every line-search step of a batch rolled out in parallel; the best that lowers the cost wins.
+  const auto phase = std::chrono::steady_clock::now();
+  report->clamped_controls = backward.clamped_controls;
+  warm_k_ = backward.k;
+  const int alphas = static_cast<int>(options_.line_search.size());
+  const int batch = options_.line_search_batch > 0 ? std::min(options_.line_search_batch, alphas) : alphas;
+  auto expected = [&](double alpha) {
+    return -(alpha * backward.expected_linear + alpha * alpha * backward.expected_quadratic);
+  };
+  int best = -1;
+  // A later sweep only refines what the first found: it tries the first batch and no smaller steps.
+  const int tried = pass > 0 && batch < alphas ? batch : alphas;
+  for (int first = 0; first < tried && best < 0; first += batch) {
+    const int count = std::min(batch, tried - first);
+    pool_.ParallelFor(count, [&](int b, int worker) {
+      Worker& w = *workers_[worker];
+      const double alpha = options_.line_search[first + b];
+      Rollout(w, state, snapshot,
+              [&](int i, const mjData* d, double* u) {
+                w.evaluator.StateDifference(d->qpos, d->qvel, d->act, nominal_.qpos.data() + i * nominal_.nq,
+                                            nominal_.qvel.data() + i * nominal_.nv,
+                                            nominal_.act.data() + i * nominal_.na, w.dx.data());
+                const double* K = gains_.data() + static_cast<size_t>(i) * nu_ * ndx_;
+                for (int r = 0; r < nu_; r++) {
+                  double v = nominal_.ctrl[i * nu_ + r] + alpha * backward.k[i * nu_ + r];
+                  for (int c = 0; c < ndx_; c++) v += K[r * ndx_ + c] * w.dx[c];
+                  u[r] = v;
+                }
+              },
+              &candidates_[first + b]);
+    });
+    report->line_search_rollouts += count;
+    for (int a = first; a < first + count; a++) {
+      const Trajectory& c = candidates_[a];
+      const double actual = nominal_.total_cost - c.total_cost;
+      if (c.diverged || !(actual > 0)) continue;
+      if (actual < options_.min_reduction_ratio * expected(options_.line_search[a])) continue;
+      if (best < 0 || c.total_cost < candidates_[best].total_cost) best = a;
+    }
+  }
+  report->sweeps++;
+  if (best < 0) {
+    // No step improved: the quadratic model was poor, or the plan has converged on a state that moves on next
+    // iteration. A larger mu shortens the next steps but also weakens the policy's gains, so a failed line
+    // search raises it only up to mu_line_search_max.
+    mu_ = std::max(mu_, std::min(options_.mu_line_search_max, mu_ * options_.mu_increase));
+    report->line_search_ms += MillisecondsSince(phase);
+    return false;
+  }
+  const double alpha = options_.line_search[best];
+  report->improved = true;
+  report->alpha = alpha;
+  report->expected_reduction = expected(alpha);
+  report->reduction_ratio = (nominal_.total_cost - candidates_[best].total_cost) / report->expected_reduction;
+  std::swap(nominal_, candidates_[best]);
+  mu_ = std::max(options_.mu_min, mu_ * options_.mu_decrease);
+  report->line_search_ms += MillisecondsSince(phase);
+  return true;
+}
+
+void IlqgPlanner::MakePolicy(const State& state, const CostSnapshot& snapshot) {
+  // The nominal trajectory with the backward pass's gains (zero if it failed).
+  const int T = nominal_.knots;
   LinearFeedbackPolicy& p = policy_;
   std::copy(nominal_.time.begin(), nominal_.time.end(), p.time.begin());
   std::copy(nominal_.qpos.begin(), nominal_.qpos.end(), p.qpos.begin());
@@ -556,8 +594,6 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   p.sequence = ++sequence_;
   p.cost_index = snapshot.cost_index;
   have_policy_ = true;
-  report.total_ms = MillisecondsSince(start);
-  return report;
 }
 
 double IlqgPlanner::BareFiniteDifferenceMs() {

@@ -159,6 +159,18 @@ class IlqgPlanner {
   IlqgPlanner(const mjModel* model, const BehaviorLibrary& library, const IlqgOptions& options,
               std::vector<int> ids);
 
+  // The phases of Iterate, in order.
+  void CheckSnapshot(const CostSnapshot& snapshot) const;
+  void RolloutWarmStart(const State& state, const CostSnapshot& snapshot, IterationReport* report);
+  void Differentiate(const CostSnapshot& snapshot, IterationReport* report);
+  // Backward passes and line searches while they improve; false when no backward pass succeeded.
+  bool Sweeps(const State& state, const CostSnapshot& snapshot, IterationReport* report);
+  bool RegularizedBackwardPass(const LqModel& lq, BackwardPassResult* backward, IterationReport* report);
+  // Takes the best acceptable step into the nominal; false when none lowered the cost.
+  bool LineSearch(const State& state, const CostSnapshot& snapshot, const BackwardPassResult& backward, int pass,
+                  IterationReport* report);
+  void MakePolicy(const State& state, const CostSnapshot& snapshot);
+
   void LoadKnotIntoData(const Trajectory& trajectory, int knot, mjData* d) const;
   void SetUserdata(const CostState& cost_state, mjData* d) const;
   // Rolls out from `state`; control(i, d, ctrl) chooses the control of step i.
