@@ -22,16 +22,18 @@ target_compile_definitions(hmpc_test_fixtures PUBLIC HMPC_SOURCE_DIR="${CMAKE_SO
 # One Catch2 program per tier, one ctest entry per test case, so that `ctest` reports each by name. An entry
 # that runs no test fails (`--warn NoTests`): a test name CMake splits (a ';' in it) would otherwise pass in CI
 # without running.
-function(hmpc_test_tier tier label timeout)
+# COST orders a first run (a fresh clone has no timings of earlier runs): the long closed-loop tests start first,
+# so that two of them share the cores while the short ones fill the gaps.
+function(hmpc_test_tier tier label timeout cost)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/*.cc)
   add_executable(hmpc_${tier}_tests ${sources})
   target_link_libraries(hmpc_${tier}_tests PRIVATE hmpc_test_fixtures)
   catch_discover_tests(hmpc_${tier}_tests EXTRA_ARGS --warn NoTests
-                       PROPERTIES LABELS ${label} TIMEOUT ${timeout})
+                       PROPERTIES LABELS ${label} TIMEOUT ${timeout} COST ${cost})
 endfunction()
-hmpc_test_tier(unit "unit" 300)
-hmpc_test_tier(compiler compiler 600)
-hmpc_test_tier(closed_loop "closed_loop" 3000)
+hmpc_test_tier(unit unit 300 1)
+hmpc_test_tier(compiler compiler 600 1)
+hmpc_test_tier(closed_loop closed_loop 3000 100)
 
 file(GLOB HMPC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)
 add_executable(hmpc_bench ${HMPC_BENCH_SOURCES})

@@ -3,7 +3,8 @@
 // stepping toward a target out of reach; the shuffle's 6 alternating single-support phases in 6 s; shuffle-turn
 // within 50 degrees of a target 90 degrees to the side; shuffle-creep 4 cm toward a head target in 12 s; walk at
 // the goal within 0.3 m in 7.5 s; the get-ups standing within 10 s and still at the end), at two seeds each or
-// more, and the sequence of costs the cost machine takes them through.
+// more, and the sequence of costs the cost machine takes them through. The longest come first, so that a first
+// run of ctest, which knows no timings yet, starts them first.
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -105,6 +106,142 @@ void CheckStands(const ScenarioOutcome& o) {
 
 }  // namespace
 
+TEST_CASE("get-up: the humanoid stands up from the back through a roll-over, prone, a push-up, a bear stance and a fold",
+          "[closed_loop][scenario]") {
+  // Four seeds, each up on its first try: 4, whose bear stance folds on its 2 s dwell; 9, whose bear stance meets
+  // its hand-over; 18, whose fold hands `stand` a torso still rising at 0.58 m, which the fall exit's first 0.2 s
+  // allow; 10, whose fold hands over risen (the torso above 1.05 m). Starting over where the back's get-up lands
+  // on its back again is pinned by the cost machine's tests.
+  const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
+  for (unsigned seed : {4u, 9u, 18u, 10u}) {
+    const ScenarioOutcome back = RunNamed("getup-back", seed, 10);
+    INFO("back, seed " << seed << ": " << Describe(back));
+    CheckStands(back);
+    REQUIRE(SwitchedTo(back) == std::vector<std::string>{"lying", "roll_over", "prone", "push_up", "kneel_from_back",
+                                                    "crouch_from_back", "stand"});
+    CHECK(TransitionNumber(library, back.switches[1]) == 2);
+    CHECK(TransitionNumber(library, back.switches[5]) == (seed == 4 ? 2 : 1));
+    if (seed == 4) {
+      CHECK(Taken(library, back.switches[5]).condition_dim == 0);
+      CHECK(Taken(library, back.switches[5]).dwell == 2);
+    }
+    // Balanced over the feet (transition 2, inherited from the fold), or risen (transition 1, its own).
+    CHECK(TransitionNumber(library, back.switches[6]) == (seed == 10 ? 1 : 2));
+  }
+}
+
+TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
+  // walk.yaml's lockstep models an iteration every 5 ms. With 0.4 s steps of 0.24 m that land on their targets
+  // with level soles the robot walks at over 0.4 m/s: 3 m in under 7.5 s, the pass bound. This pins the first two
+  // seeds.
+  for (unsigned seed : {1u, 2u}) {
+    const ScenarioOutcome o = RunNamed("walk", seed, 10);
+    INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
+    CHECK_FALSE(o.result.fell);
+    CHECK(o.measure.reached_goal == true);
+    CHECK(*o.measure.goal_error_m < 0.3);
+    REQUIRE(o.measure.time_to_goal_s);
+    CHECK(*o.measure.time_to_goal_s < 7.5);
+    CHECK(o.missed.empty());
+    // The four-state cycle ran (many steps), and the walk ended through `halt` (both feet still) into standing.
+    REQUIRE(o.switches.size() >= 20);
+    CHECK(o.last_switch_to == "stand");
+    CHECK(o.switches.back().from == test::CompiledLibrary("humanoid").CostIndex("halt"));
+  }
+}
+
+TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch",
+          "[closed_loop][scenario]") {
+  // Four seeds that take each way through the sequence: 1 and 5 up in about 2 s; 8, whose stand walks off and
+  // falls unless `stand` plans in 10 ms substeps (upright's `planning`); 10, whose bear stance stalls with a foot
+  // on its toes and folds on its 4 s dwell, up at about 8.8 s.
+  const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
+  for (unsigned seed : {1u, 5u, 8u, 10u}) {
+    const ScenarioOutcome front = RunNamed("getup-front", seed, 10);
+    INFO("front, seed " << seed << ": " << Describe(front));
+    CheckStands(front);
+    REQUIRE(SwitchedTo(front) == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
+    // The bear stance hands over by its pose, or after 4 s where it stalls.
+    CHECK(TransitionNumber(library, front.switches[3]) == (seed == 10 ? 2 : 1));
+    if (seed == 10) {
+      CHECK(Taken(library, front.switches[3]).condition_dim == 0);  // on its dwell alone
+      CHECK(Taken(library, front.switches[3]).dwell == 4);
+    }
+  }
+}
+
+TEST_CASE("reach-far: standing with hand reach steps toward a target out of reach, then reaches it",
+          "[closed_loop][scenario]") {
+  // The seed's "stand + hand reach forces a step": the target is 1 m ahead and the arm 0.62 m from shoulder to
+  // hand, so a hand on it has stepped. With the walking goal 0.4 m short of the target the robot takes three steps,
+  // stands again after about 2 s and ends with the hand within millimetres, as when the target starts in reach;
+  // with the goal at the target the body ends nearly under it and the hand centimetres off, which the 2 cm bound
+  // of reach-far.yaml catches.
+  const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
+  for (unsigned seed : {1u, 2u}) {
+    const ScenarioOutcome o = RunNamed("reach-far", seed, 6);
+    INFO("seed " << seed << ": " << Describe(o));
+    CHECK_FALSE(o.result.fell);
+    CHECK(*o.measure.hand_error_m < 0.02);
+    CHECK(o.missed.empty());
+    REQUIRE(o.switches.size() >= 4);
+    CHECK(o.switches.front().from == library.CostIndex("stand"));
+    CHECK(o.switches.front().to == library.CostIndex("left_stance"));
+    // The stand's transition that its hand-reach term enables.
+    const TransitionDefinition& step = Taken(library, o.switches.front());
+    REQUIRE(step.enabled_by_term >= 0);
+    CHECK(library.costs[step.from_cost].terms[step.enabled_by_term].name == "right_hand_reach");
+    CHECK(o.switches.back().from == library.CostIndex("halt"));
+    CHECK(o.last_switch_to == "stand");
+  }
+}
+
+TEST_CASE("shuffle-turn: the shuffle with face look-at turns gradually toward a target 90 degrees to the side",
+          "[closed_loop][scenario]") {
+  // The seed's combination, and not a robust one yet: which seeds turn depends on the processor's last bits, so
+  // this pins the rate over seeds 1-6: at least two hold 8 s, shuffling on, and turn 40 degrees or more toward the
+  // target.
+  int turned = 0;
+  std::string runs;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const ScenarioOutcome o = RunNamed("shuffle-turn", seed, 8);
+    for (const CommandResult& c : o.commands) CHECK(c.accepted);
+    const bool shuffled_on = o.switches.size() + 1 >= 10;  // a stance switch every 0.8 s
+    if (shuffled_on && o.missed.empty()) ++turned;         // shuffle-turn.yaml: no fall, within 50 degrees
+    runs += "seed " + std::to_string(seed) + ": " + Describe(o) + (o.result.fell ? ", fell" : "") + "\n";
+  }
+  INFO(runs);
+  CHECK(turned >= 2);
+}
+
+TEST_CASE("shuffle: the humanoid shuffles 6 s on alternating feet without falling", "[closed_loop][scenario]") {
+  // shuffle.yaml's bound, at two seeds or more: at least 6 alternating single-support phases in 6 s. Which seeds
+  // reach it moves with any change of the planner's arithmetic (a chaotic gait), so the test takes seeds 1-4:
+  // none may fall, at least two must reach the bound.
+  int at_bound = 0;
+  std::string runs;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const ScenarioOutcome o = RunNamed("shuffle", seed, 6);
+    INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
+    CHECK_FALSE(o.result.fell);
+    CHECK(o.switches.size() >= 8);  // the stances alternate every 800 ms whatever the feet do
+    if (o.missed.empty()) ++at_bound;  // shuffle.yaml: no fall, 6 phases or more
+    runs += "seed " + std::to_string(seed) + ": " + Describe(o) + "\n";
+  }
+  INFO(runs);
+  CHECK(at_bound >= 2);
+}
+
+TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head target ahead", "[closed_loop][scenario]") {
+  // The seed's combination: slow walking (about 5 mm/s) toward the head target. The shuffle alone drifts
+  // backward; with the head drawn forward, seeds 2 and 3 creep forward.
+  for (unsigned seed : {2u, 3u}) {
+    const ScenarioOutcome o = RunShuffleCombination("shuffle-creep", seed, 12);
+    CHECK(*o.measure.progress_m > 0.04);
+    CHECK(o.missed.empty());
+  }
+}
+
 TEST_CASE("walk measure: a robot falling through the goal has not reached it", "[scenario_measure]") {
   const Scenario& walk = Builtin("walk");
   std::string path, error;
@@ -150,142 +287,6 @@ TEST_CASE("reach: standing with right-hand reach puts the hand on a target in fr
     CHECK(*o.measure.hand_error_m < 0.05);
     CHECK(o.missed.empty());
     CHECK(o.switches.empty());  // in reach: `stand` does not step
-  }
-}
-
-TEST_CASE("reach-far: standing with hand reach steps toward a target out of reach, then reaches it",
-          "[closed_loop][scenario]") {
-  // The seed's "stand + hand reach forces a step": the target is 1 m ahead and the arm 0.62 m from shoulder to
-  // hand, so a hand on it has stepped. With the walking goal 0.4 m short of the target the robot takes three steps,
-  // stands again after about 2 s and ends with the hand within millimetres, as when the target starts in reach;
-  // with the goal at the target the body ends nearly under it and the hand centimetres off, which the 2 cm bound
-  // of reach-far.yaml catches.
-  const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
-  for (unsigned seed : {1u, 2u}) {
-    const ScenarioOutcome o = RunNamed("reach-far", seed, 6);
-    INFO("seed " << seed << ": " << Describe(o));
-    CHECK_FALSE(o.result.fell);
-    CHECK(*o.measure.hand_error_m < 0.02);
-    CHECK(o.missed.empty());
-    REQUIRE(o.switches.size() >= 4);
-    CHECK(o.switches.front().from == library.CostIndex("stand"));
-    CHECK(o.switches.front().to == library.CostIndex("left_stance"));
-    // The stand's transition that its hand-reach term enables.
-    const TransitionDefinition& step = Taken(library, o.switches.front());
-    REQUIRE(step.enabled_by_term >= 0);
-    CHECK(library.costs[step.from_cost].terms[step.enabled_by_term].name == "right_hand_reach");
-    CHECK(o.switches.back().from == library.CostIndex("halt"));
-    CHECK(o.last_switch_to == "stand");
-  }
-}
-
-TEST_CASE("shuffle: the humanoid shuffles 6 s on alternating feet without falling", "[closed_loop][scenario]") {
-  // shuffle.yaml's bound, at two seeds or more: at least 6 alternating single-support phases in 6 s. Which seeds
-  // reach it moves with any change of the planner's arithmetic (a chaotic gait), so the test takes seeds 1-4:
-  // none may fall, at least two must reach the bound.
-  int at_bound = 0;
-  std::string runs;
-  for (unsigned seed = 1; seed <= 4; ++seed) {
-    const ScenarioOutcome o = RunNamed("shuffle", seed, 6);
-    INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
-    CHECK_FALSE(o.result.fell);
-    CHECK(o.switches.size() >= 8);  // the stances alternate every 800 ms whatever the feet do
-    if (o.missed.empty()) ++at_bound;  // shuffle.yaml: no fall, 6 phases or more
-    runs += "seed " + std::to_string(seed) + ": " + Describe(o) + "\n";
-  }
-  INFO(runs);
-  CHECK(at_bound >= 2);
-}
-
-TEST_CASE("shuffle-turn: the shuffle with face look-at turns gradually toward a target 90 degrees to the side",
-          "[closed_loop][scenario]") {
-  // The seed's combination, and not a robust one yet: which seeds turn depends on the processor's last bits, so
-  // this pins the rate over seeds 1-6: at least two hold 8 s, shuffling on, and turn 40 degrees or more toward the
-  // target.
-  int turned = 0;
-  std::string runs;
-  for (unsigned seed = 1; seed <= 6; ++seed) {
-    const ScenarioOutcome o = RunNamed("shuffle-turn", seed, 8);
-    for (const CommandResult& c : o.commands) CHECK(c.accepted);
-    const bool shuffled_on = o.switches.size() + 1 >= 10;  // a stance switch every 0.8 s
-    if (shuffled_on && o.missed.empty()) ++turned;         // shuffle-turn.yaml: no fall, within 50 degrees
-    runs += "seed " + std::to_string(seed) + ": " + Describe(o) + (o.result.fell ? ", fell" : "") + "\n";
-  }
-  INFO(runs);
-  CHECK(turned >= 2);
-}
-
-TEST_CASE("shuffle-creep: the shuffle with head reach creeps toward a head target ahead", "[closed_loop][scenario]") {
-  // The seed's combination: slow walking (about 5 mm/s) toward the head target. The shuffle alone drifts
-  // backward; with the head drawn forward, seeds 2 and 3 creep forward.
-  for (unsigned seed : {2u, 3u}) {
-    const ScenarioOutcome o = RunShuffleCombination("shuffle-creep", seed, 12);
-    CHECK(*o.measure.progress_m > 0.04);
-    CHECK(o.missed.empty());
-  }
-}
-
-TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[closed_loop][scenario][walk]") {
-  // walk.yaml's lockstep models an iteration every 5 ms. With 0.4 s steps of 0.24 m that land on their targets
-  // with level soles the robot walks at over 0.4 m/s: 3 m in under 7.5 s, the pass bound. This pins the first two
-  // seeds.
-  for (unsigned seed : {1u, 2u}) {
-    const ScenarioOutcome o = RunNamed("walk", seed, 10);
-    INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
-    CHECK_FALSE(o.result.fell);
-    CHECK(o.measure.reached_goal == true);
-    CHECK(*o.measure.goal_error_m < 0.3);
-    REQUIRE(o.measure.time_to_goal_s);
-    CHECK(*o.measure.time_to_goal_s < 7.5);
-    CHECK(o.missed.empty());
-    // The four-state cycle ran (many steps), and the walk ended through `halt` (both feet still) into standing.
-    REQUIRE(o.switches.size() >= 20);
-    CHECK(o.last_switch_to == "stand");
-    CHECK(o.switches.back().from == test::CompiledLibrary("humanoid").CostIndex("halt"));
-  }
-}
-
-TEST_CASE("get-up: the humanoid stands up from the front through all fours, kneel and crouch",
-          "[closed_loop][scenario]") {
-  // Four seeds that take each way through the sequence: 1 and 5 up in about 2 s; 8, whose stand walks off and
-  // falls unless `stand` plans in 10 ms substeps (upright's `planning`); 10, whose bear stance stalls with a foot
-  // on its toes and folds on its 4 s dwell, up at about 8.8 s.
-  const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
-  for (unsigned seed : {1u, 5u, 8u, 10u}) {
-    const ScenarioOutcome front = RunNamed("getup-front", seed, 10);
-    INFO("front, seed " << seed << ": " << Describe(front));
-    CheckStands(front);
-    REQUIRE(SwitchedTo(front) == std::vector<std::string>{"lying", "all_fours", "kneel", "crouch", "stand"});
-    // The bear stance hands over by its pose, or after 4 s where it stalls.
-    CHECK(TransitionNumber(library, front.switches[3]) == (seed == 10 ? 2 : 1));
-    if (seed == 10) {
-      CHECK(Taken(library, front.switches[3]).condition_dim == 0);  // on its dwell alone
-      CHECK(Taken(library, front.switches[3]).dwell == 4);
-    }
-  }
-}
-
-TEST_CASE("get-up: the humanoid stands up from the back through a roll-over, prone, a push-up, a bear stance and a fold",
-          "[closed_loop][scenario]") {
-  // Four seeds, each up on its first try: 4, whose bear stance folds on its 2 s dwell; 9, whose bear stance meets
-  // its hand-over; 18, whose fold hands `stand` a torso still rising at 0.58 m, which the fall exit's first 0.2 s
-  // allow; 10, whose fold hands over risen (the torso above 1.05 m). Starting over where the back's get-up lands
-  // on its back again is pinned by the cost machine's tests.
-  const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
-  for (unsigned seed : {4u, 9u, 18u, 10u}) {
-    const ScenarioOutcome back = RunNamed("getup-back", seed, 10);
-    INFO("back, seed " << seed << ": " << Describe(back));
-    CheckStands(back);
-    REQUIRE(SwitchedTo(back) == std::vector<std::string>{"lying", "roll_over", "prone", "push_up", "kneel_from_back",
-                                                    "crouch_from_back", "stand"});
-    CHECK(TransitionNumber(library, back.switches[1]) == 2);
-    CHECK(TransitionNumber(library, back.switches[5]) == (seed == 4 ? 2 : 1));
-    if (seed == 4) {
-      CHECK(Taken(library, back.switches[5]).condition_dim == 0);
-      CHECK(Taken(library, back.switches[5]).dwell == 2);
-    }
-    // Balanced over the feet (transition 2, inherited from the fold), or risen (transition 1, its own).
-    CHECK(TransitionNumber(library, back.switches[6]) == (seed == 10 ? 1 : 2));
   }
 }
 
