@@ -65,11 +65,7 @@ int main(int argc, char** argv) {
     FILE* out = args.empty() ? stderr : stdout;
     std::fputs(kUsage, out);
     std::fputs("\nscenarios of hmpc run:\n", out);
-    int width = 0;  // the longest name's, so that the descriptions line up
-    for (const hmpc::Scenario& s : hmpc::BuiltinScenarios()) width = std::max(width, static_cast<int>(s.name.size()));
-    for (const hmpc::Scenario& s : hmpc::BuiltinScenarios()) {
-      std::fprintf(out, "  %-*s  %s\n", width, s.name.c_str(), s.description.c_str());
-    }
+    std::fputs(hmpc::FormatScenarioList("  ", false).c_str(), out);
     return args.empty() ? 2 : 0;
   }
   const std::string command = args[0];

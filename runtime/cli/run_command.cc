@@ -41,11 +41,7 @@ std::string Describe(const AgentCommand& c) {
 
 // `hmpc run --list`: every built-in scenario with its file and description.
 void ListScenarios() {
-  int width = 0;  // the longest name's, so that the descriptions line up
-  for (const Scenario& s : BuiltinScenarios()) width = std::max(width, static_cast<int>(s.name.size()));
-  for (const Scenario& s : BuiltinScenarios()) {
-    std::printf("%-*s  %s  (%s)\n", width, s.name.c_str(), s.description.c_str(), s.source.c_str());
-  }
+  std::fputs(FormatScenarioList("", true).c_str(), stdout);
   if (!BuiltinScenarioErrors().empty()) std::fprintf(stderr, "%s", BuiltinScenarioErrors().c_str());
 }
 

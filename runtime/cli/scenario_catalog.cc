@@ -41,6 +41,17 @@ const std::vector<Scenario>& BuiltinScenarios() { return TheCatalog().scenarios;
 
 const std::string& BuiltinScenarioErrors() { return TheCatalog().errors; }
 
+std::string FormatScenarioList(const std::string& indent, bool with_files) {
+  size_t width = 0;
+  for (const Scenario& s : BuiltinScenarios()) width = std::max(width, s.name.size());
+  std::string out;
+  for (const Scenario& s : BuiltinScenarios()) {
+    out += indent + s.name + std::string(width - s.name.size(), ' ') + "  " + s.description;
+    out += with_files ? "  (" + s.source + ")\n" : "\n";
+  }
+  return out;
+}
+
 std::string BuiltinScenarioNames() {
   std::string names;
   for (const Scenario& s : BuiltinScenarios()) names += (names.empty() ? "" : ", ") + s.name;

@@ -30,6 +30,10 @@ const std::string& BuiltinScenarioErrors();
 /// its place; for a name, the valid names) in `error`.
 std::optional<Scenario> FindScenario(const std::string& name, std::string* error);
 
+/// The built-in scenarios, a line each: `indent`, the name (padded so that the descriptions line up), the
+/// description, and with `with_files` the file in parentheses.
+std::string FormatScenarioList(const std::string& indent, bool with_files);
+
 /// The built-in scenarios' names, comma-separated, for messages.
 std::string BuiltinScenarioNames();
 
