@@ -132,25 +132,31 @@ add_library(hmpc_behaviors STATIC ${HMPC_BEHAVIOR_SOURCES} ${HMPC_REGISTRY})
 target_compile_options(hmpc_behaviors PRIVATE -Werror)
 target_link_libraries(hmpc_behaviors PUBLIC hmpc_runtime)
 
-# The built-in scenarios: every behaviors/scenarios/*.yaml embedded into the program at build time, so that
-# `hmpc run stand` works from any folder and names its file in messages.
-file(GLOB HMPC_SCENARIO_FILES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/behaviors/scenarios/*.yaml)
-list(SORT HMPC_SCENARIO_FILES)
-set(HMPC_SCENARIO_SOURCE ${CMAKE_BINARY_DIR}/generated/scenarios/builtin_scenario_files.cc)
-list(TRANSFORM HMPC_SCENARIO_FILES PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE HMPC_SCENARIO_PATHS)
-add_custom_command(
-  OUTPUT ${HMPC_SCENARIO_SOURCE}
-  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${HMPC_SCENARIO_SOURCE} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-          "-DFILES=${HMPC_SCENARIO_FILES}" -P ${CMAKE_SOURCE_DIR}/scripts/embed-scenarios.cmake
-  DEPENDS ${HMPC_SCENARIO_PATHS} ${CMAKE_SOURCE_DIR}/scripts/embed-scenarios.cmake
-  COMMENT "Embedding the built-in scenarios"
-  VERBATIM)
+# The built-in scenarios and robot planning descriptions: every behaviors/scenarios/*.yaml and
+# behaviors/robots/*.yaml embedded into the program at build time, so that `hmpc run stand` works from any
+# folder and names its files in messages.
+function(hmpc_embed_files name pattern function include type)
+  file(GLOB files CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/${pattern})
+  list(SORT files)
+  set(source ${CMAKE_BINARY_DIR}/generated/embedded/builtin_${name}_files.cc)
+  list(TRANSFORM files PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE paths)
+  add_custom_command(
+    OUTPUT ${source}
+    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${source} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} "-DFILES=${files}"
+            -DFUNCTION=${function} -DINCLUDE=${include} -DTYPE=${type} -P ${CMAKE_SOURCE_DIR}/scripts/embed-files.cmake
+    DEPENDS ${paths} ${CMAKE_SOURCE_DIR}/scripts/embed-files.cmake
+    COMMENT "Embedding the built-in ${name} files"
+    VERBATIM)
+  set(HMPC_EMBEDDED_${name} ${source} PARENT_SCOPE)
+endfunction()
+hmpc_embed_files(scenario behaviors/scenarios/*.yaml BuiltinScenarioFiles runtime/cli/scenario_catalog.h ScenarioFile)
+hmpc_embed_files(robot behaviors/robots/*.yaml BuiltinRobotFiles runtime/cli/robot_catalog.h RobotFile)
 
 # The command-line program: one binary with subcommands, like git. Its commands are a library, which the tests
 # link too.
 file(GLOB HMPC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/cli/*.cc)
 list(FILTER HMPC_CLI_SOURCES EXCLUDE REGEX "/runtime/cli/main.cc$")
-add_library(hmpc_cli STATIC ${HMPC_CLI_SOURCES} ${HMPC_SCENARIO_SOURCE})
+add_library(hmpc_cli STATIC ${HMPC_CLI_SOURCES} ${HMPC_EMBEDDED_scenario} ${HMPC_EMBEDDED_robot})
 target_link_libraries(hmpc_cli PUBLIC hmpc_runtime hmpc_compiler hmpc_behaviors)
 add_executable(hmpc ${CMAKE_SOURCE_DIR}/runtime/cli/main.cc)
 target_link_libraries(hmpc PRIVATE hmpc_cli)

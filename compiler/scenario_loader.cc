@@ -9,13 +9,6 @@ namespace hmpc {
 namespace compiler {
 namespace {
 
-std::string Stem(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
-  const size_t dot = name.find('.');
-  return dot == std::string::npos ? name : name.substr(0, dot);
-}
-
 std::string RangeText(double min, double max) { return "[" + FormatNumber(min) + ", " + FormatNumber(max) + "]"; }
 
 class ScenarioReader {
@@ -24,7 +17,7 @@ class ScenarioReader {
       : source_(source), libraries_(libraries), d_(d) {}
 
   void Read(Scenario* s) {
-    s->name = Stem(source_.file);
+    s->name = FileStem(source_.file);
     s->source = source_.file;
     MappingReader top(source_, source_.root, "scenario", d_);
     if (!top.ok()) return;

@@ -238,5 +238,12 @@ bool ReadNumbers(const YamlSource& source, const YAML::Node& node, const std::st
   return ok;
 }
 
+std::string FileStem(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  const size_t dot = name.find('.');
+  return dot == std::string::npos ? name : name.substr(0, dot);
+}
+
 }  // namespace compiler
 }  // namespace hmpc

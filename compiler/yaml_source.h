@@ -70,6 +70,10 @@ bool ReadBool(const YamlSource& source, const YAML::Node& node, const std::strin
 bool ReadNumbers(const YamlSource& source, const YAML::Node& node, const std::string& what, Diagnostics* d,
                  std::vector<double>* values);
 
+/// The name of the file at `path` without its folder and extensions: what a scenario or robot description is
+/// called.
+std::string FileStem(const std::string& path);
+
 /// "a mapping", "a sequence", "a scalar", "nothing".
 std::string NodeKind(const YAML::Node& node);
 

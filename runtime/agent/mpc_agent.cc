@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "runtime/model/planning_dynamics.h"
+
 namespace hmpc {
 namespace {
 
@@ -127,7 +129,7 @@ void MpcAgent::PredictState(const State& from, double start_time, int cost, Stat
   mju_zero(d->qacc_warmstart, m->nv);  // no history: the same estimate always predicts the same state
   for (int k = 0; k < steps; k++) {
     predict_evaluator_.Evaluate(policy, d->time, d->qpos, d->qvel, d->act, d->ctrl);
-    mj_step(m, d);
+    PlanningStep(m, d);
   }
   out->FromData(d);
   out->time = start_time;  // exact, whatever the steps' rounding

@@ -7,7 +7,9 @@
 
 #include "runtime/cli/commands.h"
 #include "runtime/cli/planner_flags.h"
+#include "runtime/cli/robot_catalog.h"
 #include "runtime/cli/usage_error.h"
+#include "runtime/model/planning_dynamics.h"
 #include "runtime/sim/closed_loop.h"
 #include "runtime/sim/closed_loop_system.h"
 #include "runtime/cli/behavior_selection.h"
@@ -101,6 +103,11 @@ int BenchCommand(const std::vector<std::string>& args) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
   }
+  if (!ResolvePlanningContacts(*behaviors.library, planner_flags.planning_contacts(), &options.planning_model,
+                               &error)) {
+    std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
+    return 1;
+  }
   std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(*behaviors.library, options, &error);
   if (!system) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
@@ -158,7 +165,7 @@ int BenchCommand(const std::vector<std::string>& args) {
   for (int batch = 0; batch < 20; batch++) {
     states[0].ToData(pd.get());
     const auto t0 = Clock::now();
-    for (int k = 0; k < 10; k++) mj_step(plan_model.get(), pd.get());
+    for (int k = 0; k < 10; k++) PlanningStep(plan_model.get(), pd.get());
     plan_step_us.push_back(Microseconds(t0, Clock::now()) / 10);
   }
 

@@ -20,6 +20,7 @@
 #include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
 #include "runtime/cli/planner_flags.h"
+#include "runtime/cli/robot_catalog.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/lcm/planner_settings_message.h"
@@ -158,6 +159,10 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopTo
   request.start_cost = start_cost;
   request.robot_model = robot_model;
   request.with_robot = false;
+  if (!ResolvePlanningContacts(library, planner_flags.planning_contacts(), &request.planning_model, &error)) {
+    std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
+    return 1;
+  }
   std::unique_ptr<Run> run = BuildRun(*scenario, library, request, &error);
   if (!run) {
     std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());

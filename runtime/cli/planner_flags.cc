@@ -39,6 +39,13 @@ bool PlannerFlagValues::Parse(const std::string& flag, ArgumentCursor& cursor) {
     settings_.predict_transitions = false;
   } else if (flag == "--no-plan-ahead") {
     settings_.plan_ahead = false;
+  } else if (flag == "--planning-contacts") {
+    const std::string name = cursor.Value(flag);
+    PlanningContacts contacts;
+    if (!PlanningContactsFromName(name, &contacts)) {
+      throw UsageError("--planning-contacts: unknown '" + name + "' (valid: mujoco, smooth)");
+    }
+    planning_contacts_ = contacts;
   } else {
     return false;
   }
@@ -62,13 +69,14 @@ std::vector<std::string> PlannerFlagValues::ToArguments() const {
   if (p.line_search_batch) out.insert(out.end(), {"--ls-batch", std::to_string(*p.line_search_batch)});
   if (p.predict_transitions == false) out.push_back("--no-predict");
   if (p.plan_ahead == false) out.push_back("--no-plan-ahead");
+  if (planning_contacts_) out.insert(out.end(), {"--planning-contacts", PlanningContactsName(*planning_contacts_)});
   return out;
 }
 
 const std::vector<std::string>& PlannerFlags() {
   static const std::vector<std::string> flags = {"--threads", "--knots",  "--horizon",  "--fd-stride",
                                                  "--substep", "--sweeps", "--ls-batch", "--no-predict",
-                                                 "--no-plan-ahead"};
+                                                 "--no-plan-ahead", "--planning-contacts"};
   return flags;
 }
 

@@ -23,6 +23,8 @@ class PlannerFlagValues {
 
   /// The named settings (the others unset).
   const PlannerSettings& settings() const { return settings_; }
+  /// The planning contacts `--planning-contacts mujoco|smooth` named, if it was given.
+  std::optional<PlanningContacts> planning_contacts() const { return planning_contacts_; }
   /// Sets the named settings in `options`, leaving the others as they are.
   void ApplyTo(IlqgOptions* options) const { settings_.ApplyTo(options); }
 
@@ -31,6 +33,7 @@ class PlannerFlagValues {
 
  private:
   PlannerSettings settings_;
+  std::optional<PlanningContacts> planning_contacts_;
 };
 
 /// The settings the tuning flags set beyond threads and knots, as commands print them: "substep 0.01 s, fd stride
@@ -43,7 +46,7 @@ std::string DescribeTuning(const IlqgOptions& options);
 std::string DescribeCostSubsteps(const IlqgPlanner& planner, const BehaviorLibrary& library);
 
 /// The flags PlannerFlagValues takes: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps,
-/// --ls-batch, --no-predict, --no-plan-ahead.
+/// --ls-batch, --no-predict, --no-plan-ahead, --planning-contacts.
 const std::vector<std::string>& PlannerFlags();
 
 }  // namespace hmpc

@@ -14,6 +14,7 @@
 #include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
 #include "runtime/cli/planner_flags.h"
+#include "runtime/cli/robot_catalog.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/lcm/planner_settings_message.h"
 #include "runtime/lcm/state_message.h"
@@ -129,6 +130,10 @@ int ReplayCommand(const std::vector<std::string>& args) {
   RunRequest request;
   request.planner = planner_flags.settings().Over(logged);
   request.with_robot = false;
+  if (!ResolvePlanningContacts(*behaviors.library, planner_flags.planning_contacts(), &request.planning_model, &error)) {
+    std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());
+    return 1;
+  }
   std::unique_ptr<Run> run = BuildRun(*scenario, *behaviors.library, request, &error);
   if (!run) {
     std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());

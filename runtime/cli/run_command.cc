@@ -10,6 +10,7 @@
 #include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
 #include "runtime/cli/planner_flags.h"
+#include "runtime/cli/robot_catalog.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/sim/closed_loop.h"
 #include "runtime/cli/scenario_catalog.h"
@@ -183,6 +184,10 @@ int RunCommand(const std::vector<std::string>& args) {
   }
   // The scenario's operator input (with --behaviors, what the library lacks is rejected and reported), then
   // the command line's.
+  if (!ResolvePlanningContacts(library, planner_flags.planning_contacts(), &request.planning_model, &error)) {
+    std::fprintf(stderr, "hmpc run: error: %s\n", error.c_str());
+    return 1;
+  }
   std::unique_ptr<Run> run = BuildRun(*setup, library, request, &error);
   if (!run) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
@@ -200,10 +205,13 @@ int RunCommand(const std::vector<std::string>& args) {
   FILE* out = json ? stderr : stdout;
   std::fprintf(out, "hmpc run %s: behaviors %s (%s, hash %s); scenario %s\n", scenario.c_str(), library.name.c_str(),
                library.source.c_str(), library.content_hash.c_str(), setup->source.c_str());
-  std::fprintf(out, "hmpc run %s: %s mode, %.1f s, seed %u, %d planner threads, %d knots over %.2f s, model %s\n",
+  std::fprintf(out,
+               "hmpc run %s: %s mode, %.1f s, seed %u, %d planner threads, %d knots over %.2f s, model %s, "
+               "planning contacts %s\n",
                scenario.c_str(), loop.mode == ClosedLoopOptions::Mode::kLockstep ? "lockstep" : "realtime",
                loop.seconds, seed, agent.planner().threads(), run->planner.schedule.knots,
-               run->planner.schedule.horizon, run->system->robot_path.c_str());
+               run->planner.schedule.horizon, run->system->robot_path.c_str(),
+               PlanningContactsName(request.planning_model.contacts));
   std::fprintf(out, "hmpc run %s: planner %s", scenario.c_str(), DescribeTuning(run->planner).c_str());
   if (loop.mode == ClosedLoopOptions::Mode::kLockstep) {
     if (loop.measured_plan_time) {

@@ -16,7 +16,7 @@ struct ScenarioFile {
   const char* text;
 };
 
-/// The built-in scenario files (generated at build time by scripts/embed-scenarios.cmake).
+/// The built-in scenario files (generated at build time by scripts/embed-files.cmake).
 const std::vector<ScenarioFile>& BuiltinScenarioFiles();
 
 /// The built-in scenarios, parsed and checked against the compiled-in behaviors once, in name order. One

@@ -36,6 +36,17 @@ UniqueModel LoadPlanningModel(const std::string& robot_path, const BehaviorLibra
   // The wrapper lives in a virtual file beside the robot file, so that the robot's own includes and asset
   // paths resolve against its folder as usual.
   const std::string wrapper_name = "hmpc_planning_wrapper.xml";
+  const bool smooth = options.contacts == PlanningContacts::kSmooth;
+  if (smooth && options.smooth.geoms.empty()) {
+    *error = "smooth planning contacts need contact geoms (the robot's planning description declares none)";
+    return nullptr;
+  }
+  // A capsule makes two contact spheres, a sphere one: the field has room for the larger count.
+  const std::string custom =
+      smooth ? "  <custom>\n    <numeric name=\"" + std::string(kSmoothContactNumeric) + "\" size=\"" +
+                   std::to_string(SmoothContactNumericSize(2 * static_cast<int>(options.smooth.geoms.size()))) +
+                   "\"/>\n  </custom>\n"
+             : std::string();
   const std::string wrapper =
       "<mujoco model=\"hmpc planning model\">\n"
       "  <include file=\"" + BaseName(robot_path) + "\"/>\n"
@@ -44,8 +55,8 @@ UniqueModel LoadPlanningModel(const std::string& robot_path, const BehaviorLibra
       "    <user name=\"" + std::string(kResidualSensorName) + "\" dim=\"" +
       std::to_string(library.residual_dim) +
       "\" needstage=\"acc\" datatype=\"real\" objtype=\"body\" objname=\"world\"/>\n"
-      "  </sensor>\n"
-      "</mujoco>\n";
+      "  </sensor>\n" +
+      custom + "</mujoco>\n";
   std::unique_ptr<mjVFS> vfs(new mjVFS);
   mj_defaultVFS(vfs.get());
   if (mj_makeEmptyFileVFS(vfs.get(), wrapper_name.c_str(), static_cast<int>(wrapper.size())) != 0) {
@@ -72,6 +83,15 @@ UniqueModel LoadPlanningModel(const std::string& robot_path, const BehaviorLibra
     }
   }
   m->opt.integrator = options.integrator;
+  if (smooth) {
+    std::vector<ContactSphere> spheres;
+    std::string why;
+    if (!ContactSpheres(m.get(), options.smooth, &spheres, &why)) {
+      *error = "smooth planning contacts of '" + robot_path + "': " + why;
+      return nullptr;
+    }
+    InstallSmoothContacts(m.get(), options.smooth.parameters, spheres);
+  }
   if (!options.self_collisions) {
     // Robot geoms keep their contype and lose their affinity; world geoms accept every type. A pair collides
     // when (contype1 & conaffinity2) || (contype2 & conaffinity1), so only robot-world pairs remain.

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "runtime/cost/behavior_library.h"
+#include "runtime/model/smooth_contact.h"
 
 namespace hmpc {
 
@@ -22,8 +23,12 @@ using UniqueData = std::unique_ptr<mjData, DataDeleter>;
 
 /// How the planning model differs from the robot file.
 struct PlanningModelOptions {
-  /// Contact smoothing: every geom's solref time constant is raised to at least this (seconds). Softer
-  /// contacts give the optimizer useful gradients; the simulated robot keeps its own.
+  /// Which contact model the planner's dynamics use; kSmooth needs `smooth` (the robot's description).
+  PlanningContacts contacts = PlanningContacts::kMujoco;
+  /// The smooth contacts (PlanningContacts::kSmooth), from the robot's planning description.
+  SmoothContactModel smooth;
+  /// MuJoCo contacts' smoothing: every geom's solref time constant is raised to at least this (seconds).
+  /// Softer contacts give the optimizer useful gradients; the simulated robot keeps its own.
   double contact_timeconst = 0.02;
   /// Integrator of the planning model. Semi-implicit Euler costs 40 % of MuJoCo 2.2's implicit integrator
   /// and stays stable at the knot steps of the default schedule (at most 0.04 s).

@@ -5,10 +5,12 @@
 // the goal within 0.3 m in 7.5 s; the get-ups standing within 10 s and still at the end), at two seeds each or
 // more, and the sequence of costs the cost machine takes them through. The longest come first, so that a first
 // run of ctest, which knows no timings yet, starts them first.
+#include <optional>
 #include <string>
 
 #include <catch2/catch.hpp>
 
+#include "runtime/cli/robot_catalog.h"
 #include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/cli/scenario_catalog.h"
@@ -29,7 +31,8 @@ struct ScenarioOutcome {
 
 const Scenario& Builtin(const std::string& name) { return test::BuiltinScenario(name); }
 
-ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds) {
+ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds,
+                         std::optional<PlanningContacts> contacts = std::nullopt) {
   const Scenario& scenario = Builtin(name);
   const BehaviorLibrary& library = test::CompiledLibrary(scenario.behavior);
   RunRequest request;
@@ -39,6 +42,7 @@ ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds)
   request.seed = seed;
   request.seconds = seconds;
   std::string error;
+  REQUIRE(ResolvePlanningContacts(library, contacts, &request.planning_model, &error));
   std::unique_ptr<Run> run = BuildRun(scenario, library, request, &error);
   INFO(error);
   REQUIRE(run);
@@ -265,6 +269,19 @@ TEST_CASE("walk measure: a robot falling through the goal has not reached it", "
   place(walk.target[0], 1.3);  // on its feet there
   CHECK(observer.Measure().reached_goal == true);
   CHECK(observer.Measure().time_to_goal_s);
+}
+
+TEST_CASE("stand, smooth planning contacts: the humanoid stands through two pushes planning with its smooth contacts",
+          "[closed_loop][scenario][smooth_contact]") {
+  // The simulated robot keeps MuJoCo's contacts; the planner's own are the robot description's springs. 6 s:
+  // the pushes at 2 and 4 s. (Seed 1's third push, at 6 s, still topples it: the smooth contacts are not yet
+  // tuned for push recovery, and the scenarios plan with MuJoCo's.)
+  for (unsigned seed : {1u, 2u}) {
+    const ScenarioOutcome o = RunNamed("stand", seed, 6, PlanningContacts::kSmooth);
+    INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
+    CHECK_FALSE(o.result.fell);
+    CHECK(o.result.min_torso_height > 1.15);
+  }
 }
 
 TEST_CASE("turn: standing with face look-at faces a target 90 degrees to the side", "[closed_loop][scenario]") {

@@ -10,22 +10,11 @@
 
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/cost/transition_condition.h"
+#include "runtime/model/planning_dynamics.h"
 #include "runtime/planner/substep_jacobians.h"
 
 namespace hmpc {
 namespace {
-
-// The integration half of mj_step, after a forward pass already run: the planning model's own integrator.
-// MuJoCo 2.2 exports no implicit integration step alone, so the implicit integrator takes a whole mj_step
-// (the same forward pass again, then its integration).
-void IntegrateAfterForward(const mjModel* m, mjData* d) {
-  switch (m->opt.integrator) {
-    case mjINT_EULER: mj_Euler(m, d); break;
-    case mjINT_RK4: mj_RungeKutta(m, d, 4); break;
-    default: mj_step(m, d); break;
-  }
-}
-
 
 double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -227,7 +216,7 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
     std::memcpy(d->ctrl, u, sizeof(double) * nu);
     SetUserdata(cs, d);
     // The knot's cost tries its transitions on this knot's state (the first knot's were tried by the agent on
-    // the same state). mj_step is mj_checkPos, mj_checkVel, mj_forward, mj_checkAcc, mj_Euler: the forward
+    // the same state). a step is mj_checkPos, mj_checkVel, mj_forward, mj_checkAcc, then the integration: the forward
     // pass is split off so that the conditions see it, and rerun only for the residual when a cost switched.
     const bool try_transitions = i > 0 && predicts_[cs.cost];
     if (try_transitions || terminal) {
@@ -253,11 +242,11 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
         std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
         IntegrateAfterForward(m, d);
       } else {
-        mj_step(m, d);
+        PlanningStep(m, d);
         std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
       }
       // The rest of the interval, the control held.
-      for (int k = 1; k < substeps_->count[i]; k++) mj_step(m, d);
+      for (int k = 1; k < substeps_->count[i]; k++) PlanningStep(m, d);
       for (int j = 0; j < nv && !tr->diverged; j++) tr->diverged = !(std::fabs(d->qvel[j]) <= options_.max_speed);
     } else {
       std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
@@ -299,8 +288,8 @@ void IlqgPlanner::FiniteDifference(Worker& worker, int i) {
   m->opt.timestep = terminal ? substeps_->length.back() : substeps_->length[i];
   double* A = A_.data() + static_cast<size_t>(i) * ndx_ * ndx_;
   double* B = B_.data() + static_cast<size_t>(i) * ndx_ * nu_;
-  mjd_transitionFD(m, d, options_.fd_epsilon, options_.fd_centered, terminal ? nullptr : A,
-                   terminal ? nullptr : B, worker.C.data(), terminal ? nullptr : worker.D.data());
+  PlanningTransitionDerivatives(m, d, options_.fd_epsilon, options_.fd_centered, terminal ? nullptr : A,
+                                terminal ? nullptr : B, worker.C.data(), terminal ? nullptr : worker.D.data());
   // Keep the residual rows of the sensor Jacobians.
   std::memcpy(C_.data() + static_cast<size_t>(i) * nr_ * ndx_,
               worker.C.data() + static_cast<size_t>(residual_address_) * ndx_, sizeof(double) * nr_ * ndx_);
@@ -603,8 +592,8 @@ double IlqgPlanner::BareFiniteDifferenceMs() {
   for (int i = 0; i < T; i++) {
     LoadKnotIntoData(nominal_, i, w.data.get());
     w.model->opt.timestep = i < T - 1 ? substeps_->length[i] : substeps_->length.back();
-    mjd_transitionFD(w.model.get(), w.data.get(), options_.fd_epsilon, options_.fd_centered, w.A.data(),
-                     w.B.data(), w.C.data(), w.D.data());
+    PlanningTransitionDerivatives(w.model.get(), w.data.get(), options_.fd_epsilon, options_.fd_centered,
+                                  w.A.data(), w.B.data(), w.C.data(), w.D.data());
   }
   return MillisecondsSince(start);
 }

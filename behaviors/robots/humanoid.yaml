@@ -1,0 +1,24 @@
+# The planning description of MuJoCo's humanoid (spec/robot.md): what the planner's model adds to the robot
+# file. The simulated robot always keeps MuJoCo's own contacts.
+model: humanoid/humanoid.xml
+# The scenarios are tuned with MuJoCo's contacts; `--planning-contacts smooth` plans with the contacts below.
+planning_contacts: mujoco
+smooth_contacts:
+  # Every geom the behaviors touch the ground with: the soles (two capsules a foot), the knees and shins, the
+  # hips, the back, the head, the elbows and the hands. A capsule gives a contact sphere at each end.
+  geoms: [right_right_foot, left_right_foot, left_left_foot, right_left_foot,
+          right_shin, left_shin, right_thigh, left_thigh, butt, lower_waist, upper_waist, torso, head,
+          right_upper_arm, left_upper_arm, right_lower_arm, left_lower_arm, right_hand, left_hand]
+  # Standing, each of the eight sole spheres carries 50 N and sinks about 16 mm (ground_height below lifts the
+  # plan's ground by as much, so that the planned robot stands as high as the real one). Stiffer soles make
+  # the ankles' contact modes faster than the planner's knots resolve, and the line search stalls.
+  stiffness: 3000
+  # Hunt-Crossley damping: the normal force grows by 5 % per 1 cm/s of approach.
+  dissipation: 5
+  smoothing: 0.005
+  friction: 1
+  # Sliding at 0.1 m/s reaches 71 % of the friction cone; a slower onset stiffens the foot's tangential
+  # modes the same way.
+  slip_speed: 0.1
+  ground_height: 0.016
+  joint_limits: {stiffness: 100, dissipation: 1, smoothing: 0.02}

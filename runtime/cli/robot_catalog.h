@@ -1,0 +1,38 @@
+// The robots' planning descriptions (behaviors/robots/*.yaml, embedded at build time) and the planning
+// contacts a run uses: the robot's default, or the one `--planning-contacts` names.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "runtime/cost/behavior_library.h"
+#include "runtime/model/robot_description.h"
+#include "runtime/model/robot_models.h"
+
+namespace hmpc {
+
+/// A description file's name (relative to the repository root) and text.
+struct RobotFile {
+  const char* path;
+  const char* text;
+};
+
+/// The built-in description files (generated at build time by scripts/embed-files.cmake).
+const std::vector<RobotFile>& BuiltinRobotFiles();
+
+/// The built-in descriptions, parsed and checked once; one that does not check is left out, and
+/// BuiltinRobotErrors() says why.
+const std::vector<RobotDescription>& BuiltinRobotDescriptions();
+const std::string& BuiltinRobotErrors();
+
+/// The description of the robot model `model` (a behavior library's robot_model), or null.
+const RobotDescription* FindRobotDescription(const std::string& model);
+
+/// Sets options->contacts and options->smooth for a run of `library`: `choice` when given, else the robot's
+/// default (MuJoCo contacts for a robot without a description). False and why when smooth contacts are asked
+/// for a robot whose description declares none.
+bool ResolvePlanningContacts(const BehaviorLibrary& library, std::optional<PlanningContacts> choice,
+                             PlanningModelOptions* options, std::string* error);
+
+}  // namespace hmpc
