@@ -122,5 +122,13 @@ bool ParseRobotDescription(const std::string& file, const std::string& text, Dia
   return diagnostics->error_count() == before;
 }
 
+bool LoadRobotDescriptionFile(const std::string& path, Diagnostics* diagnostics, RobotDescription* description) {
+  YamlSource source;
+  const int before = diagnostics->error_count();
+  if (!LoadYamlSource(path, diagnostics, &source)) return false;
+  DescriptionReader(source, diagnostics).Read(description);
+  return diagnostics->error_count() == before;
+}
+
 }  // namespace compiler
 }  // namespace hmpc

@@ -16,5 +16,8 @@ namespace compiler {
 bool ParseRobotDescription(const std::string& file, const std::string& text, Diagnostics* diagnostics,
                            RobotDescription* description);
 
+/// The same, read from the file at `path`.
+bool LoadRobotDescriptionFile(const std::string& path, Diagnostics* diagnostics, RobotDescription* description);
+
 }  // namespace compiler
 }  // namespace hmpc

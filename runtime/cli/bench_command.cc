@@ -64,9 +64,10 @@ std::vector<State> BenchmarkStates(const BehaviorLibrary& library, const ClosedL
 
 int BenchCommand(const std::vector<std::string>& args) {
   ArgumentCursor cursor(args, "bench");
-  if (cursor.done()) throw UsageError("bench: name a benchmark (valid: plan)");
+  if (cursor.done()) throw UsageError("bench: name a benchmark (valid: plan, fidelity)");
   const std::string what = cursor.Next();
-  if (what != "plan") throw UsageError("bench: unknown benchmark '" + what + "' (valid: plan)");
+  if (what == "fidelity") return BenchFidelityCommand(std::vector<std::string>(args.begin() + 1, args.end()));
+  if (what != "plan") throw UsageError("bench: unknown benchmark '" + what + "' (valid: plan, fidelity)");
   ClosedLoopSystemOptions options;
   bool json = false;
   int passes = 5;

@@ -10,10 +10,14 @@ namespace hmpc {
 int RunCommand(const std::vector<std::string>& args);
 /// `hmpc bench plan ...`: planner timing on the standing humanoid. Returns the exit status.
 int BenchCommand(const std::vector<std::string>& args);
+/// `hmpc bench fidelity [SCENARIO] ...`: the planning contact models' open-loop predictions against the robot.
+int BenchFidelityCommand(const std::vector<std::string>& args);
 /// `hmpc check FILE...`: validate behavior specs and test-compile their generated code.
 int CheckCommand(const std::vector<std::string>& args);
 /// `hmpc explain FILE [COST]`: the flattened cost.
 int ExplainCommand(const std::vector<std::string>& args);
+/// `hmpc model [ROBOT|FILE.yaml]`: a robot's planning description, checked, its contact spheres resolved.
+int ModelCommand(const std::vector<std::string>& args);
 /// `hmpc compile FILE -o LIB`: a behavior compiled into a loadable shared library.
 int CompileCommand(const std::vector<std::string>& args);
 /// The processes of the LCM system: `hmpc sim`, `hmpc plan`, `hmpc control`, and `hmpc up` (all of them).

@@ -20,7 +20,7 @@ const char* kUsage =
     "            [--json] [--trace FILE.csv] [--threads N] [--plan-ms MS|measured] [--progress S] [--model FILE]\n"
     "            [--behaviors LIB] [--cost NAME] [--weight [COST.]TERM=W]... [--param NAME=V[,V...]]...\n"
     "            [--knots K] [--horizon H] [--fd-stride N] [--substep S] [--sweeps N] [--ls-batch N] [--no-predict]\n"
-    "            [--no-plan-ahead]\n"
+    "            [--no-plan-ahead] [--planning-contacts mujoco|smooth]\n"
     "      closed-loop MPC of the humanoid in simulation, SCENARIO one of those listed at the end or a scenario\n"
     "      file (spec/scenario.md); progress once a second, every cost switch as it happens\n"
     "  run --list\n"
@@ -29,6 +29,8 @@ const char* kUsage =
     "      validate behavior specs against their robot model and test-compile the generated code\n"
     "  explain FILE [COST] [--format text|json]\n"
     "      the flattened cost: terms with their origin class, residual, norm, weight; transitions\n"
+    "  model [ROBOT|FILE.yaml] [--json]\n"
+    "      a robot's planning description (spec/robot.md), checked: its planning contacts and contact spheres\n"
     "  compile FILE -o LIB.so [--emit-cpp FILE.cc]\n"
     "      compile a behavior into a shared library for run --behaviors\n"
     "  up [--in-process] [--scenario NAME] [--seconds S] [--seed N] [--lockstep] [--log FILE] [--url URL] [--pushes]\n"
@@ -44,8 +46,11 @@ const char* kUsage =
     "  sim | plan | control [--url URL] ...\n"
     "      one process of the system: the robot (1 kHz physics), the MPC planner, the 1 kHz controller\n"
     "  bench plan [--threads N] [--knots K] [--horizon H] [--fd-stride N] [--substep S] [--sweeps N]\n"
-    "             [--ls-batch N] [--no-predict] [--no-plan-ahead] [--passes N] [--json] [--model FILE]\n"
+    "             [--ls-batch N] [--no-predict] [--no-plan-ahead] [--planning-contacts mujoco|smooth]\n"
+    "             [--passes N] [--json] [--model FILE]\n"
     "      planner timing on the standing humanoid\n"
+    "  bench fidelity [SCENARIO] [--seconds S] [--seed N] [--step H] [--json]\n"
+    "      how far each planning contact model's open-loop prediction drifts from the simulated robot\n"
     "  help\n"
     "      this text\n"
     "\n"
@@ -76,6 +81,7 @@ int main(int argc, char** argv) {
     if (command == "check") return hmpc::CheckCommand(rest);
     if (command == "explain") return hmpc::ExplainCommand(rest);
     if (command == "compile") return hmpc::CompileCommand(rest);
+    if (command == "model") return hmpc::ModelCommand(rest);
     if (command == "sim") return hmpc::SimCommand(rest);
     if (command == "plan") return hmpc::PlanCommand(rest);
     if (command == "control") return hmpc::ControlCommand(rest);

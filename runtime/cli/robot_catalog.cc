@@ -30,6 +30,26 @@ const std::vector<RobotDescription>& BuiltinRobotDescriptions() { return TheCata
 
 const std::string& BuiltinRobotErrors() { return TheCatalog().errors; }
 
+std::optional<RobotDescription> FindRobot(const std::string& name, std::string* error) {
+  const bool file = name.find('/') != std::string::npos || name.size() > 5 &&
+                    (name.compare(name.size() - 5, 5, ".yaml") == 0 || name.compare(name.size() - 4, 4, ".yml") == 0);
+  if (file) {
+    compiler::Diagnostics diagnostics;
+    RobotDescription r;
+    if (compiler::LoadRobotDescriptionFile(name, &diagnostics, &r)) return r;
+    *error = diagnostics.FormatText();
+    while (!error->empty() && error->back() == '\n') error->pop_back();
+    return std::nullopt;
+  }
+  std::string names;
+  for (const RobotDescription& r : BuiltinRobotDescriptions()) {
+    if (r.name == name) return r;
+    names += (names.empty() ? "" : ", ") + r.name;
+  }
+  *error = "unknown robot '" + name + "' (valid: " + names + ", or a description file FILE.yaml)";
+  return std::nullopt;
+}
+
 const RobotDescription* FindRobotDescription(const std::string& model) {
   for (const RobotDescription& r : BuiltinRobotDescriptions()) {
     if (r.model == model) return &r;

@@ -26,6 +26,11 @@ const std::vector<RobotFile>& BuiltinRobotFiles();
 const std::vector<RobotDescription>& BuiltinRobotDescriptions();
 const std::string& BuiltinRobotErrors();
 
+/// The built-in description named `name` (its file's stem), or, when `name` ends in .yaml or .yml or holds a
+/// '/', the description in that file, checked. Empty, with the reason (for a file, every error with its place;
+/// for a name, the valid names) in `error`.
+std::optional<RobotDescription> FindRobot(const std::string& name, std::string* error);
+
 /// The description of the robot model `model` (a behavior library's robot_model), or null.
 const RobotDescription* FindRobotDescription(const std::string& model);
 

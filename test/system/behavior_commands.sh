@@ -46,6 +46,12 @@ expect 2 "run: --knots expects an integer in \[3, 200\], got '1'" -- "$hmpc" run
 expect 2 "bench: --knots expects an integer in \[3, 200\], got '1'" -- "$hmpc" bench plan --knots 1
 expect 2 "bench: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --no-plan-ahead, --planning-contacts, --passes" -- \
   "$hmpc" bench plan --sweep 2
+# hmpc model: the robot's planning description, checked.
+expect 0 "smooth contacts: 19 geoms, 35 contact spheres" -- "$hmpc" model
+expect 2 "model: unknown robot 'nope' \(valid: humanoid, or a description file FILE.yaml\)" -- "$hmpc" model nope
+printf 'model: humanoid/humanoid.xml\nsmooth_contacts: {geoms: [right_hnd]}\n' > "$work/robot.yaml"
+expect 1 "robot.yaml:2:27: error: geoms: the model has no geom 'right_hnd' \(did you mean 'right_hand'\?\)" -- \
+  "$hmpc" model "$work/robot.yaml"
 expect 2 "--planning-contacts: unknown 'soft' \(valid: mujoco, smooth\)" -- "$hmpc" run stand --planning-contacts soft
 expect 0 "planning contacts smooth" -- "$hmpc" run stand --planning-contacts smooth --seconds 0.2
 expect 2 "up: --sweeps expects an integer in \[1, 20\], got '0'" -- "$hmpc" up --sweeps 0
