@@ -1,11 +1,50 @@
 #include "runtime/model/planning_dynamics.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "runtime/model/smooth_contact.h"
 
 namespace hmpc {
 namespace {
+
+// In-place LU factorization with partial pivoting of the n x n row-major W (the implicit step's matrix, not
+// symmetric: friction couples the tangential force to the normal one); pivot[i] is the row swapped into row i.
+void LuFactor(mjtNum* W, int n, int* pivot) {
+  for (int k = 0; k < n; k++) {
+    int best = k;
+    for (int i = k + 1; i < n; i++) {
+      if (std::fabs(W[i * n + k]) > std::fabs(W[best * n + k])) best = i;
+    }
+    pivot[k] = best;
+    if (best != k) {
+      for (int j = 0; j < n; j++) std::swap(W[k * n + j], W[best * n + j]);
+    }
+    // M plus a positive semi-definite damping part is never singular; the floor only guards against NaN.
+    const mjtNum diagonal = std::fabs(W[k * n + k]) > mjMINVAL ? W[k * n + k] : mjMINVAL;
+    for (int i = k + 1; i < n; i++) {
+      const mjtNum factor = W[i * n + k] / diagonal;
+      W[i * n + k] = factor;
+      for (int j = k + 1; j < n; j++) W[i * n + j] -= factor * W[k * n + j];
+    }
+  }
+}
+
+// Solves LU x = b in place (x holds b on entry).
+void LuSolve(const mjtNum* LU, const int* pivot, int n, mjtNum* x) {
+  for (int k = 0; k < n; k++) {
+    if (pivot[k] != k) std::swap(x[k], x[pivot[k]]);
+  }
+  for (int i = 1; i < n; i++) {
+    for (int j = 0; j < i; j++) x[i] -= LU[i * n + j] * x[j];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    for (int j = i + 1; j < n; j++) x[i] -= LU[i * n + j] * x[j];
+    const mjtNum diagonal = std::fabs(LU[i * n + i]) > mjMINVAL ? LU[i * n + i] : mjMINVAL;
+    x[i] /= diagonal;
+  }
+}
 
 // Where the Jacobians' columns and rows of one perturbation go.
 struct Outputs {
@@ -23,7 +62,8 @@ struct Scratch {
   mjtNum *plus_qpos, *plus_qvel, *plus_sensor;    // a perturbed step (the + side)
   mjtNum *minus_qpos, *minus_qvel, *minus_sensor;  // the - side (centered differences)
   mjtNum *dq;                          // tangent difference of two positions
-  mjtNum *W;                           // the nominal's implicit-step matrix, factored
+  mjtNum *W;                           // the nominal's implicit-step matrix, factored (LU)
+  int *pivot;                          // its row exchanges
   mjtNum *dv;                          // the nominal's velocity change
   mjtNum *residual;                    // a perturbed state's implicit-step residual
   double time;
@@ -55,7 +95,7 @@ void PerturbedStep(const mjModel* m, mjData* d, const Scratch& s, int skip, mjtN
   mj_mulM(m, d, s.residual, s.dv);
   for (int k = 0; k < nv; k++) s.residual[k] = h * d->qfrc_smooth[k] - s.residual[k] - h * m->dof_damping[k] * s.dv[k];
   AddSmoothContactNewtonResidual(m, d, h, s.dv, s.residual);
-  mju_cholSolve(s.residual, s.W, s.residual, nv);
+  LuSolve(s.W, s.pivot, nv, s.residual);
   for (int k = 0; k < nv; k++) qvel[k] = d->qvel[k] + s.dv[k] + s.residual[k];
   mju_copy(qpos, d->qpos, m->nq);
   mj_integratePos(m, qpos, qvel, h);
@@ -108,6 +148,7 @@ void SmoothTransitionDerivatives(const mjModel* m, mjData* d, double eps, bool c
   s.minus_sensor = mj_stackAlloc(d, ns);
   s.dq = mj_stackAlloc(d, nv);
   s.W = mj_stackAlloc(d, nv * nv);
+  s.pivot = reinterpret_cast<int*>(mj_stackAlloc(d, nv));
   s.dv = mj_stackAlloc(d, nv);
   s.residual = mj_stackAlloc(d, nv);
   mju_copy(s.qpos, d->qpos, nq);
@@ -119,8 +160,9 @@ void SmoothTransitionDerivatives(const mjModel* m, mjData* d, double eps, bool c
   mj_forward(m, d);
   mju_copy(s.sensor, d->sensordata, ns);
   ImplicitSystem(m, d, s.W, s.residual);
-  mju_cholFactor(s.W, nv, mjMINVAL);
-  mju_cholSolve(s.dv, s.W, s.residual, nv);
+  LuFactor(s.W, nv, s.pivot);
+  mju_copy(s.dv, s.residual, nv);
+  LuSolve(s.W, s.pivot, nv, s.dv);
   for (int k = 0; k < nv; k++) s.next_qvel[k] = s.qvel[k] + s.dv[k];
   mju_copy(s.next_qpos, s.qpos, nq);
   mj_integratePos(m, s.next_qpos, s.next_qvel, m->opt.timestep);
@@ -191,7 +233,8 @@ void SmoothTransitionDerivatives(const mjModel* m, mjData* d, double eps, bool c
     for (int i = 0; i < nu; i++) {
       const double gain = m->actuator_gainprm[i * mjNGAIN];
       for (int k = 0; k < nv; k++) s.residual[k] = h * gain * d->actuator_moment[i * nv + k];
-      mju_cholSolve(s.dq, s.W, s.residual, nv);
+      mju_copy(s.dq, s.residual, nv);
+      LuSolve(s.W, s.pivot, nv, s.dq);
       for (int r = 0; r < nv; r++) {
         out.B[r * nu + i] = h * s.dq[r];
         out.B[(nv + r) * nu + i] = s.dq[r];
@@ -210,11 +253,11 @@ void SmoothImplicitEuler(const mjModel* m, mjData* d) {
   mjMARKSTACK;
   mjtNum* W = mj_stackAlloc(d, nv * nv);
   mjtNum* rhs = mj_stackAlloc(d, nv);
-  mjtNum* dv = mj_stackAlloc(d, nv);
+  int* pivot = reinterpret_cast<int*>(mj_stackAlloc(d, nv));
   ImplicitSystem(m, d, W, rhs);
-  mju_cholFactor(W, nv, mjMINVAL);
-  mju_cholSolve(dv, W, rhs, nv);
-  mju_addTo(d->qvel, dv, nv);
+  LuFactor(W, nv, pivot);
+  LuSolve(W, pivot, nv, rhs);
+  mju_addTo(d->qvel, rhs, nv);
   mj_integratePos(m, d->qpos, d->qvel, m->opt.timestep);
   d->time += m->opt.timestep;
   mjFREESTACK;

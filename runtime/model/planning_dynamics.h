@@ -22,7 +22,7 @@ void IntegrateAfterForward(const mjModel* m, mjData* d);
 
 /// The linearly implicit Euler step of a smooth-contact model after mj_forward: with f = M qacc (every force
 /// of the forward pass), D and K the velocity and position Jacobians of the contact, friction, joint-limit and
-/// joint-damping forces (their symmetric, dissipative part),
+/// joint-damping forces,
 ///
 ///   (M - h D - h^2 K) dv = h (f + h K v),    qvel += dv,    qpos = qpos (+) h qvel
 ///

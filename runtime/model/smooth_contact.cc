@@ -172,6 +172,25 @@ struct SphereContact {
   double normal_position_slope = 0;  // -dn/dz >= 0 (the spring's stiffness at this depth)
   double normal_velocity_slope = 0;  // -dn/dv_z >= 0
   double friction_slope[3] = {0, 0, 0};  // -df_t/dv_t >= 0 (symmetric 2 x 2: xx, xy, yy)
+  double friction_direction[2] = {0, 0};  // mu v_t / rho: f_t = -n friction_direction
+
+  // The sphere's part of the implicit step: P = -(h dF/dv + h^2 dF/dp) (3 x 3) and kv = h^2 (dF/dp) v.
+  void ImplicitWeights(double h, double P[3][3], double kv[3]) const {
+    const double normal = h * normal_velocity_slope + h * h * normal_position_slope;
+    P[0][0] = h * friction_slope[0];
+    P[0][1] = h * friction_slope[1];
+    P[0][2] = -friction_direction[0] * normal;
+    P[1][0] = h * friction_slope[1];
+    P[1][1] = h * friction_slope[2];
+    P[1][2] = -friction_direction[1] * normal;
+    P[2][0] = 0;
+    P[2][1] = 0;
+    P[2][2] = normal;
+    const double z = h * h * normal_position_slope * v[2];
+    kv[0] = friction_direction[0] * z;
+    kv[1] = friction_direction[1] * z;
+    kv[2] = -z;
+  }
 };
 
 // Evaluates sphere `sphere` (its packed values) at d's positions and velocities; jacp (3 x nv) receives the
@@ -204,8 +223,10 @@ SphereContact EvaluateSphere(const mjModel* m, const mjData* d, const SmoothCont
   c.normal_velocity_slope = spring * floor_slope * p.dissipation;
   const double rho = std::sqrt(c.v[0] * c.v[0] + c.v[1] * c.v[1] + p.slip_speed * p.slip_speed);
   const double mu_n = p.friction * normal;
-  c.force[0] = -mu_n * c.v[0] / rho;
-  c.force[1] = -mu_n * c.v[1] / rho;
+  c.friction_direction[0] = p.friction * c.v[0] / rho;
+  c.friction_direction[1] = p.friction * c.v[1] / rho;
+  c.force[0] = -normal * c.friction_direction[0];
+  c.force[1] = -normal * c.friction_direction[1];
   c.force[2] = normal;
   // -d f_t / d v_t = mu n (I / rho - v_t v_t' / rho^3)
   const double rho3 = rho * rho * rho;
@@ -302,10 +323,8 @@ void AddSmoothContactImplicitTerms(const mjModel* m, mjData* d, double h, double
   VisitContacts(
       m, d,
       [&](const SphereContact& c, const mjtNum* jacp) {
-        // P = -(h D + h^2 K) = h (friction slope, normal velocity slope) + h^2 (normal position slope), PSD.
-        const double g[3][3] = {{h * c.friction_slope[0], h * c.friction_slope[1], 0},
-                                {h * c.friction_slope[1], h * c.friction_slope[2], 0},
-                                {0, 0, h * c.normal_velocity_slope + h * h * c.normal_position_slope}};
+        double g[3][3], kv[3];
+        c.ImplicitWeights(h, g, kv);
         int n = 0;
         for (int k = 0; k < nv; k++) {
           if (jacp[k] != 0 || jacp[nv + k] != 0 || jacp[2 * nv + k] != 0) dofs[n++] = k;
@@ -323,8 +342,7 @@ void AddSmoothContactImplicitTerms(const mjModel* m, mjData* d, double h, double
             W[row * nv + col] += jacp[row] * gj[col] + jacp[nv + row] * gj[nv + col] +
                                  jacp[2 * nv + row] * gj[2 * nv + col];
           }
-          // h^2 K v = -h^2 J' (normal position slope) v_z e_z
-          rhs[row] -= h * h * c.normal_position_slope * c.v[2] * jacp[2 * nv + row];
+          rhs[row] += jacp[row] * kv[0] + jacp[nv + row] * kv[1] + jacp[2 * nv + row] * kv[2];
         }
       },
       [&](int dof, double qdot, const LimitTorque& t) {
@@ -339,13 +357,11 @@ void AddSmoothContactNewtonResidual(const mjModel* m, mjData* d, double h, const
   VisitContacts(
       m, d,
       [&](const SphereContact& c, const mjtNum* jacp) {
-        // out += J' (h^2 K_p v_p - G J dv0), G as in AddSmoothContactImplicitTerms.
-        double w[3];
+        // out += J' (kv - P J dv0)
+        double g[3][3], kv[3], w[3], a[3];
+        c.ImplicitWeights(h, g, kv);
         for (int k = 0; k < 3; k++) w[k] = mju_dot(jacp + k * nv, dv0, nv);
-        const double a[3] = {-h * (c.friction_slope[0] * w[0] + c.friction_slope[1] * w[1]),
-                             -h * (c.friction_slope[1] * w[0] + c.friction_slope[2] * w[1]),
-                             -(h * c.normal_velocity_slope + h * h * c.normal_position_slope) * w[2] -
-                                 h * h * c.normal_position_slope * c.v[2]};
+        for (int r = 0; r < 3; r++) a[r] = kv[r] - g[r][0] * w[0] - g[r][1] * w[1] - g[r][2] * w[2];
         for (int k = 0; k < 3; k++) mju_addToScl(out, jacp + k * nv, a[k], nv);
       },
       [&](int dof, double qdot, const LimitTorque& t) {

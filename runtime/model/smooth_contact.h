@@ -86,7 +86,7 @@ std::vector<ContactSphere> CarriedContactSpheres(const mjModel* m, SmoothContact
 int AddSmoothContactForces(const mjModel* m, mjData* d, double* qfrc);
 
 /// The implicit step's terms (runtime/model/planning_dynamics.h): adds P = -(h D + h^2 K) to W (nv x nv,
-/// row-major) and h^2 K v to rhs (nv), D and K the symmetric, dissipative part of the velocity and position
+/// row-major) and h^2 K v to rhs (nv), D and K the velocity and position
 /// Jacobians of the smooth contact and joint-limit forces at d's state. Does nothing for a model without
 /// smooth contacts.
 void AddSmoothContactImplicitTerms(const mjModel* m, mjData* d, double h, double* W, double* rhs);

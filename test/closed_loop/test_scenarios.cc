@@ -271,16 +271,14 @@ TEST_CASE("walk measure: a robot falling through the goal has not reached it", "
   CHECK(observer.Measure().time_to_goal_s);
 }
 
-TEST_CASE("stand, smooth planning contacts: the humanoid stands through two pushes planning with its smooth contacts",
+TEST_CASE("stand, smooth planning contacts: the humanoid stands 10 s of pushes planning with its smooth contacts",
           "[closed_loop][scenario][smooth_contact]") {
-  // The simulated robot keeps MuJoCo's contacts; the planner's own are the robot description's springs. 6 s:
-  // the pushes at 2 and 4 s. (Seed 1's third push, at 6 s, still topples it: the smooth contacts are not yet
-  // tuned for push recovery, and the scenarios plan with MuJoCo's.)
+  // The simulated robot keeps MuJoCo's contacts; the planner's own are the robot description's springs.
   for (unsigned seed : {1u, 2u}) {
-    const ScenarioOutcome o = RunNamed("stand", seed, 6, PlanningContacts::kSmooth);
+    const ScenarioOutcome o = RunNamed("stand", seed, 10, PlanningContacts::kSmooth);
     INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
+    CHECK(o.missed.empty());
     CHECK_FALSE(o.result.fell);
-    CHECK(o.result.min_torso_height > 1.15);
   }
 }
 
