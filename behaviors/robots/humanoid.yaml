@@ -21,4 +21,7 @@ smooth_contacts:
   # modes the same way.
   slip_speed: 0.1
   ground_height: 0.016
-  joint_limits: {stiffness: 100, dissipation: 1, smoothing: 0.02}
+  # The straight knee rests on its limit when standing: a softer limit gives under the body's weight, and the
+  # plan's torso sags (hmpc bench fidelity: torso after 0.5 s 8 cm off the robot's at 100 N m/rad, 4.5 cm at
+  # 1000; MuJoCo's contacts 3 cm).
+  joint_limits: {stiffness: 1000, dissipation: 1, smoothing: 0.02}

@@ -105,7 +105,7 @@ int BenchCommand(const std::vector<std::string>& args) {
     return 1;
   }
   if (!ResolvePlanningContacts(*behaviors.library, planner_flags.planning_contacts(), &options.planning_model,
-                               &error)) {
+                               &error, planner_flags.robot_description())) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
   }

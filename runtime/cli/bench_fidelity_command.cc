@@ -6,6 +6,7 @@
 
 #include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
+#include "runtime/cli/planner_flags.h"
 #include "runtime/cli/robot_catalog.h"
 #include "runtime/cli/scenario_catalog.h"
 #include "runtime/cli/usage_error.h"
@@ -24,8 +25,10 @@ int BenchFidelityCommand(const std::vector<std::string>& args) {
   request.pushes = std::vector<Push>();  // a push is no prediction error: none
   FidelityOptions fidelity;
   bool json = false, named = false;
+  PlannerFlagValues planner_flags;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
+    if (planner_flags.Parse(a, cursor)) continue;
     if (a == "--seconds") {
       request.seconds = cursor.Number(a, 1, 1e4);
     } else if (a == "--seed") {
@@ -38,9 +41,12 @@ int BenchFidelityCommand(const std::vector<std::string>& args) {
       scenario_name = a;
       named = true;
     } else {
-      cursor.Unknown(a, {"SCENARIO", "--seconds", "--seed", "--step", "--json"});
+      std::vector<std::string> valid = {"SCENARIO", "--seconds", "--seed", "--step", "--json"};
+      valid.insert(valid.end(), PlannerFlags().begin(), PlannerFlags().end());
+      cursor.Unknown(a, valid);
     }
   }
+  request.planner = planner_flags.settings();
   std::string error;
   const std::optional<Scenario> scenario = FindScenario(scenario_name, &error);
   if (!scenario) throw UsageError("bench fidelity: " + error);
@@ -50,8 +56,11 @@ int BenchFidelityCommand(const std::vector<std::string>& args) {
     return 1;
   }
   const BehaviorLibrary& library = *behaviors.library;
-  // The run plans with the robot's default contacts; both models then predict from its states.
-  if (!ResolvePlanningContacts(library, std::nullopt, &request.planning_model, &error)) {
+  // The run plans with the contacts the flags name (the robot's default); both models then predict from its
+  // states, the smooth one as the description (--robot-description) declares it.
+  const std::string& description = planner_flags.robot_description();
+  if (!ResolvePlanningContacts(library, planner_flags.planning_contacts(), &request.planning_model, &error,
+                               description)) {
     std::fprintf(stderr, "hmpc bench fidelity: error: %s\n", error.c_str());
     return 1;
   }
@@ -69,7 +78,7 @@ int BenchFidelityCommand(const std::vector<std::string>& args) {
   int windows = 0;
   for (PlanningContacts contacts : {PlanningContacts::kMujoco, PlanningContacts::kSmooth}) {
     PlanningModelOptions options = request.planning_model;
-    if (!ResolvePlanningContacts(library, contacts, &options, &error)) {
+    if (!ResolvePlanningContacts(library, contacts, &options, &error, description)) {
       std::fprintf(stderr, "hmpc bench fidelity: error: %s\n", error.c_str());
       return 1;
     }

@@ -46,6 +46,8 @@ bool PlannerFlagValues::Parse(const std::string& flag, ArgumentCursor& cursor) {
       throw UsageError("--planning-contacts: unknown '" + name + "' (valid: mujoco, smooth)");
     }
     planning_contacts_ = contacts;
+  } else if (flag == "--robot-description") {
+    robot_description_ = cursor.Value(flag);
   } else {
     return false;
   }
@@ -70,13 +72,15 @@ std::vector<std::string> PlannerFlagValues::ToArguments() const {
   if (p.predict_transitions == false) out.push_back("--no-predict");
   if (p.plan_ahead == false) out.push_back("--no-plan-ahead");
   if (planning_contacts_) out.insert(out.end(), {"--planning-contacts", PlanningContactsName(*planning_contacts_)});
+  if (!robot_description_.empty()) out.insert(out.end(), {"--robot-description", robot_description_});
   return out;
 }
 
 const std::vector<std::string>& PlannerFlags() {
   static const std::vector<std::string> flags = {"--threads", "--knots",  "--horizon",  "--fd-stride",
                                                  "--substep", "--sweeps", "--ls-batch", "--no-predict",
-                                                 "--no-plan-ahead", "--planning-contacts"};
+                                                 "--no-plan-ahead", "--planning-contacts",
+                                                 "--robot-description"};
   return flags;
 }
 

@@ -25,6 +25,8 @@ class PlannerFlagValues {
   const PlannerSettings& settings() const { return settings_; }
   /// The planning contacts `--planning-contacts mujoco|smooth` named, if it was given.
   std::optional<PlanningContacts> planning_contacts() const { return planning_contacts_; }
+  /// The robot description file `--robot-description FILE.yaml` named (empty: the built-in one).
+  const std::string& robot_description() const { return robot_description_; }
   /// Sets the named settings in `options`, leaving the others as they are.
   void ApplyTo(IlqgOptions* options) const { settings_.ApplyTo(options); }
 
@@ -34,6 +36,7 @@ class PlannerFlagValues {
  private:
   PlannerSettings settings_;
   std::optional<PlanningContacts> planning_contacts_;
+  std::string robot_description_;
 };
 
 /// The settings the tuning flags set beyond threads and knots, as commands print them: "substep 0.01 s, fd stride
@@ -46,7 +49,7 @@ std::string DescribeTuning(const IlqgOptions& options);
 std::string DescribeCostSubsteps(const IlqgPlanner& planner, const BehaviorLibrary& library);
 
 /// The flags PlannerFlagValues takes: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps,
-/// --ls-batch, --no-predict, --no-plan-ahead, --planning-contacts.
+/// --ls-batch, --no-predict, --no-plan-ahead, --planning-contacts, --robot-description.
 const std::vector<std::string>& PlannerFlags();
 
 }  // namespace hmpc

@@ -58,8 +58,20 @@ const RobotDescription* FindRobotDescription(const std::string& model) {
 }
 
 bool ResolvePlanningContacts(const BehaviorLibrary& library, std::optional<PlanningContacts> choice,
-                             PlanningModelOptions* options, std::string* error) {
-  const RobotDescription* robot = FindRobotDescription(library.robot_model);
+                             PlanningModelOptions* options, std::string* error, const std::string& description_file) {
+  std::optional<RobotDescription> from_file;
+  if (!description_file.empty()) {
+    // A path, even without a folder: the flag names a file.
+    from_file = FindRobot(description_file.find('/') == std::string::npos ? "./" + description_file : description_file,
+                          error);
+    if (!from_file) return false;
+    if (from_file->model != library.robot_model) {
+      *error = description_file + " describes '" + from_file->model + "', not the behaviors' robot '" +
+               library.robot_model + "'";
+      return false;
+    }
+  }
+  const RobotDescription* robot = from_file ? &*from_file : FindRobotDescription(library.robot_model);
   options->contacts = choice ? *choice : robot ? robot->contacts : PlanningContacts::kMujoco;
   if (options->contacts != PlanningContacts::kSmooth) return true;
   if (!robot || robot->smooth.geoms.empty()) {

@@ -35,9 +35,12 @@ std::optional<RobotDescription> FindRobot(const std::string& name, std::string* 
 const RobotDescription* FindRobotDescription(const std::string& model);
 
 /// Sets options->contacts and options->smooth for a run of `library`: `choice` when given, else the robot's
-/// default (MuJoCo contacts for a robot without a description). False and why when smooth contacts are asked
-/// for a robot whose description declares none.
+/// default (MuJoCo contacts for a robot without a description). The description is the built-in one of the
+/// library's robot, or the file `description_file` when not empty (`--robot-description`; it must describe
+/// the library's robot). False and why when the file does not check, or smooth contacts are asked for a robot
+/// whose description declares none.
 bool ResolvePlanningContacts(const BehaviorLibrary& library, std::optional<PlanningContacts> choice,
-                             PlanningModelOptions* options, std::string* error);
+                             PlanningModelOptions* options, std::string* error,
+                             const std::string& description_file = "");
 
 }  // namespace hmpc

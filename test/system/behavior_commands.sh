@@ -44,7 +44,7 @@ expect 0 '"pushes":\[\{"force_n":50,"time_s":0.1,' -- "$hmpc" run stand --push 5
 # them on to plan.
 expect 2 "run: --knots expects an integer in \[3, 200\], got '1'" -- "$hmpc" run stand --knots 1
 expect 2 "bench: --knots expects an integer in \[3, 200\], got '1'" -- "$hmpc" bench plan --knots 1
-expect 2 "bench: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --no-plan-ahead, --planning-contacts, --passes" -- \
+expect 2 "bench: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --no-plan-ahead, --planning-contacts, --robot-description, --passes" -- \
   "$hmpc" bench plan --sweep 2
 # hmpc model: the robot's planning description, checked.
 expect 0 "smooth contacts: 19 geoms, 35 contact spheres" -- "$hmpc" model
@@ -55,7 +55,7 @@ expect 1 "robot.yaml:2:27: error: geoms: the model has no geom 'right_hnd' \(did
 expect 2 "--planning-contacts: unknown 'soft' \(valid: mujoco, smooth\)" -- "$hmpc" run stand --planning-contacts soft
 expect 0 "planning contacts smooth" -- "$hmpc" run stand --planning-contacts smooth --seconds 0.2
 expect 2 "up: --sweeps expects an integer in \[1, 20\], got '0'" -- "$hmpc" up --sweeps 0
-expect 2 "plan: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --no-plan-ahead, --planning-contacts, --url" -- \
+expect 2 "plan: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --no-plan-ahead, --planning-contacts, --robot-description, --url" -- \
   "$hmpc" plan --sweep 2
 expect 0 "hmpc plan: behaviors humanoid .*scenario shuffle, 2 threads, 16 knots over 0.5 s, substep 0.01 s, fd stride 1, sweeps 2, line-search batch 0, prediction on" -- \
   "$hmpc" up --in-process --lockstep --seconds 0.1 --scenario shuffle --sweeps 2
