@@ -71,11 +71,17 @@ int BenchCommand(const std::vector<std::string>& args) {
   ClosedLoopSystemOptions options;
   bool json = false;
   int passes = 5;
+  std::string scenario;
+  double seconds = 3;
   PlannerFlagValues planner_flags;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (planner_flags.Parse(a, cursor)) continue;
-    if (a == "--passes") {
+    if (a == "--scenario") {
+      scenario = cursor.Value(a);
+    } else if (a == "--seconds") {
+      seconds = cursor.Number(a, 0.5, 1e4);
+    } else if (a == "--passes") {
       passes = cursor.Integer(a, 1, 1000);
     } else if (a == "--json") {
       json = true;
@@ -83,10 +89,11 @@ int BenchCommand(const std::vector<std::string>& args) {
       options.robot_model = cursor.Value(a);
     } else {
       std::vector<std::string> valid = PlannerFlags();
-      valid.insert(valid.end(), {"--passes", "--json", "--model"});
+      valid.insert(valid.end(), {"--passes", "--json", "--model", "--scenario", "--seconds"});
       cursor.Unknown(a, valid);
     }
   }
+  if (!scenario.empty()) return BenchScenarioCommand(scenario, planner_flags, seconds, json);
   planner_flags.ApplyTo(&options.planner);
 
   std::string error;

@@ -12,6 +12,9 @@ int RunCommand(const std::vector<std::string>& args);
 int BenchCommand(const std::vector<std::string>& args);
 /// `hmpc bench fidelity [SCENARIO] ...`: the planning contact models' open-loop predictions against the robot.
 int BenchFidelityCommand(const std::vector<std::string>& args);
+class PlannerFlagValues;
+/// `hmpc bench plan --scenario NAME [--seconds S]`: every iteration of a lockstep run of the scenario, timed.
+int BenchScenarioCommand(const std::string& name, const PlannerFlagValues& flags, double seconds, bool json);
 /// `hmpc check FILE...`: validate behavior specs and test-compile their generated code.
 int CheckCommand(const std::vector<std::string>& args);
 /// `hmpc explain FILE [COST]`: the flattened cost.

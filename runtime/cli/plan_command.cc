@@ -159,7 +159,8 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopTo
   request.start_cost = start_cost;
   request.robot_model = robot_model;
   request.with_robot = false;
-  if (!ResolvePlanningContacts(library, planner_flags.planning_contacts(), &request.planning_model, &error,
+  if (!ResolvePlanningContacts(library, planner_flags.settings().Over(scenario->planning).planning_contacts,
+                               &request.planning_model, &error,
                                planner_flags.robot_description())) {
     std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
     return 1;

@@ -45,7 +45,7 @@ bool PlannerFlagValues::Parse(const std::string& flag, ArgumentCursor& cursor) {
     if (!PlanningContactsFromName(name, &contacts)) {
       throw UsageError("--planning-contacts: unknown '" + name + "' (valid: mujoco, smooth)");
     }
-    planning_contacts_ = contacts;
+    settings_.planning_contacts = contacts;
   } else if (flag == "--robot-description") {
     robot_description_ = cursor.Value(flag);
   } else {
@@ -71,7 +71,7 @@ std::vector<std::string> PlannerFlagValues::ToArguments() const {
   if (p.line_search_batch) out.insert(out.end(), {"--ls-batch", std::to_string(*p.line_search_batch)});
   if (p.predict_transitions == false) out.push_back("--no-predict");
   if (p.plan_ahead == false) out.push_back("--no-plan-ahead");
-  if (planning_contacts_) out.insert(out.end(), {"--planning-contacts", PlanningContactsName(*planning_contacts_)});
+  if (p.planning_contacts) out.insert(out.end(), {"--planning-contacts", PlanningContactsName(*p.planning_contacts)});
   if (!robot_description_.empty()) out.insert(out.end(), {"--robot-description", robot_description_});
   return out;
 }

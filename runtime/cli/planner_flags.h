@@ -23,8 +23,8 @@ class PlannerFlagValues {
 
   /// The named settings (the others unset).
   const PlannerSettings& settings() const { return settings_; }
-  /// The planning contacts `--planning-contacts mujoco|smooth` named, if it was given.
-  std::optional<PlanningContacts> planning_contacts() const { return planning_contacts_; }
+  /// The planning contacts `--planning-contacts mujoco|smooth` named, if it was given (also in settings()).
+  std::optional<PlanningContacts> planning_contacts() const { return settings_.planning_contacts; }
   /// The robot description file `--robot-description FILE.yaml` named (empty: the built-in one).
   const std::string& robot_description() const { return robot_description_; }
   /// Sets the named settings in `options`, leaving the others as they are.
@@ -35,7 +35,6 @@ class PlannerFlagValues {
 
  private:
   PlannerSettings settings_;
-  std::optional<PlanningContacts> planning_contacts_;
   std::string robot_description_;
 };
 

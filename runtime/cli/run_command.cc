@@ -184,7 +184,8 @@ int RunCommand(const std::vector<std::string>& args) {
   }
   // The scenario's operator input (with --behaviors, what the library lacks is rejected and reported), then
   // the command line's.
-  if (!ResolvePlanningContacts(library, planner_flags.planning_contacts(), &request.planning_model, &error,
+  if (!ResolvePlanningContacts(library, planner_flags.settings().Over(setup->planning).planning_contacts,
+                               &request.planning_model, &error,
                                planner_flags.robot_description())) {
     std::fprintf(stderr, "hmpc run: error: %s\n", error.c_str());
     return 1;

@@ -42,7 +42,8 @@ ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds,
   request.seed = seed;
   request.seconds = seconds;
   std::string error;
-  REQUIRE(ResolvePlanningContacts(library, contacts, &request.planning_model, &error));
+  REQUIRE(ResolvePlanningContacts(library, contacts ? contacts : scenario.planning.planning_contacts,
+                                  &request.planning_model, &error));
   std::unique_ptr<Run> run = BuildRun(scenario, library, request, &error);
   INFO(error);
   REQUIRE(run);

@@ -44,7 +44,7 @@ expect 0 '"pushes":\[\{"force_n":50,"time_s":0.1,' -- "$hmpc" run stand --push 5
 # them on to plan.
 expect 2 "run: --knots expects an integer in \[3, 200\], got '1'" -- "$hmpc" run stand --knots 1
 expect 2 "bench: --knots expects an integer in \[3, 200\], got '1'" -- "$hmpc" bench plan --knots 1
-expect 2 "bench: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --no-plan-ahead, --planning-contacts, --robot-description, --passes" -- \
+expect 2 "bench: unknown argument '--sweep' \(valid: --threads, --knots, --horizon, --fd-stride, --substep, --sweeps, --ls-batch, --no-predict, --no-plan-ahead, --planning-contacts, --robot-description, --passes, --json, --model, --scenario" -- \
   "$hmpc" bench plan --sweep 2
 # hmpc model: the robot's planning description, checked.
 expect 0 "smooth contacts: 19 geoms, 35 contact spheres" -- "$hmpc" model

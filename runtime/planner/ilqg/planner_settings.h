@@ -6,6 +6,7 @@
 
 #include <optional>
 
+#include "runtime/model/smooth_contact.h"
 #include "runtime/planner/ilqg/ilqg_planner.h"
 
 namespace hmpc {
@@ -23,6 +24,10 @@ struct PlannerSettings {
   /// Lockstep runs only: the robot time one planning iteration takes (seconds). It models a planner that
   /// fast, not the machine's own; ClosedLoopOptions::lockstep_plan_time is the loop's default.
   std::optional<double> lockstep_iteration;
+  /// The planning model's contacts, from `--planning-contacts` (not an IlqgOptions field: the run builder's
+  /// callers resolve it against the robot's description, ResolvePlanningContacts). Scenario files do not set it
+  /// yet.
+  std::optional<PlanningContacts> planning_contacts;
 
   /// Sets the fields that are set in `options`, leaving the others as they are.
   void ApplyTo(IlqgOptions* options) const {
@@ -50,6 +55,7 @@ struct PlannerSettings {
     if (predict_transitions) out.predict_transitions = predict_transitions;
     if (plan_ahead) out.plan_ahead = plan_ahead;
     if (lockstep_iteration) out.lockstep_iteration = lockstep_iteration;
+    if (planning_contacts) out.planning_contacts = planning_contacts;
     return out;
   }
 };
