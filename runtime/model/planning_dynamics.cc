@@ -85,9 +85,12 @@ void Restore(const mjModel* m, mjData* d, const Scratch& s) {
 
 // The forward pass resumed after `skip` (mjSTAGE_NONE: all of it), then the implicit step as one Newton step
 // from the nominal's: dv = dv0 + W0^-1 (h f + h^2 K v - W dv0) at the perturbed state, exact to first order in
-// the perturbation without forming and factoring the perturbed W. Keeps the sensors and the next state.
-void PerturbedStep(const mjModel* m, mjData* d, const Scratch& s, int skip, mjtNum* qpos, mjtNum* qvel,
-                   mjtNum* sensor) {
+// the perturbation without forming and factoring the perturbed W. Keeps the sensors and the next state in the
+// + (side > 0) or - buffers of `s`.
+void PerturbedStep(const mjModel* m, mjData* d, const Scratch& s, int skip, int side) {
+  mjtNum* qpos = side > 0 ? s.plus_qpos : s.minus_qpos;
+  mjtNum* qvel = side > 0 ? s.plus_qvel : s.minus_qvel;
+  mjtNum* sensor = side > 0 ? s.plus_sensor : s.minus_sensor;
   const int nv = m->nv;
   const double h = m->opt.timestep;
   mj_forwardSkip(m, d, skip, 0);
@@ -175,11 +178,7 @@ void SmoothTransitionDerivatives(const mjModel* m, mjData* d, double eps, bool c
         s.dq[i] = side * eps;
         mju_copy(d->qpos, s.qpos, nq);
         mj_integratePos(m, d->qpos, s.dq, 1);
-        if (side > 0) {
-          PerturbedStep(m, d, s, mjSTAGE_NONE, s.plus_qpos, s.plus_qvel, s.plus_sensor);
-        } else {
-          PerturbedStep(m, d, s, mjSTAGE_NONE, s.minus_qpos, s.minus_qvel, s.minus_sensor);
-        }
+        PerturbedStep(m, d, s, mjSTAGE_NONE, side);
         Restore(m, d, s);
       }
       WriteColumn(m, s, centered, eps, i, ndx, out.A, out.C);
@@ -189,11 +188,7 @@ void SmoothTransitionDerivatives(const mjModel* m, mjData* d, double eps, bool c
     for (int i = 0; i < nv; i++) {
       for (int side = 1; side >= (centered ? -1 : 1); side -= 2) {
         d->qvel[i] = s.qvel[i] + side * eps;
-        if (side > 0) {
-          PerturbedStep(m, d, s, mjSTAGE_POS, s.plus_qpos, s.plus_qvel, s.plus_sensor);
-        } else {
-          PerturbedStep(m, d, s, mjSTAGE_POS, s.minus_qpos, s.minus_qvel, s.minus_sensor);
-        }
+        PerturbedStep(m, d, s, mjSTAGE_POS, side);
         Restore(m, d, s);
       }
       WriteColumn(m, s, centered, eps, nv + i, ndx, out.A, out.C);
@@ -213,13 +208,11 @@ void SmoothTransitionDerivatives(const mjModel* m, mjData* d, double eps, bool c
       const double step = at_top ? -eps : eps;
       for (int side = 1; side >= (two_sided ? -1 : 1); side -= 2) {
         d->ctrl[i] = s.ctrl[i] + side * step;
-        mjtNum* sensor = side > 0 ? s.plus_sensor : s.minus_sensor;
         if (closed_form || !out.B) {
           mj_forwardSkip(m, d, mjSTAGE_VEL, 0);
-          mju_copy(sensor, d->sensordata, ns);
+          mju_copy(side > 0 ? s.plus_sensor : s.minus_sensor, d->sensordata, ns);
         } else {
-          PerturbedStep(m, d, s, mjSTAGE_VEL, side > 0 ? s.plus_qpos : s.minus_qpos,
-                        side > 0 ? s.plus_qvel : s.minus_qvel, sensor);
+          PerturbedStep(m, d, s, mjSTAGE_VEL, side);
         }
         Restore(m, d, s);
       }
@@ -246,8 +239,6 @@ void SmoothTransitionDerivatives(const mjModel* m, mjData* d, double eps, bool c
 
 }  // namespace
 
-bool HasSmoothContacts(const mjModel* m) { return CarriesSmoothContacts(m); }
-
 void SmoothImplicitEuler(const mjModel* m, mjData* d) {
   const int nv = m->nv;
   mjMARKSTACK;
@@ -264,7 +255,7 @@ void SmoothImplicitEuler(const mjModel* m, mjData* d) {
 }
 
 void PlanningStep(const mjModel* m, mjData* d) {
-  if (!HasSmoothContacts(m)) {
+  if (!CarriesSmoothContacts(m)) {
     mj_step(m, d);
     return;
   }
@@ -276,7 +267,7 @@ void PlanningStep(const mjModel* m, mjData* d) {
 }
 
 void IntegrateAfterForward(const mjModel* m, mjData* d) {
-  if (HasSmoothContacts(m)) {
+  if (CarriesSmoothContacts(m)) {
     SmoothImplicitEuler(m, d);
     return;
   }
@@ -291,7 +282,7 @@ void IntegrateAfterForward(const mjModel* m, mjData* d) {
 
 void PlanningTransitionDerivatives(const mjModel* m, mjData* d, double eps, bool centered, double* A, double* B,
                                    double* C, double* D) {
-  if (!HasSmoothContacts(m)) {
+  if (!CarriesSmoothContacts(m)) {
     mjd_transitionFD(m, d, eps, centered, A, B, C, D);
     return;
   }

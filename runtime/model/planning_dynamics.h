@@ -10,9 +10,6 @@
 
 namespace hmpc {
 
-/// True when `m` carries smooth planning contacts.
-bool HasSmoothContacts(const mjModel* m);
-
 /// One step of the planning model (mj_step's checks, forward pass and integration), the integrator chosen
 /// by the contact model: mj_step for MuJoCo contacts, SmoothImplicitEuler for smooth ones.
 void PlanningStep(const mjModel* m, mjData* d);

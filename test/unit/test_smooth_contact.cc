@@ -273,7 +273,7 @@ TEST_CASE("planning contacts: MuJoCo's by default, smooth on request, refused fo
   CHECK_THAT(error, Catch::Contains("has no smooth planning contacts"));
   // A MuJoCo-contact planning model steps as mj_step does.
   UniqueModel m = test::LibraryPlanningModel(library);
-  CHECK_FALSE(HasSmoothContacts(m.get()));
+  CHECK_FALSE(CarriesSmoothContacts(m.get()));
   UniqueData a(mj_makeData(m.get())), b(mj_makeData(m.get()));
   Place(m.get(), Pose::kStanding, a.get());
   Place(m.get(), Pose::kStanding, b.get());
