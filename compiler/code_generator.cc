@@ -223,7 +223,11 @@ class ExpressionEmitter {
         return Array(3, v + "[3] + m->opt.gravity[0], " + v + "[4] + m->opt.gravity[1], " + v + "[5] + m->opt.gravity[2]");
       }
       case Op::kSubtreeCom: return Pointer("d->subtree_com + 3 * " + Id(e.object));
-      case Op::kSubtreeLinvel: return Pointer("d->subtree_linvel + 3 * " + Id(e.object));
+      case Op::kSubtreeLinvel: {
+        const std::string name = Declare(3);
+        Line("hmpc::generated::SubtreeLinvel(m, d, " + Id(e.object) + ", " + name + ");");
+        return name;
+      }
       case Op::kJointQpos: return Pointer("d->qpos + m->jnt_qposadr[" + Id(e.object) + "]");
       case Op::kJointQvel: return Pointer("d->qvel + m->jnt_dofadr[" + Id(e.object) + "]");
       case Op::kActuatorCtrl: return Pointer("d->ctrl + " + Id(e.object));
@@ -374,20 +378,16 @@ class Generator {
       out_ += "},  // " + c.name + "\n";
     }
     out_ += "};\n";
-    out_ += "// Whether a cost needs body accelerations (mj_rnePostConstraint) or subtree velocities (mj_subtreeVel).\n";
-    std::string acceleration, subtree;
+    out_ += "// Whether a cost needs body accelerations (mj_rnePostConstraint).\n";
+    std::string acceleration;
     for (const CompiledCost& c : b_.costs) {
-      bool acc = false, sub = false;
+      bool acc = false;
       for (size_t i = 0; i < b_.slots.size(); i++) {
-        if (!c.uses_slot[i]) continue;
-        acc = acc || UsesAcceleration(b_.slots[i].expression);
-        sub = sub || UsesSubtreeVelocity(b_.slots[i].expression);
+        if (c.uses_slot[i]) acc = acc || UsesAcceleration(b_.slots[i].expression);
       }
       acceleration += std::string(acceleration.empty() ? "" : ", ") + (acc ? "true" : "false");
-      subtree += std::string(subtree.empty() ? "" : ", ") + (sub ? "true" : "false");
     }
-    out_ += "constexpr bool kNeedsAcceleration[kCostCount] = {" + acceleration + "};\n";
-    out_ += "constexpr bool kNeedsSubtreeVelocity[kCostCount] = {" + subtree + "};\n\n";
+    out_ += "constexpr bool kNeedsAcceleration[kCostCount] = {" + acceleration + "};\n\n";
   }
 
   void Prologue(bool uses_parameters) {
@@ -403,7 +403,7 @@ class Generator {
     switch (e.op) {
       case Op::kConstant: case Op::kParameter: case Op::kQpos: case Op::kQvel: case Op::kCtrl: case Op::kAct:
       case Op::kTime: case Op::kTimeInCost: case Op::kGravity: case Op::kPos: case Op::kMat: case Op::kAxis:
-      case Op::kSubtreeCom: case Op::kSubtreeLinvel: case Op::kJointQpos: case Op::kJointQvel:
+      case Op::kSubtreeCom: case Op::kJointQpos: case Op::kJointQvel:
       case Op::kActuatorCtrl: case Op::kSensor: case Op::kSelect:
         return false;
       default:
@@ -441,8 +441,7 @@ class Generator {
     out_ += "  const int cost = context.cost_index;\n";
     out_ += "  if (cost < 0 || cost >= kCostCount) {\n    hmpc::generated::Zero(r, kResidualDim);\n    return;\n  }\n";
     Prologue(true);
-    out_ += "  if (kNeedsAcceleration[cost]) mj_rnePostConstraint(m, d);\n";
-    out_ += "  if (kNeedsSubtreeVelocity[cost]) mj_subtreeVel(m, d);\n";
+    out_ += "  if (kNeedsAcceleration[cost] && !context.accelerations_current) mj_rnePostConstraint(m, d);\n";
 
     std::vector<Shared> all;
     for (size_t i = 0; i < b_.slots.size(); i++) Collect(b_.slots[i].expression, static_cast<int>(i), &all);
@@ -504,8 +503,7 @@ class Generator {
         if (t.definition.condition_dim == 0) continue;
         out_ += "    case " + Int(t.definition.index) + ": {  // " + cost.name + " -> " + b_.costs[t.definition.to_cost].name +
                 ": " + OneLine(t.definition.condition) + "\n";
-        if (UsesAcceleration(t.condition)) out_ += "      mj_rnePostConstraint(m, d);\n";
-        if (UsesSubtreeVelocity(t.condition)) out_ += "      mj_subtreeVel(m, d);\n";
+        if (UsesAcceleration(t.condition)) out_ += "      if (!context.accelerations_current) mj_rnePostConstraint(m, d);\n";
         ExpressionEmitter emitter(object_names_, &counter_);
         emitter.Begin("      ");
         const std::string value = emitter.Emit(t.condition);
@@ -526,13 +524,9 @@ class Generator {
       for (const CompiledTransition& t : cost.transitions) {
         if (t.alterations.empty()) continue;
         out_ += "    case " + Int(t.definition.index) + ": {  // " + cost.name + " -> " + b_.costs[t.definition.to_cost].name + "\n";
-        bool acc = false, sub = false;
-        for (const CompiledAlteration& a : t.alterations) {
-          acc = acc || UsesAcceleration(a.value);
-          sub = sub || UsesSubtreeVelocity(a.value);
-        }
-        if (acc) out_ += "      mj_rnePostConstraint(m, d);\n";
-        if (sub) out_ += "      mj_subtreeVel(m, d);\n";
+        bool acc = false;
+        for (const CompiledAlteration& a : t.alterations) acc = acc || UsesAcceleration(a.value);
+        if (acc) out_ += "      if (!context.accelerations_current) mj_rnePostConstraint(m, d);\n";
         ExpressionEmitter emitter(object_names_, &counter_);
         emitter.Begin("      ");
         std::vector<std::string> values;

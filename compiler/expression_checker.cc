@@ -45,14 +45,6 @@ bool UsesAcceleration(const TypedExpression& e) {
   return false;
 }
 
-bool UsesSubtreeVelocity(const TypedExpression& e) {
-  if (e.op == Op::kSubtreeLinvel) return true;
-  for (const TypedExpression& a : e.args) {
-    if (UsesSubtreeVelocity(a)) return true;
-  }
-  return false;
-}
-
 bool UsesTimeInCost(const TypedExpression& e) {
   if (e.op == Op::kTimeInCost) return true;
   for (const TypedExpression& a : e.args) {

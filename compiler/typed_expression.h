@@ -50,9 +50,8 @@ struct TypedExpression {
   std::string key;              ///< canonical text: equal keys compute equal values
 };
 
-/// True when `e` needs body accelerations (mj_rnePostConstraint) or subtree velocities (mj_subtreeVel).
+/// True when `e` needs body accelerations (mj_rnePostConstraint).
 bool UsesAcceleration(const TypedExpression& e);
-bool UsesSubtreeVelocity(const TypedExpression& e);
 /// True when `e` reads time_in_cost.
 bool UsesTimeInCost(const TypedExpression& e);
 

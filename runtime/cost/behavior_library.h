@@ -117,6 +117,9 @@ struct ResidualContext {
   double time_in_cost = 0;     ///< seconds since the active cost was entered (for timed transitions)
   const double* parameters = nullptr;  ///< the parameter vector (BehaviorLibrary::parameter_dim values)
   const int* ids = nullptr;    ///< ids of BehaviorLibrary::objects, in order
+  /// True when d's body accelerations (cacc, from mj_rnePostConstraint) are already those of its state, so the
+  /// code need not compute them again: the residual sensor's callback runs after mj_sensorAcc has done so.
+  bool accelerations_current = false;
 };
 
 /// Computes the residual vector (BehaviorLibrary::residual_dim values) at the acceleration stage.

@@ -36,6 +36,9 @@ void SensorCallback(const mjModel* m, mjData* d, int stage) {
   context.time_in_cost = d->userdata[kUserdataTimeInCost];
   context.parameters = d->userdata + kUserdataParameters;
   context.ids = binding->ids.data();
+  // mj_sensorAcc calls mj_rnePostConstraint before the callback when a model has an acceleration-stage user
+  // sensor, as the residual sensor is (test_compiled_stand pins this).
+  context.accelerations_current = true;
   binding->library->residual(m, d, context, d->sensordata + binding->address);
 }
 
