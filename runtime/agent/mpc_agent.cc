@@ -129,7 +129,7 @@ void MpcAgent::PredictState(const State& from, double start_time, int cost, Stat
   mju_zero(d->qacc_warmstart, m->nv);  // no history: the same estimate always predicts the same state
   for (int k = 0; k < steps; k++) {
     predict_evaluator_.Evaluate(policy, d->time, d->qpos, d->qvel, d->act, d->ctrl);
-    PlanningStep(m, d);
+    PlanningStep(m, d, StepSensors::kSkip);
   }
   out->FromData(d);
   out->time = start_time;  // exact, whatever the steps' rounding

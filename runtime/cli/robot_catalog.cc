@@ -31,8 +31,9 @@ const std::vector<RobotDescription>& BuiltinRobotDescriptions() { return TheCata
 const std::string& BuiltinRobotErrors() { return TheCatalog().errors; }
 
 std::optional<RobotDescription> FindRobot(const std::string& name, std::string* error) {
-  const bool file = name.find('/') != std::string::npos || name.size() > 5 &&
-                    (name.compare(name.size() - 5, 5, ".yaml") == 0 || name.compare(name.size() - 4, 4, ".yml") == 0);
+  const bool file = name.find('/') != std::string::npos ||
+                    (name.size() > 5 && (name.compare(name.size() - 5, 5, ".yaml") == 0 ||
+                                         name.compare(name.size() - 4, 4, ".yml") == 0));
   if (file) {
     compiler::Diagnostics diagnostics;
     RobotDescription r;

@@ -10,9 +10,13 @@
 
 namespace hmpc {
 
+/// Whether a step computes its forward pass's sensors (the behavior's residual): a rollout reads them at its
+/// knots only, a prediction never.
+enum class StepSensors { kCompute, kSkip };
+
 /// One step of the planning model (mj_step's checks, forward pass and integration), the integrator chosen
 /// by the contact model: mj_step for MuJoCo contacts, SmoothImplicitEuler for smooth ones.
-void PlanningStep(const mjModel* m, mjData* d);
+void PlanningStep(const mjModel* m, mjData* d, StepSensors sensors = StepSensors::kCompute);
 
 /// The integration half of PlanningStep, after a forward pass (mj_forward) already run on `d`.
 void IntegrateAfterForward(const mjModel* m, mjData* d);
@@ -28,12 +32,21 @@ void SmoothImplicitEuler(const mjModel* m, mjData* d);
 
 /// The Jacobians of one PlanningStep at `d`'s state, in mjd_transitionFD's layout and tangent space (A:
 /// (2 nv) x (2 nv), B: (2 nv) x nu, C: nsensordata x (2 nv), D: nsensordata x nu, row-major; any may be null).
-/// MuJoCo contacts: mjd_transitionFD itself. Smooth contacts: finite differences of the step with the forward
-/// pass resumed after the stage a perturbation leaves unchanged (velocities skip the position stage, controls
-/// the velocity stage), and B in closed form (h W^-1 times the actuators' force per unit control, for
-/// fixed-gain actuators without dynamics; other actuators are differenced). `d` is left at its state with
-/// the nominal's forward pass.
+/// MuJoCo contacts: mjd_transitionFD itself. Smooth contacts: the position columns by finite differences of
+/// the step (each perturbed step one Newton step from the nominal's, exact to first order); B in closed form
+/// (h W^-1 times the actuators' force per unit control); the velocity columns of A from the nominal's own
+/// derivatives (W^-1 times mjd_smooth_vel and the contact laws' velocity Jacobians), and the sensors' velocity
+/// and control columns by re-evaluating only the sensors at the linearized accelerations, where
+/// SmoothDerivativesAnalytic(m); otherwise by finite differences with the forward pass resumed after the
+/// stage a perturbation leaves unchanged. `d` is left at its state with the nominal's forward pass.
 void PlanningTransitionDerivatives(const mjModel* m, mjData* d, double eps, bool centered, double* A, double* B,
                                    double* C, double* D);
+
+/// Whether a smooth-contact model's velocity and control columns come from the nominal's derivatives: every
+/// force's velocity dependence is in mjd_smooth_vel or the smooth contact laws (no fluid drag, no tendons, no
+/// actuator dynamics), the actuators are linear in their controls (fixed gain), and the only sensor is the
+/// behavior's residual, which reads positions, velocities, accelerations and controls, never forces
+/// (runtime/cost/residual_sensor.h; the model has no other sensor for it to read).
+bool SmoothDerivativesAnalytic(const mjModel* m);
 
 }  // namespace hmpc

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 namespace hmpc {
 namespace {
@@ -165,9 +166,13 @@ namespace {
 
 // One contact sphere's state, force and the derivatives the implicit step uses.
 struct SphereContact {
+  // Position-dependent.
   bool near = false;   // in or near the ground (closer than the cutoff)
   double point[3];     // the sphere's lowest point
-  double v[3];         // its velocity
+  double spring = 0;   // k s sp(depth / s)
+  double normal_position_slope_of_spring = 0;  // k sigmoid(depth / s)
+  // Velocity-dependent.
+  double v[3];         // the lowest point's velocity
   double force[3];     // the ground's force on it
   double normal_position_slope = 0;  // -dn/dz >= 0 (the spring's stiffness at this depth)
   double normal_velocity_slope = 0;  // -dn/dv_z >= 0
@@ -193,10 +198,10 @@ struct SphereContact {
   }
 };
 
-// Evaluates sphere `sphere` (its packed values) at d's positions and velocities; jacp (3 x nv) receives the
-// Jacobian of its lowest point when it is near the ground.
-SphereContact EvaluateSphere(const mjModel* m, const mjData* d, const SmoothContactParameters& p,
-                             const double* sphere, double* jacp) {
+// The position-dependent part of sphere `sphere` (its packed values) at d's positions; jacp (3 x nv) receives
+// the Jacobian of its lowest point when it is near the ground.
+SphereContact EvaluateSpherePosition(const mjModel* m, const mjData* d, const SmoothContactParameters& p,
+                                     const double* sphere, double* jacp) {
   SphereContact c;
   const int body = static_cast<int>(sphere[0]);
   const double* xpos = d->xpos + 3 * body;
@@ -210,30 +215,41 @@ SphereContact EvaluateSphere(const mjModel* m, const mjData* d, const SmoothCont
     c.point[k] = xpos[k] + xmat[3 * k] * sphere[1] + xmat[3 * k + 1] * sphere[2] + xmat[3 * k + 2] * sphere[3];
   }
   c.point[2] -= radius;
-  const int nv = m->nv;
   mj_jac(m, d, jacp, nullptr, c.point, body);
-  for (int k = 0; k < 3; k++) c.v[k] = mju_dot(jacp + k * nv, d->qvel, nv);
   const double x = depth / p.smoothing;
-  const double spring = p.stiffness * p.smoothing * Softplus(x);
-  const double spring_slope = p.stiffness * Sigmoid(x);
-  const double y = -p.dissipation * c.v[2];
+  c.spring = p.stiffness * p.smoothing * Softplus(x);
+  c.normal_position_slope_of_spring = p.stiffness * Sigmoid(x);
+  return c;
+}
+
+// The velocity-dependent part of a near sphere `c` whose lowest point moves at v.
+void EvaluateSphereAtVelocity(const SmoothContactParameters& p, const double v[3], SphereContact* c) {
+  for (int k = 0; k < 3; k++) c->v[k] = v[k];
+  const double y = -p.dissipation * c->v[2];
   const double floor = Floor(y), floor_slope = Sigmoid((1 + y) / kFloorWidth);
-  const double normal = spring * floor;
-  c.normal_position_slope = spring_slope * floor;
-  c.normal_velocity_slope = spring * floor_slope * p.dissipation;
-  const double rho = std::sqrt(c.v[0] * c.v[0] + c.v[1] * c.v[1] + p.slip_speed * p.slip_speed);
+  const double normal = c->spring * floor;
+  c->normal_position_slope = c->normal_position_slope_of_spring * floor;
+  c->normal_velocity_slope = c->spring * floor_slope * p.dissipation;
+  const double rho = std::sqrt(c->v[0] * c->v[0] + c->v[1] * c->v[1] + p.slip_speed * p.slip_speed);
   const double mu_n = p.friction * normal;
-  c.friction_direction[0] = p.friction * c.v[0] / rho;
-  c.friction_direction[1] = p.friction * c.v[1] / rho;
-  c.force[0] = -normal * c.friction_direction[0];
-  c.force[1] = -normal * c.friction_direction[1];
-  c.force[2] = normal;
+  c->friction_direction[0] = p.friction * c->v[0] / rho;
+  c->friction_direction[1] = p.friction * c->v[1] / rho;
+  c->force[0] = -normal * c->friction_direction[0];
+  c->force[1] = -normal * c->friction_direction[1];
+  c->force[2] = normal;
   // -d f_t / d v_t = mu n (I / rho - v_t v_t' / rho^3)
   const double rho3 = rho * rho * rho;
-  c.friction_slope[0] = mu_n * (1 / rho - c.v[0] * c.v[0] / rho3);
-  c.friction_slope[1] = -mu_n * c.v[0] * c.v[1] / rho3;
-  c.friction_slope[2] = mu_n * (1 / rho - c.v[1] * c.v[1] / rho3);
-  return c;
+  c->friction_slope[0] = mu_n * (1 / rho - c->v[0] * c->v[0] / rho3);
+  c->friction_slope[1] = -mu_n * c->v[0] * c->v[1] / rho3;
+  c->friction_slope[2] = mu_n * (1 / rho - c->v[1] * c->v[1] / rho3);
+}
+
+// The same at velocities qvel (jacp the sphere's lowest point's Jacobian).
+void EvaluateSphereVelocity(const mjModel* m, const SmoothContactParameters& p, const double* jacp,
+                            const double* qvel, SphereContact* c) {
+  const int nv = m->nv;
+  const double v[3] = {mju_dot(jacp, qvel, nv), mju_dot(jacp + nv, qvel, nv), mju_dot(jacp + 2 * nv, qvel, nv)};
+  EvaluateSphereAtVelocity(p, v, c);
 }
 
 // A limited joint's penalty torque and its slopes (-dtau/dq >= 0, -dtau/dqdot >= 0).
@@ -270,6 +286,52 @@ bool Limited(const mjModel* m, int j) {
 
 namespace {
 
+// The near spheres of the last evaluation on this thread, kept while a SmoothContactReuse is open: a
+// differentiation's velocity and control columns keep the nominal's positions (so the Jacobians and springs
+// stand), and the implicit step and its Newton residual follow a forward pass at the same state. Grown once,
+// then reused without allocation.
+struct ContactCache {
+  int open = 0;  // SmoothContactReuse nesting on this thread
+  const mjModel* m = nullptr;
+  const mjData* d = nullptr;
+  bool valid = false;
+  std::vector<double> qpos, qvel;  // the state the contacts were evaluated at
+  std::vector<SphereContact> contacts;
+  std::vector<double> jacp;  // 3 x nv per contact
+};
+
+thread_local ContactCache t_cache;
+
+bool SameValues(const std::vector<double>& kept, const double* values, int n) {
+  return static_cast<int>(kept.size()) == n && std::memcmp(kept.data(), values, sizeof(double) * n) == 0;
+}
+
+// Evaluates every sphere at d's state into the cache (positions too unless only the velocities changed).
+void EvaluateIntoCache(const mjModel* m, const mjData* d, const double* data) {
+  ContactCache& c = t_cache;
+  const SmoothContactParameters p = UnpackParameters(data);
+  const int nv = m->nv;
+  const bool same_positions = c.valid && c.m == m && c.d == d && SameValues(c.qpos, d->qpos, m->nq);
+  if (!same_positions) {
+    const int count = static_cast<int>(data[kParameterCount]);
+    if (static_cast<int>(c.jacp.size()) < 3 * nv * count) c.jacp.resize(3 * nv * count);
+    c.contacts.clear();
+    for (int i = 0; i < count; i++) {
+      double* jacp = c.jacp.data() + 3 * nv * c.contacts.size();
+      const SphereContact s = EvaluateSpherePosition(m, d, p, data + kParameterCount + 1 + kSphereValues * i, jacp);
+      if (s.near) c.contacts.push_back(s);
+    }
+    c.qpos.assign(d->qpos, d->qpos + m->nq);
+  }
+  for (size_t i = 0; i < c.contacts.size(); i++) {
+    EvaluateSphereVelocity(m, p, c.jacp.data() + 3 * nv * i, d->qvel, &c.contacts[i]);
+  }
+  c.qvel.assign(d->qvel, d->qvel + nv);
+  c.m = m;
+  c.d = d;
+  c.valid = true;
+}
+
 // Calls sphere(contact, jacp) for every contact sphere near the ground (jacp its lowest point's 3 x nv
 // Jacobian) and limit(dof, qdot, torque) for every limited joint with its penalty, at d's state; returns how
 // many spheres were near. Nothing for a model without smooth contacts.
@@ -278,17 +340,27 @@ int VisitContacts(const mjModel* m, mjData* d, SphereVisitor sphere, LimitVisito
   const double* data = CarriedData(m);
   if (!data) return 0;
   const SmoothContactParameters p = UnpackParameters(data);
-  const int count = static_cast<int>(data[kParameterCount]);
   int near = 0;
-  mjMARKSTACK;
-  mjtNum* jacp = mj_stackAlloc(d, 3 * m->nv);
-  for (int i = 0; i < count; i++) {
-    const SphereContact c = EvaluateSphere(m, d, p, data + kParameterCount + 1 + kSphereValues * i, jacp);
-    if (!c.near) continue;
-    near++;
-    sphere(c, jacp);
+  if (t_cache.open > 0) {
+    ContactCache& c = t_cache;
+    const bool current = c.valid && c.m == m && c.d == d && SameValues(c.qpos, d->qpos, m->nq) &&
+                         SameValues(c.qvel, d->qvel, m->nv);
+    if (!current) EvaluateIntoCache(m, d, data);
+    for (size_t i = 0; i < c.contacts.size(); i++) sphere(c.contacts[i], c.jacp.data() + 3 * m->nv * i);
+    near = static_cast<int>(c.contacts.size());
+  } else {
+    const int count = static_cast<int>(data[kParameterCount]);
+    mjMARKSTACK;
+    mjtNum* jacp = mj_stackAlloc(d, 3 * m->nv);
+    for (int i = 0; i < count; i++) {
+      SphereContact c = EvaluateSpherePosition(m, d, p, data + kParameterCount + 1 + kSphereValues * i, jacp);
+      if (!c.near) continue;
+      EvaluateSphereVelocity(m, p, jacp, d->qvel, &c);
+      near++;
+      sphere(c, jacp);
+    }
+    mjFREESTACK;
   }
-  mjFREESTACK;
   if (p.limit_stiffness > 0) {
     for (int j = 0; j < m->njnt; j++) {
       if (!Limited(m, j)) continue;
@@ -300,7 +372,34 @@ int VisitContacts(const mjModel* m, mjData* d, SphereVisitor sphere, LimitVisito
   return near;
 }
 
+// out (nv x nv) += J' E J over the columns of J (3 x nv) that are not zero; dofs (nv) and ej (3 nv) scratch.
+void AddCongruence(int nv, const double* jacp, const double E[3][3], int* dofs, double* ej, double* out) {
+  int n = 0;
+  for (int k = 0; k < nv; k++) {
+    if (jacp[k] != 0 || jacp[nv + k] != 0 || jacp[2 * nv + k] != 0) dofs[n++] = k;
+  }
+  for (int r = 0; r < 3; r++) {
+    for (int a = 0; a < n; a++) {
+      const int k = dofs[a];
+      ej[r * nv + k] = E[r][0] * jacp[k] + E[r][1] * jacp[nv + k] + E[r][2] * jacp[2 * nv + k];
+    }
+  }
+  for (int a = 0; a < n; a++) {
+    const int row = dofs[a];
+    for (int b = 0; b < n; b++) {
+      const int col = dofs[b];
+      out[row * nv + col] += jacp[row] * ej[col] + jacp[nv + row] * ej[nv + col] + jacp[2 * nv + row] * ej[2 * nv + col];
+    }
+  }
+}
+
 }  // namespace
+
+SmoothContactReuse::SmoothContactReuse() { t_cache.open++; }
+
+SmoothContactReuse::~SmoothContactReuse() {
+  if (--t_cache.open == 0) t_cache.valid = false;
+}
 
 int AddSmoothContactForces(const mjModel* m, mjData* d, double* qfrc) {
   const int nv = m->nv;
@@ -318,32 +417,15 @@ void AddSmoothContactImplicitTerms(const mjModel* m, mjData* d, double h, double
   if (!CarriesSmoothContacts(m)) return;
   const int nv = m->nv;
   mjMARKSTACK;
-  mjtNum* gj = mj_stackAlloc(d, 3 * nv);  // G J, G the 3 x 3 weight of this sphere
-  int* dofs = reinterpret_cast<int*>(mj_stackAlloc(d, nv));  // the columns of J that are not zero
+  mjtNum* scratch = mj_stackAlloc(d, 3 * nv);
+  int* dofs = reinterpret_cast<int*>(mj_stackAlloc(d, nv));
   VisitContacts(
       m, d,
       [&](const SphereContact& c, const mjtNum* jacp) {
         double g[3][3], kv[3];
         c.ImplicitWeights(h, g, kv);
-        int n = 0;
-        for (int k = 0; k < nv; k++) {
-          if (jacp[k] != 0 || jacp[nv + k] != 0 || jacp[2 * nv + k] != 0) dofs[n++] = k;
-        }
-        for (int r = 0; r < 3; r++) {
-          for (int a = 0; a < n; a++) {
-            const int k = dofs[a];
-            gj[r * nv + k] = g[r][0] * jacp[k] + g[r][1] * jacp[nv + k] + g[r][2] * jacp[2 * nv + k];
-          }
-        }
-        for (int a = 0; a < n; a++) {
-          const int row = dofs[a];
-          for (int b = 0; b < n; b++) {
-            const int col = dofs[b];
-            W[row * nv + col] += jacp[row] * gj[col] + jacp[nv + row] * gj[nv + col] +
-                                 jacp[2 * nv + row] * gj[2 * nv + col];
-          }
-          rhs[row] += jacp[row] * kv[0] + jacp[nv + row] * kv[1] + jacp[2 * nv + row] * kv[2];
-        }
+        AddCongruence(nv, jacp, g, dofs, scratch, W);
+        for (int k = 0; k < 3; k++) mju_addToScl(rhs, jacp + k * nv, kv[k], nv);
       },
       [&](int dof, double qdot, const LimitTorque& t) {
         W[dof * nv + dof] += h * t.velocity_slope + h * h * t.position_slope;
@@ -367,6 +449,70 @@ void AddSmoothContactNewtonResidual(const mjModel* m, mjData* d, double h, const
       [&](int dof, double qdot, const LimitTorque& t) {
         out[dof] -= (h * t.velocity_slope + h * h * t.position_slope) * dv0[dof] + h * h * t.position_slope * qdot;
       });
+}
+
+namespace {
+
+// The step of the force laws' local central differences, m/s (rad/s): far below the slip speed and the
+// dissipation's scale, far above round-off.
+constexpr double kLawStep = 1e-6;
+
+}  // namespace
+
+void AddSmoothContactVelocityJacobians(const mjModel* m, mjData* d, double h, const double* dv0, double* dresidual,
+                                       double* dforce) {
+  const double* data = CarriedData(m);
+  if (!data) return;
+  const SmoothContactParameters p = UnpackParameters(data);
+  const int nv = m->nv;
+  mjMARKSTACK;
+  mjtNum* ej = mj_stackAlloc(d, 3 * nv);
+  int* dofs = reinterpret_cast<int*>(mj_stackAlloc(d, nv));
+  VisitContacts(
+      m, d,
+      [&](const SphereContact& c, const mjtNum* jacp) {
+        // phi(v) = h F(v) + kv(v) - P(v) w, w = J dv0: the sphere's part of the Newton residual.
+        double w[3];
+        for (int k = 0; k < 3; k++) w[k] = mju_dot(jacp + k * nv, dv0, nv);
+        double E[3][3], Df[3][3];
+        for (int col = 0; col < 3; col++) {
+          double phi[2][3], force[2][3];
+          for (int side = 0; side < 2; side++) {
+            double v[3] = {c.v[0], c.v[1], c.v[2]};
+            v[col] += side == 0 ? kLawStep : -kLawStep;
+            SphereContact e = c;
+            EvaluateSphereAtVelocity(p, v, &e);
+            double P[3][3], kv[3];
+            e.ImplicitWeights(h, P, kv);
+            for (int r = 0; r < 3; r++) {
+              force[side][r] = e.force[r];
+              phi[side][r] = h * e.force[r] + kv[r] - P[r][0] * w[0] - P[r][1] * w[1] - P[r][2] * w[2];
+            }
+          }
+          for (int r = 0; r < 3; r++) {
+            E[r][col] = (phi[0][r] - phi[1][r]) / (2 * kLawStep);
+            Df[r][col] = (force[0][r] - force[1][r]) / (2 * kLawStep);
+          }
+        }
+        AddCongruence(nv, jacp, E, dofs, ej, dresidual);
+        AddCongruence(nv, jacp, Df, dofs, ej, dforce);
+      },
+      [&](int dof, double qdot, const LimitTorque&) {
+        // psi(qdot) = h tau - h^2 k_q qdot - (h k_v + h^2 k_q) dv0: the limit's part of the Newton residual.
+        const int j = m->dof_jntid[dof];
+        const double q = d->qpos[m->jnt_qposadr[j]];
+        double psi[2], tau[2];
+        for (int side = 0; side < 2; side++) {
+          const double v = qdot + (side == 0 ? kLawStep : -kLawStep);
+          const LimitTorque t = EvaluateLimit(p, q, v, m->jnt_range + 2 * j);
+          tau[side] = t.torque;
+          psi[side] = h * t.torque - h * h * t.position_slope * v -
+                      (h * t.velocity_slope + h * h * t.position_slope) * dv0[dof];
+        }
+        dresidual[dof * nv + dof] += (psi[0] - psi[1]) / (2 * kLawStep);
+        dforce[dof * nv + dof] += (tau[0] - tau[1]) / (2 * kLawStep);
+      });
+  mjFREESTACK;
 }
 
 }  // namespace hmpc

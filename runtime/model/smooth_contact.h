@@ -80,6 +80,18 @@ bool CarriesSmoothContacts(const mjModel* m);
 /// The spheres a model carries (empty for a model without smooth contacts), and its parameters.
 std::vector<ContactSphere> CarriedContactSpheres(const mjModel* m, SmoothContactParameters* parameters);
 
+/// While one is open on a thread, the smooth contacts evaluated there are kept and reused for as long as the
+/// same model and data stay at the same positions (the sphere Jacobians and springs) and velocities (the
+/// forces and slopes). Open one around work that changes neither the model nor mjData between the forward pass
+/// and what follows it: a step, a differentiation, a rollout.
+class SmoothContactReuse {
+ public:
+  SmoothContactReuse();
+  ~SmoothContactReuse();
+  SmoothContactReuse(const SmoothContactReuse&) = delete;
+  SmoothContactReuse& operator=(const SmoothContactReuse&) = delete;
+};
+
 /// Adds the smooth contact and joint-limit forces of `m` at the positions and velocities of `d` to `qfrc`
 /// (nv values): what the passive callback adds to qfrc_passive. Needs d's position stage (xpos, xmat).
 /// Returns the number of spheres in or near the ground. Does nothing for a model without smooth contacts.
@@ -95,5 +107,12 @@ void AddSmoothContactImplicitTerms(const mjModel* m, mjData* d, double h, double
 /// implicit step's residual h f + h^2 K v - W dv0, which a differentiation evaluates at a perturbed state to
 /// take one Newton step from the nominal's dv0 without forming and factoring that state's W.
 void AddSmoothContactNewtonResidual(const mjModel* m, mjData* d, double h, const double* dv0, double* out);
+
+/// Adds the smooth contacts' and joint limits' parts of two velocity Jacobians at d's state (nv x nv,
+/// row-major): d/dqvel of that Newton residual (with dv0 held) to `dresidual`, and d/dqvel of the forces to
+/// `dforce`. Each sphere's 3 x 3 blocks come from central differences of its force law in its point's velocity
+/// (a few flops each, no forward pass), mapped through the point's Jacobian; a limit's from its own law.
+void AddSmoothContactVelocityJacobians(const mjModel* m, mjData* d, double h, const double* dv0, double* dresidual,
+                                       double* dforce);
 
 }  // namespace hmpc

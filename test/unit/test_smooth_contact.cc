@@ -91,8 +91,13 @@ TEST_CASE("smooth contacts: the step's Jacobians match central differences of th
   const auto [pose, name] = GENERATE(table<Pose, const char*>(
       {{Pose::kStanding, "standing"}, {Pose::kSingleSupport, "single support"}, {Pose::kLying, "lying"}}));
   const double h = GENERATE(0.01, 0.03);
-  INFO(name << ", step " << h << " s");
+  // A trace of fluid drag (forces mjd_smooth_vel and the contact laws do not cover) sends the velocity and
+  // control columns through perturbed forward passes instead of the nominal's analytic derivatives.
+  const bool drag = GENERATE(false, true);
+  INFO(name << ", step " << h << " s" << (drag ? ", with fluid drag" : ""));
   m->opt.timestep = h;
+  m->opt.viscosity = drag ? 1e-6 : 0;
+  CHECK(SmoothDerivativesAnalytic(m) == !drag);
   // The cost the behaviors plan in from such a state (its residual rows are the sensors differenced).
   d->userdata[kUserdataCostIndex] = library.CostIndex(pose == Pose::kLying ? "lying" : pose == Pose::kStanding ? "stand" : "l_stance");
   Place(m, pose, d);

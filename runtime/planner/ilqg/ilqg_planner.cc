@@ -11,6 +11,7 @@
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/cost/transition_condition.h"
 #include "runtime/model/planning_dynamics.h"
+#include "runtime/model/smooth_contact.h"
 #include "runtime/planner/substep_jacobians.h"
 
 namespace hmpc {
@@ -199,6 +200,7 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
   const int bad_before = d->warning[mjWARN_BADQACC].number;
   tr->total_cost = 0;
   tr->diverged = false;
+  const SmoothContactReuse reuse;  // each step's implicit terms at its forward pass's state
   for (int i = 0; i < T; i++) {
     tr->time[i] = d->time;
     std::memcpy(tr->qpos.data() + i * nq, d->qpos, sizeof(double) * nq);
@@ -246,7 +248,7 @@ void IlqgPlanner::Rollout(Worker& worker, const State& state, const CostSnapshot
         std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
       }
       // The rest of the interval, the control held.
-      for (int k = 1; k < substeps_->count[i]; k++) PlanningStep(m, d);
+      for (int k = 1; k < substeps_->count[i]; k++) PlanningStep(m, d, StepSensors::kSkip);
       for (int j = 0; j < nv && !tr->diverged; j++) tr->diverged = !(std::fabs(d->qvel[j]) <= options_.max_speed);
     } else {
       std::memcpy(tr->residual.data() + i * nr_, d->sensordata + residual_address_, sizeof(double) * nr_);
