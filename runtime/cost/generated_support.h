@@ -58,25 +58,26 @@ inline void Normalize(const double* v, int n, double* out) {
   for (int i = 0; i < n; i++) out[i] = length > 0 ? v[i] / length : 0;
 }
 
-/// The linear velocity of the centre of mass of body `body`'s subtree (what mj_subtreeVel leaves in
-/// subtree_linvel), from d's cvel, xipos and subtree_com alone: mj_subtreeVel also computes every body's
-/// angular momentum, which costs several times more and which residuals never read. MuJoCo numbers bodies
-/// depth first, so the subtree is the bodies from `body` up to the first whose parent comes before it.
-inline void SubtreeLinvel(const mjModel* m, const mjData* d, int body, double* out) {
-  out[0] = out[1] = out[2] = 0;
-  for (int i = body; i < m->nbody; i++) {
-    if (i > body && m->body_parentid[i] < body) break;
-    const double* cvel = d->cvel + 6 * i;  // [angular; linear at subtree_com of the root body]
-    const double* c = d->subtree_com + 3 * m->body_rootid[i];
-    const double* p = d->xipos + 3 * i;
-    const double r[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
-    const double mass = m->body_mass[i];
-    out[0] += mass * (cvel[3] + cvel[1] * r[2] - cvel[2] * r[1]);
-    out[1] += mass * (cvel[4] + cvel[2] * r[0] - cvel[0] * r[2]);
-    out[2] += mass * (cvel[5] + cvel[0] * r[1] - cvel[1] * r[0]);
+/// The linear velocity of the centre of mass of body `body`'s subtree, bit for bit what mj_subtreeVel leaves
+/// in subtree_linvel (the same MuJoCo calls in the same order: each body's momentum at its centre of mass, summed
+/// from the leaves up, times the reciprocal of the subtree's mass), for that subtree alone and without the
+/// angular momenta mj_subtreeVel also computes for every body, which cost several times more. MuJoCo numbers
+/// bodies depth first, so the subtree is the bodies from `body` up to the first whose parent comes before it.
+inline void SubtreeLinvel(const mjModel* m, mjData* d, int body, double* out) {
+  int end = body + 1;
+  while (end < m->nbody && m->body_parentid[end] >= body) end++;
+  mjMARKSTACK;
+  mjtNum* momentum = mj_stackAlloc(d, 3 * (end - body));  // [i - body]: body i's subtree momentum
+  for (int i = body; i < end; i++) {
+    mjtNum velocity[6];  // [angular; linear] at the body's centre of mass, world frame
+    mj_objectVelocity(m, d, mjOBJ_BODY, i, velocity, 0);
+    mju_scl3(momentum + 3 * (i - body), velocity + 3, m->body_mass[i]);
   }
-  const double total = m->body_subtreemass[body] > mjMINVAL ? m->body_subtreemass[body] : mjMINVAL;
-  for (int k = 0; k < 3; k++) out[k] /= total;
+  for (int i = end - 1; i > body; i--) {
+    mju_addTo3(momentum + 3 * (m->body_parentid[i] - body), momentum + 3 * (i - body));
+  }
+  mju_scl3(out, momentum, 1 / mjMAX(mjMINVAL, m->body_subtreemass[body]));
+  mjFREESTACK;
 }
 
 }  // namespace generated

@@ -58,14 +58,12 @@ const TermDefinition& FindTerm(const CostDefinition& cost, const std::string& na
   throw std::logic_error("unreachable");
 }
 
-// The generated code sums the subtree velocity in another order than mj_subtreeVel, so residuals agree to
-// round-off and their finite differences (eps 1e-6) to round-off / eps.
 void RequireClose(const std::vector<double>& a, const std::vector<double>& b, const char* what) {
   REQUIRE(a.size() == b.size());
   double worst = 0;
   for (size_t i = 0; i < a.size(); i++) worst = std::max(worst, std::fabs(a[i] - b[i]) / std::max(1.0, std::fabs(a[i])));
   INFO(what << ": largest relative difference " << worst);
-  CHECK(worst <= 1e-7);
+  CHECK(worst <= 1e-12);
 }
 
 }  // namespace

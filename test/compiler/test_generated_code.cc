@@ -16,6 +16,7 @@
 #include "compiler/code_generator.h"
 #include "compiler/shared_library_builder.h"
 #include "runtime/cost/behavior_loader.h"
+#include "runtime/cost/generated_support.h"
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/cost/transition_condition.h"
 #include "runtime/model/robot_models.h"
@@ -372,6 +373,33 @@ TEST_CASE("a behavior compiled to a shared library equals the compiled-in one", 
   // What is not a behavior library is refused with the reason.
   CHECK_FALSE(LoadedBehaviorLibrary::Open(dir + "/missing.so", &error));
   CHECK(error.find("cannot load behavior library") != std::string::npos);
+}
+
+}  // namespace hmpc
+
+namespace hmpc {
+
+TEST_CASE("generated subtree velocities equal mj_subtreeVel's bit for bit", "[compiler][codegen]") {
+  // The same MuJoCo calls in the same order: a residual reads the same numbers as before the helper replaced
+  // mj_subtreeVel, so closed-loop runs stay the same run for run.
+  UniqueModel m = test::LibraryPlanningModel(test::CompiledLibrary("humanoid"));
+  UniqueData d(mj_makeData(m.get()));
+  std::mt19937 random(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int trial = 0; trial < 50; trial++) {
+    mj_resetData(m.get(), d.get());
+    d->qpos[2] = 1.3;
+    for (int i = 7; i < m->nq; i++) d->qpos[i] += 0.3 * normal(random);
+    for (int i = 0; i < m->nv; i++) d->qvel[i] = normal(random);
+    mj_forward(m.get(), d.get());
+    mj_subtreeVel(m.get(), d.get());
+    for (int body = 0; body < m->nbody; body++) {
+      double linvel[3];
+      generated::SubtreeLinvel(m.get(), d.get(), body, linvel);
+      INFO("trial " << trial << " body " << body);
+      for (int k = 0; k < 3; k++) CHECK(linvel[k] == d->subtree_linvel[3 * body + k]);
+    }
+  }
 }
 
 }  // namespace hmpc
