@@ -289,6 +289,15 @@ class ScenarioReader {
     flag("predict_transitions", &p->predict_transitions);
     flag("plan_ahead", &p->plan_ahead);
     real("lockstep_iteration", R::lockstep_iteration, &p->lockstep_iteration);
+    if (const YAML::Node n = planning.Optional("contacts"); n.IsDefined()) {
+      std::string name;
+      PlanningContacts contacts;
+      if (Choice(n, "planning: contacts", {PlanningContactsName(PlanningContacts::kMujoco),
+                                           PlanningContactsName(PlanningContacts::kSmooth)}, &name) &&
+          PlanningContactsFromName(name, &contacts)) {
+        p->planning_contacts = contacts;
+      }
+    }
     planning.Finish();
   }
 

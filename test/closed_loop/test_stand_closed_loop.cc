@@ -2,6 +2,7 @@
 // pushes, and the same outcome, bit for bit, for the same seed.
 #include <catch2/catch.hpp>
 
+#include "runtime/cli/robot_catalog.h"
 #include "runtime/sim/run_builder.h"
 #include "test/fixtures/test_models.h"
 
@@ -28,7 +29,10 @@ Outcome Stand(unsigned seed, double seconds, const std::vector<Push>& pushes,
   request.seconds = seconds;
   request.pushes = pushes;
   std::string error;
-  std::unique_ptr<Run> run = BuildRun(test::BuiltinScenario("stand"), test::CompiledLibrary("stand"), request, &error);
+  const Scenario& scenario = test::BuiltinScenario("stand");
+  const BehaviorLibrary& library = test::CompiledLibrary("stand");
+  REQUIRE(ResolvePlanningContacts(library, scenario.planning.planning_contacts, &request.planning_model, &error));
+  std::unique_ptr<Run> run = BuildRun(scenario, library, request, &error);
   INFO(error);
   REQUIRE(run);
   Outcome outcome;

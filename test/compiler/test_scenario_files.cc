@@ -107,6 +107,8 @@ TEST_CASE("scenario files: every error class has a message that points at its li
       {"planning not an integer", h + "planning: {knots: 16.5}\n", 5, "16.5", "planning: knots: expected an integer in [3, 200]"},
       {"planning threads", h + "planning: {threads: 2}\n", 5, "threads", "unknown key 'threads'"},
       {"planning flag not a boolean", h + "planning: {plan_ahead: yes}\n", 5, "yes", "plan_ahead: expected true or false"},
+      {"unknown planning contacts", h + "planning: {contacts: soft}\n", 5, "soft",
+       "planning: contacts: unknown 'soft'"},
       {"unknown measure", h + "measure: {kind: jump}\n", 5, "jump", "measure: kind: unknown 'jump'"},
       {"measure without its target", h + "measure: {kind: reach}\n", 5, "{kind", "a reach measure needs a target"},
       {"measure with a target it does not use", h + "measure: {kind: shuffle, target: [1, 0, 0]}\n", 5, "[1, 0, 0]",
@@ -174,6 +176,21 @@ TEST_CASE("scenario files: planner settings layer robot defaults < scenario < fl
   flags.Over(p.scenario.planning).ApplyTo(&both);
   CHECK(both.fd_stride == 1);
   CHECK(both.max_substep == 0);
+}
+
+TEST_CASE("scenario files: the planning contacts are the scenario's unless a flag names them", "[scenario_file]") {
+  const Parsed p = Parse(std::string(kHeader) + "planning: {contacts: smooth}\n");
+  INFO(p.diagnostics.FormatText());
+  REQUIRE(p.ok);
+  REQUIRE(p.scenario.planning.planning_contacts);
+  CHECK(*p.scenario.planning.planning_contacts == PlanningContacts::kSmooth);
+  CHECK(*PlannerSettings().Over(p.scenario.planning).planning_contacts == PlanningContacts::kSmooth);
+  PlannerSettings flags;
+  flags.planning_contacts = PlanningContacts::kMujoco;
+  CHECK(*flags.Over(p.scenario.planning).planning_contacts == PlanningContacts::kMujoco);
+  const Parsed none = Parse(kHeader);
+  REQUIRE(none.ok);
+  CHECK_FALSE(none.scenario.planning.planning_contacts);  // the robot's description decides
 }
 
 TEST_CASE("scenario files: pass bounds name what a run missed", "[scenario_file]") {

@@ -24,9 +24,8 @@ struct PlannerSettings {
   /// Lockstep runs only: the robot time one planning iteration takes (seconds). It models a planner that
   /// fast, not the machine's own; ClosedLoopOptions::lockstep_plan_time is the loop's default.
   std::optional<double> lockstep_iteration;
-  /// The planning model's contacts, from `--planning-contacts` (not an IlqgOptions field: the run builder's
-  /// callers resolve it against the robot's description, ResolvePlanningContacts). Scenario files do not set it
-  /// yet.
+  /// The planning model's contacts (a scenario's `planning: {contacts}`, `--planning-contacts`); not an
+  /// IlqgOptions field: the commands resolve it against the robot's description (ResolvePlanningContacts).
   std::optional<PlanningContacts> planning_contacts;
 
   /// Sets the fields that are set in `options`, leaving the others as they are.
