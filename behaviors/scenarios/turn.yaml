@@ -9,7 +9,9 @@ commands:
   # face_forward (torso, pelvis and feet aligned) is lifted so that the body may twist; at 0.5 the robot
   # sometimes falls.
   - {weight: stand.face_forward, value: 0}
-planning: {max_substep: 0.01, fd_stride: 1, line_search_batch: 2}
+# In lockstep an iteration takes 35 ms of robot time, no less than the median `hmpc bench plan --scenario turn`
+# measures on 2 vCPU AMD EPYC (30 ms, BENCHMARKS.md).
+planning: {max_substep: 0.01, fd_stride: 1, line_search_batch: 2, lockstep_iteration: 0.035}
 measure: {kind: turn, target: look_target}
 pass:
   fell: false

@@ -32,7 +32,8 @@ struct ScenarioOutcome {
 const Scenario& Builtin(const std::string& name) { return test::BuiltinScenario(name); }
 
 ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds,
-                         std::optional<PlanningContacts> contacts = std::nullopt) {
+                         std::optional<PlanningContacts> contacts = std::nullopt,
+                         std::optional<double> lockstep_iteration = std::nullopt) {
   const Scenario& scenario = Builtin(name);
   const BehaviorLibrary& library = test::CompiledLibrary(scenario.behavior);
   RunRequest request;
@@ -41,6 +42,7 @@ ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds,
   request.planner.threads = 1;
   request.seed = seed;
   request.seconds = seconds;
+  request.planner.lockstep_iteration = lockstep_iteration;
   std::string error;
   REQUIRE(ResolvePlanningContacts(library, contacts ? contacts : scenario.planning.planning_contacts,
                                   &request.planning_model, &error));
@@ -274,9 +276,11 @@ TEST_CASE("walk measure: a robot falling through the goal has not reached it", "
 
 TEST_CASE("stand, smooth planning contacts: the humanoid stands 10 s of pushes planning with its smooth contacts",
           "[closed_loop][scenario][smooth_contact]") {
-  // The simulated robot keeps MuJoCo's contacts; the planner's own are the robot description's springs.
+  // The simulated robot keeps MuJoCo's contacts; the planner's own are the robot description's springs. An
+  // iteration takes 20 ms of robot time: hmpc bench plan --scenario stand --planning-contacts smooth measures a
+  // median of 12-14 ms (BENCHMARKS.md).
   for (unsigned seed : {1u, 2u}) {
-    const ScenarioOutcome o = RunNamed("stand", seed, 10, PlanningContacts::kSmooth);
+    const ScenarioOutcome o = RunNamed("stand", seed, 10, PlanningContacts::kSmooth, 0.02);
     INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
     CHECK(o.missed.empty());
     CHECK_FALSE(o.result.fell);

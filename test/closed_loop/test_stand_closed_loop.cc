@@ -1,5 +1,7 @@
 // The humanoid stands under closed-loop MPC in lockstep: no fall over 10 s, recovery from lateral and frontal
 // pushes, and the same outcome, bit for bit, for the same seed.
+#include <optional>
+
 #include <catch2/catch.hpp>
 
 #include "runtime/cli/robot_catalog.h"
@@ -18,13 +20,15 @@ struct Outcome {
   std::vector<double> final_qpos;
 };
 
+// `plan_time`: the robot time a lockstep iteration takes, else the scenario's (30 ms, no less than the
+// measured median of its iterations).
 Outcome Stand(unsigned seed, double seconds, const std::vector<Push>& pushes,
-              double plan_time = kDefaultLockstepIteration) {
+              std::optional<double> plan_time = std::nullopt) {
   RunRequest request;
   // One planner thread: ctest runs two tests at a time on two cores, and a lockstep run's outcome does not
   // depend on the thread count.
   request.planner.threads = 1;
-  request.planner.lockstep_iteration = plan_time;
+  if (plan_time) request.planner.lockstep_iteration = *plan_time;
   request.seed = seed;
   request.seconds = seconds;
   request.pushes = pushes;
@@ -60,7 +64,7 @@ TEST_CASE("humanoid stands 10 s in lockstep without falling, pushed every 2 s", 
     CHECK_FALSE(o.result.diverged);
     CHECK(o.result.sim_seconds == Approx(10));
     CHECK(o.result.min_torso_height > 1.1);
-    CHECK(o.result.iterations == 500);  // one iteration per 20 ms of virtual planning time
+    CHECK(o.result.iterations == 334);  // one iteration per 30 ms of virtual planning time
   }
 }
 

@@ -60,8 +60,8 @@ expect 2 "plan: unknown argument '--sweep' \(valid: --threads, --knots, --horizo
 expect 0 "hmpc plan: behaviors humanoid .*scenario shuffle, 2 threads, 16 knots over 0.5 s, substep 0.01 s, fd stride 1, sweeps 2, line-search batch 0, prediction on" -- \
   "$hmpc" up --in-process --lockstep --seconds 0.1 --scenario shuffle --sweeps 2
 # run prints the planner settings it plans with: the scenario's, the flags over them.
-expect 0 "hmpc run stand: planner substep 0.01 s, fd stride 1, sweeps 1, line-search batch 2, prediction on, plan ahead on; an iteration takes 20 ms of sim time" -- \
-  "$hmpc" run stand --seconds 0.02
+expect 0 "hmpc run stand: planner substep 0.01 s, fd stride 1, sweeps 1, line-search batch 2, prediction on, plan ahead on; an iteration takes 30 ms of sim time" -- \
+  "$hmpc" run stand --seconds 0.03
 expect 0 "hmpc run walk: planner substep none, fd stride 2, sweeps 5, .*; an iteration takes 5 ms of sim time" -- \
   "$hmpc" run walk --seconds 0.01 --substep 0 --fd-stride 2
 # A user's scenario file runs by its path and is judged by its pass bounds (exit 4 when one is missed); a broken
