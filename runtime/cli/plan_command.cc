@@ -204,7 +204,7 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopTo
 
   lcmt_policy policy_msg{};  // generated LCM types leave members unset
   lcmt_planner_status status{};  // generated LCM types leave members unset
-  FillPlannerSettings(agent.planner().options(), agent.planner().threads(), &status);
+  FillPlannerSettings(agent.planner().options(), request.planning_model.contacts, agent.planner().threads(), &status);
   status.scenario = scenario_name;  // as given: a built-in name or a scenario file, which replay reads again
   lcmt_heartbeat heartbeat{};  // generated LCM types leave members unset
   heartbeat.process = "plan";

@@ -36,5 +36,15 @@ if [ "${policies:-0}" -ge 10 ] && grep -q '"differing":0' <<<"$same" && grep -q 
 else
   echo "FAIL: replay of the shuffle: $same / $other"; failures=$((failures + 1))
 fi
+# The status records the planning contacts too: a run planned with the smooth ones replays with them unasked.
+"$hmpc" up --seconds 1 --lockstep --planning-contacts smooth --log "$work/smooth.lcmlog" > "$work/up3.log" 2>&1 ||
+  { echo "FAIL: hmpc up --planning-contacts smooth"; cat "$work/up3.log"; exit 1; }
+smooth=$("$hmpc" replay "$work/smooth.lcmlog" --json)
+policies=$(grep -o '"policies":[0-9]*' <<<"$smooth" | cut -d: -f2)
+if [ "${policies:-0}" -ge 10 ] && grep -q '"differing":0' <<<"$smooth"; then
+  echo "ok: the smooth-contact run's $policies policies re-planned with its contacts: none differs"
+else
+  echo "FAIL: replay of a smooth-contact run: $smooth"; failures=$((failures + 1))
+fi
 echo "$failures failures"
 exit $((failures > 0))

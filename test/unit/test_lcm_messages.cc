@@ -134,7 +134,7 @@ TEST_CASE("every LCM type survives encode and decode", "[lcm]") {
   planned.sweeps = 5;
   planned.line_search_batch = 2;
   planned.predict_transitions = false;
-  FillPlannerSettings(planned, 2, &s);
+  FillPlannerSettings(planned, PlanningContacts::kSmooth, 2, &s);
   const lcmt_planner_status s2 = RoundTrip(s);
   CHECK(s2.term_name == s.term_name);
   CHECK(s2.term_cost == s.term_cost);
@@ -151,6 +151,7 @@ TEST_CASE("every LCM type survives encode and decode", "[lcm]") {
   CHECK(read.sweeps == 5);
   CHECK(read.line_search_batch == 2);
   CHECK(read.predict_transitions == false);
+  CHECK(read.planning_contacts == PlanningContacts::kSmooth);
   CHECK(read.threads == 7);
   CHECK_FALSE(read.plan_ahead);  // not in the status: left unset
   // A status without settings (zeros) changes nothing.
@@ -159,6 +160,18 @@ TEST_CASE("every LCM type survives encode and decode", "[lcm]") {
   CHECK_FALSE(PlannerSettingsFromStatus(empty, &untouched));
   CHECK_FALSE(untouched.knots);
   CHECK_FALSE(untouched.sweeps);
+  // A log from before the contacts were recorded keeps the other settings and leaves the contacts unset;
+  // contacts there are none of make the settings unreadable.
+  lcmt_planner_status old = s2;
+  old.planning_contacts = "";
+  PlannerSettings from_old;
+  REQUIRE(PlannerSettingsFromStatus(old, &from_old));
+  CHECK(from_old.knots == 24);
+  CHECK_FALSE(from_old.planning_contacts);
+  old.planning_contacts = "soft";
+  PlannerSettings from_bad;
+  CHECK_FALSE(PlannerSettingsFromStatus(old, &from_bad));
+  CHECK_FALSE(from_bad.knots);
 
   UniqueModel m = Humanoid();
   UniqueData d(mj_makeData(m.get()));
