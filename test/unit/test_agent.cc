@@ -17,10 +17,12 @@ struct PendulumAgent {
   State state;
 };
 
-PendulumAgent MakeAgent(bool plan_ahead = true) {
+// The pendulum, planning with `integrator` (PlanningModelOptions::integrator).
+PendulumAgent MakeAgent(bool plan_ahead = true, int integrator = mjINT_EULER) {
   PendulumAgent p;
   std::string error;
   PlanningModelOptions planning;
+  planning.integrator = integrator;
   p.model = LoadPlanningModel(test::WriteTemporaryModel("pendulum.xml", test::kPendulumXml), test::PendulumLibrary(),
                               planning, &error);
   REQUIRE(p.model);
@@ -150,7 +152,11 @@ TEST_CASE("policy thread sees a policy only once published and records its lag",
 }
 
 TEST_CASE("agent plans from the state its newest policy predicts for when the next policy arrives", "[agent]") {
-  PendulumAgent p = MakeAgent();
+  // The prediction steps with the planning model's own integrator.
+  const int integrator = GENERATE(mjINT_EULER, mjINT_RK4);
+  INFO("integrator " << integrator);
+  PendulumAgent p = MakeAgent(true, integrator);
+  REQUIRE(p.model->opt.integrator == integrator);
   MpcAgent& agent = *p.agent;
   agent.PublishState(p.state);
   for (int i = 0; i < 3; i++) REQUIRE(agent.PlanIteration());
@@ -165,17 +171,25 @@ TEST_CASE("agent plans from the state its newest policy predicts for when the ne
   CHECK(agent.PlanAhead() == Approx(0.03));
 
   // What the robot does meanwhile: the newest policy, with its feedback, in the planning model's 10 ms steps
-  // (the schedule's first step; no substeps are set), from the estimate.
+  // (the schedule's first step; no substeps are set), from the estimate, with the model's integrator. The
+  // other integrator's prediction differs, so the check tells them apart.
   const LinearFeedbackPolicy previous = agent.planner().policy();
   UniqueModel m = CopyModel(p.model.get());
   UniqueData d(mj_makeData(m.get()));
   m->opt.timestep = 0.01;
+  UniqueModel other = CopyModel(m.get());
+  other->opt.integrator = m->opt.integrator == mjINT_RK4 ? mjINT_EULER : mjINT_RK4;
+  UniqueData other_d(mj_makeData(other.get()));
   p.state.ToData(d.get());
+  p.state.ToData(other_d.get());
   PolicyEvaluator evaluator(m.get());
   for (int k = 0; k < 3; k++) {
     evaluator.Evaluate(previous, d->time, d->qpos, d->qvel, d->act, d->ctrl);
     mj_step(m.get(), d.get());
+    evaluator.Evaluate(previous, other_d->time, other_d->qpos, other_d->qvel, other_d->act, other_d->ctrl);
+    mj_step(other.get(), other_d.get());
   }
+  REQUIRE(std::abs(other_d->qvel[0] - d->qvel[0]) > 1e-6);
   REQUIRE(agent.PlanIteration());
   const LinearFeedbackPolicy& next = agent.planner().policy();
   CHECK(next.time[0] == Approx(0.03));
