@@ -13,6 +13,8 @@
 #include "runtime/sim/closed_loop.h"
 #include "runtime/sim/closed_loop_system.h"
 #include "runtime/cli/behavior_selection.h"
+#include "runtime/cli/scenario_catalog.h"
+#include "runtime/sim/run_builder.h"
 #include "runtime/util/json_writer.h"
 #include "runtime/util/statistics.h"
 
@@ -31,30 +33,41 @@ JsonObject Spread(const std::vector<double>& v) {
   return o;
 }
 
+// The standing scenario as the benchmark plans it: the robot's default planner settings (the flags go over
+// them), so that `bench plan` measures the planner itself, not the scenario's tuning.
+std::optional<Scenario> BenchmarkScenario(std::string* error) {
+  std::optional<Scenario> scenario = FindScenario("stand", error);
+  if (scenario) scenario->planning = PlannerSettings();
+  return scenario;
+}
+
 // States of a deterministic lockstep run of the standing humanoid (seed 1, one 40 N push), one every 50 ms:
 // the fixed set the benchmark plans from. `lowest` receives the lowest torso height of that run.
-std::vector<State> BenchmarkStates(const BehaviorLibrary& library, const ClosedLoopSystemOptions& options,
-                                   double* lowest, std::string* error) {
-  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(library, options, error);
-  if (!system) return {};
-  system->robot->ResetStanding(1);
+std::vector<State> BenchmarkStates(const Scenario& scenario, const BehaviorLibrary& library,
+                                   const std::string& robot_model, double* lowest, std::string* error) {
+  RunRequest request;
+  request.seed = 1;
+  request.robot_model = robot_model;
   Push push;
   push.force = 40;
   push.time = 0.5;
   push.dx = 0.6;
   push.dy = 0.8;
-  system->robot->SetPushes({push});
+  request.pushes = std::vector<Push>{push};
+  std::unique_ptr<Run> run = BuildRun(scenario, library, request, error);
+  if (!run) return {};
+  SimulatedRobot& robot = *run->system->robot;
   std::vector<State> states;
-  ClosedLoopOptions loop;
+  ClosedLoopOptions loop = run->loop;
   loop.seconds = 0.05;
-  *lowest = system->robot->TorsoHeight();
+  *lowest = robot.TorsoHeight();
   for (int i = 0; i < 40; i++) {
     loop.warmup_iterations = i == 0 ? kWarmupIterations : 0;
-    const ClosedLoopResult r = RunClosedLoop(*system->agent, *system->robot, loop, nullptr);
+    const ClosedLoopResult r = RunClosedLoop(*run->system->agent, robot, loop, nullptr);
     *lowest = std::min(*lowest, r.min_torso_height);
     State s;
-    s.Allocate(system->robot->model());
-    system->robot->ReadState(&s);
+    s.Allocate(robot.model());
+    robot.ReadState(&s);
     states.push_back(s);
   }
   return states;
@@ -68,7 +81,7 @@ int BenchCommand(const std::vector<std::string>& args) {
   const std::string what = cursor.Next();
   if (what == "fidelity") return BenchFidelityCommand(std::vector<std::string>(args.begin() + 1, args.end()));
   if (what != "plan") throw UsageError("bench: unknown benchmark '" + what + "' (valid: plan, fidelity)");
-  ClosedLoopSystemOptions options;
+  std::string robot_model;
   bool json = false;
   int passes = 5;
   std::string scenario;
@@ -86,7 +99,7 @@ int BenchCommand(const std::vector<std::string>& args) {
     } else if (a == "--json") {
       json = true;
     } else if (a == "--model") {
-      options.robot_model = cursor.Value(a);
+      robot_model = cursor.Value(a);
     } else {
       std::vector<std::string> valid = PlannerFlags();
       valid.insert(valid.end(), {"--passes", "--json", "--model", "--scenario", "--seconds"});
@@ -94,33 +107,34 @@ int BenchCommand(const std::vector<std::string>& args) {
     }
   }
   if (!scenario.empty()) return BenchScenarioCommand(scenario, planner_flags, seconds, json);
-  planner_flags.ApplyTo(&options.planner);
 
   std::string error;
   // The states come from the default planner so that every configuration plans from the same ones.
-  ClosedLoopSystemOptions state_options;
-  state_options.robot_model = options.robot_model;
   double lowest = 0;
+  const std::optional<Scenario> standing = BenchmarkScenario(&error);
   const SelectedBehaviors behaviors = SelectBehaviors("stand", "", &error);
-  if (!behaviors.library) {
+  if (!standing || !behaviors.library) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
   }
-  const std::vector<State> states = BenchmarkStates(*behaviors.library, state_options, &lowest, &error);
+  const std::vector<State> states = BenchmarkStates(*standing, *behaviors.library, robot_model, &lowest, &error);
   if (states.empty()) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
   }
-  if (!ResolvePlanningContacts(*behaviors.library, planner_flags.planning_contacts(), &options.planning_model,
-                               &error, planner_flags.robot_description())) {
+  RunRequest request;
+  request.planner = planner_flags.settings();
+  request.robot_model = robot_model;
+  if (!FindLibraryRobot(*behaviors.library, planner_flags.robot_description(), &request.robot_description, &error)) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
   }
-  std::unique_ptr<ClosedLoopSystem> system = BuildClosedLoopSystem(*behaviors.library, options, &error);
-  if (!system) {
+  std::unique_ptr<Run> run = BuildRun(*standing, *behaviors.library, request, &error);
+  if (!run) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
   }
+  ClosedLoopSystem* system = run->system.get();
   MpcAgent& agent = *system->agent;
   const IlqgPlanner& planner = agent.planner();
   const int threads = planner.threads();
@@ -196,8 +210,8 @@ int BenchCommand(const std::vector<std::string>& args) {
         .Add("line_search_ms", Median(line_search));
     JsonObject o;
     o.Add("threads", threads)
-        .Add("knots", options.planner.schedule.knots)
-        .Add("horizon_s", options.planner.schedule.horizon)
+        .Add("knots", run->planner.schedule.knots)
+        .Add("horizon_s", run->planner.schedule.horizon)
         .Add("iterations", static_cast<int>(total.size()))
         .Add("improved_fraction", total.empty() ? 0.0 : static_cast<double>(improved) / total.size())
         .Add("sweeps_per_iteration", sweeps / per_iteration)
@@ -216,12 +230,12 @@ int BenchCommand(const std::vector<std::string>& args) {
     std::printf("%s\n", o.str().c_str());
   } else {
     std::printf("hmpc bench plan: %d threads, %d knots over %.2f s, %zu iterations from %zu states\n", threads,
-                options.planner.schedule.knots, options.planner.schedule.horizon, total.size(), states.size());
+                run->planner.schedule.knots, run->planner.schedule.horizon, total.size(), states.size());
     std::printf("  iteration      median %6.2f ms  p10 %6.2f  p90 %6.2f\n", Median(total), Quantile(total, 0.1),
                 Quantile(total, 0.9));
     std::printf("  rollout        median %6.2f ms\n", Median(rollout));
     std::printf("  derivatives    median %6.2f ms  (finite differences at %d of %d knots; fd floor %.2f ms, ratio %.2f)\n",
-                Median(derivatives), planner.differentiated_knots(), options.planner.schedule.knots, Median(fd_floor),
+                Median(derivatives), planner.differentiated_knots(), run->planner.schedule.knots, Median(fd_floor),
                 Median(derivatives) / Median(fd_floor));
     std::printf("  backward pass  median %6.2f ms\n", Median(backward));
     std::printf("  line search    median %6.2f ms  (%.1f sweeps, %.1f rollouts per iteration)\n", Median(line_search),

@@ -59,9 +59,7 @@ int BenchFidelityCommand(const std::vector<std::string>& args) {
   // The run plans with the contacts the flags name (the robot's default); both models then predict from its
   // states, the smooth one as the description (--robot-description) declares it.
   const std::string& description = planner_flags.robot_description();
-  if (!ResolvePlanningContacts(library, planner_flags.settings().Over(scenario->planning).planning_contacts,
-                               &request.planning_model, &error,
-                               description)) {
+  if (!FindLibraryRobot(library, description, &request.robot_description, &error)) {
     std::fprintf(stderr, "hmpc bench fidelity: error: %s\n", error.c_str());
     return 1;
   }

@@ -29,9 +29,7 @@ int BenchScenarioCommand(const std::string& name, const PlannerFlagValues& flags
   request.planner = flags.settings();
   request.seconds = seconds;
   request.seed = 1;
-  if (!ResolvePlanningContacts(*behaviors.library, flags.settings().Over(scenario->planning).planning_contacts,
-                               &request.planning_model, &error,
-                               flags.robot_description())) {
+  if (!FindLibraryRobot(*behaviors.library, flags.robot_description(), &request.robot_description, &error)) {
     std::fprintf(stderr, "hmpc bench plan: error: %s\n", error.c_str());
     return 1;
   }
@@ -55,7 +53,7 @@ int BenchScenarioCommand(const std::string& name, const PlannerFlagValues& flags
   }
   const int threads = agent.planner().threads();
   const double fd_floor = agent.BareFiniteDifferenceMs() / threads;
-  const char* contacts = PlanningContactsName(request.planning_model.contacts);
+  const char* contacts = PlanningContactsName(run->planning_model.contacts);
   if (json) {
     std::printf("%s\n", JsonObject()
                             .Add("scenario", scenario->name)

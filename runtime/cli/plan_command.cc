@@ -159,9 +159,7 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopTo
   request.start_cost = start_cost;
   request.robot_model = robot_model;
   request.with_robot = false;
-  if (!ResolvePlanningContacts(library, planner_flags.settings().Over(scenario->planning).planning_contacts,
-                               &request.planning_model, &error,
-                               planner_flags.robot_description())) {
+  if (!FindLibraryRobot(library, planner_flags.robot_description(), &request.robot_description, &error)) {
     std::fprintf(stderr, "hmpc plan: error: %s\n", error.c_str());
     return 1;
   }
@@ -204,7 +202,7 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopTo
 
   lcmt_policy policy_msg{};  // generated LCM types leave members unset
   lcmt_planner_status status{};  // generated LCM types leave members unset
-  FillPlannerSettings(agent.planner().options(), request.planning_model.contacts, agent.planner().threads(), &status);
+  FillPlannerSettings(agent.planner().options(), run->planning_model.contacts, agent.planner().threads(), &status);
   status.scenario = scenario_name;  // as given: a built-in name or a scenario file, which replay reads again
   lcmt_heartbeat heartbeat{};  // generated LCM types leave members unset
   heartbeat.process = "plan";

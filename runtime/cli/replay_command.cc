@@ -130,9 +130,7 @@ int ReplayCommand(const std::vector<std::string>& args) {
   RunRequest request;
   request.planner = planner_flags.settings().Over(logged);
   request.with_robot = false;
-  if (!ResolvePlanningContacts(*behaviors.library, request.planner.Over(scenario->planning).planning_contacts,
-                               &request.planning_model, &error,
-                               planner_flags.robot_description())) {
+  if (!FindLibraryRobot(*behaviors.library, planner_flags.robot_description(), &request.robot_description, &error)) {
     std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());
     return 1;
   }

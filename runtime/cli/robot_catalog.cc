@@ -58,31 +58,33 @@ const RobotDescription* FindRobotDescription(const std::string& model) {
   return nullptr;
 }
 
-bool ResolvePlanningContacts(const BehaviorLibrary& library, std::optional<PlanningContacts> choice,
-                             PlanningModelOptions* options, std::string* error, const std::string& description_file) {
-  std::optional<RobotDescription> from_file;
-  if (!description_file.empty()) {
-    // A path, even without a folder: the flag names a file.
-    from_file = FindRobot(description_file.find('/') == std::string::npos ? "./" + description_file : description_file,
-                          error);
-    if (!from_file) return false;
-    if (from_file->model != library.robot_model) {
-      *error = description_file + " describes '" + from_file->model + "', not the behaviors' robot '" +
-               library.robot_model + "'";
-      return false;
-    }
+bool FindLibraryRobot(const BehaviorLibrary& library, const std::string& description_file,
+                      std::optional<RobotDescription>* robot, std::string* error) {
+  robot->reset();
+  if (description_file.empty()) {
+    if (const RobotDescription* builtin = FindRobotDescription(library.robot_model)) *robot = *builtin;
+    return true;
   }
-  const RobotDescription* robot = from_file ? &*from_file : FindRobotDescription(library.robot_model);
-  options->contacts = choice ? *choice : robot ? robot->contacts : PlanningContacts::kMujoco;
-  if (options->contacts != PlanningContacts::kSmooth) return true;
-  if (!robot || robot->smooth.geoms.empty()) {
-    *error = "robot '" + library.robot_model + "' has no smooth planning contacts (declare them in a " +
-             "behaviors/robots/ description; see spec/robot.md)" +
-             (BuiltinRobotErrors().empty() ? "" : "; the built-in descriptions report:\n" + BuiltinRobotErrors());
+  // A path, even without a folder: the flag names a file.
+  *robot = FindRobot(description_file.find('/') == std::string::npos ? "./" + description_file : description_file,
+                     error);
+  if (!*robot) return false;
+  if ((*robot)->model != library.robot_model) {
+    *error = description_file + " describes '" + (*robot)->model + "', not the behaviors' robot '" +
+             library.robot_model + "'";
+    robot->reset();
     return false;
   }
-  options->smooth = robot->smooth;
   return true;
+}
+
+bool ResolvePlanningContacts(const BehaviorLibrary& library, std::optional<PlanningContacts> choice,
+                             PlanningModelOptions* options, std::string* error, const std::string& description_file) {
+  std::optional<RobotDescription> robot;
+  if (!FindLibraryRobot(library, description_file, &robot, error)) return false;
+  if (ChoosePlanningContacts(robot ? &*robot : nullptr, library.robot_model, choice, options, error)) return true;
+  if (!BuiltinRobotErrors().empty()) *error += "; the built-in descriptions report:\n" + BuiltinRobotErrors();
+  return false;
 }
 
 }  // namespace hmpc

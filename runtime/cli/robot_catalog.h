@@ -34,11 +34,14 @@ std::optional<RobotDescription> FindRobot(const std::string& name, std::string* 
 /// The description of the robot model `model` (a behavior library's robot_model), or null.
 const RobotDescription* FindRobotDescription(const std::string& model);
 
-/// Sets options->contacts and options->smooth for a run of `library`: `choice` when given, else the robot's
-/// default (MuJoCo contacts for a robot without a description). The description is the built-in one of the
-/// library's robot, or the file `description_file` when not empty (`--robot-description`; it must describe
-/// the library's robot). False and why when the file does not check, or smooth contacts are asked for a robot
-/// whose description declares none.
+/// The planning description of `library`'s robot: the built-in one (unset where the robot has none), or the
+/// file `description_file` when not empty (`--robot-description`; it must describe the library's robot).
+/// False and why when the file does not check or describes another robot.
+bool FindLibraryRobot(const BehaviorLibrary& library, const std::string& description_file,
+                      std::optional<RobotDescription>* robot, std::string* error);
+
+/// FindLibraryRobot, then ChoosePlanningContacts with `choice`: the planning contacts of a model built
+/// outside the run builder (which chooses them itself from RunRequest::robot_description).
 bool ResolvePlanningContacts(const BehaviorLibrary& library, std::optional<PlanningContacts> choice,
                              PlanningModelOptions* options, std::string* error,
                              const std::string& description_file = "");

@@ -184,9 +184,7 @@ int RunCommand(const std::vector<std::string>& args) {
   }
   // The scenario's operator input (with --behaviors, what the library lacks is rejected and reported), then
   // the command line's.
-  if (!ResolvePlanningContacts(library, planner_flags.settings().Over(setup->planning).planning_contacts,
-                               &request.planning_model, &error,
-                               planner_flags.robot_description())) {
+  if (!FindLibraryRobot(library, planner_flags.robot_description(), &request.robot_description, &error)) {
     std::fprintf(stderr, "hmpc run: error: %s\n", error.c_str());
     return 1;
   }
@@ -213,7 +211,7 @@ int RunCommand(const std::vector<std::string>& args) {
                scenario.c_str(), loop.mode == ClosedLoopOptions::Mode::kLockstep ? "lockstep" : "realtime",
                loop.seconds, seed, agent.planner().threads(), run->planner.schedule.knots,
                run->planner.schedule.horizon, run->system->robot_path.c_str(),
-               PlanningContactsName(request.planning_model.contacts));
+               PlanningContactsName(run->planning_model.contacts));
   std::fprintf(out, "hmpc run %s: planner %s", scenario.c_str(), DescribeTuning(run->planner).c_str());
   if (loop.mode == ClosedLoopOptions::Mode::kLockstep) {
     if (loop.measured_plan_time) {

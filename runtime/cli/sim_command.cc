@@ -18,11 +18,10 @@
 #include "runtime/cli/commands.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/lcm/state_message.h"
-#include "runtime/model/model_search_path.h"
-#include "runtime/model/robot_models.h"
 #include "runtime/sim/push.h"
+#include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/scenario_catalog.h"
-#include "runtime/sim/simulated_robot.h"
+#include "runtime/sim/run_builder.h"
 #include "runtime/system/lcm_process.h"
 #include "runtime/system/lcm_transport.h"
 #include "runtime/util/statistics.h"
@@ -138,9 +137,8 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
   ArgumentCursor cursor(args, "sim");
   double seconds = 0;
   unsigned seed = 0;
-  std::string url, model_file = kDefaultRobotModel, scenario_name = "stand";
+  std::string url, model_file, scenario_name = "stand";  // model_file empty: the behaviors' robot
   SimulationModelOptions model_options;
-  double friction_scale = 1;
   std::vector<Push> pushes;
   bool default_pushes = false;
   double harness = 10;
@@ -160,7 +158,7 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
     } else if (a == "--mass-scale") {
       model_options.mass_scale = cursor.Number(a, 0.1, 10);
     } else if (a == "--friction-scale") {
-      friction_scale = cursor.Number(a, 0.01, 10);
+      model_options.friction_scale = cursor.Number(a, 0.01, 10);
     } else if (a == "--contact-timeconst") {
       model_options.contact_timeconst = cursor.Number(a, 0.002, 1);
     } else if (a == "--push") {
@@ -179,32 +177,36 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
                          "--contact-timeconst", "--push", "--pushes", "--harness", "--lockstep-plan-ms"});
     }
   }
-  std::string path, error;
+  std::string error;
   const std::optional<Scenario> scenario = FindScenario(scenario_name, &error);
   if (!scenario) throw UsageError("sim: " + error);
+  const SelectedBehaviors behaviors = SelectBehaviors(scenario->behavior, "", &error);
+  if (!behaviors.library) {
+    std::fprintf(stderr, "hmpc sim: error: %s\n", error.c_str());
+    return 1;
+  }
+  // The robot alone, placed as the scenario starts it. --pushes adds the scenario's pushes (its periodic ones,
+  // or the standing scenario's schedule where it has none) to those --push gives.
+  RunRequest request;
+  request.with_agent = false;
+  request.seed = seed;
+  request.robot_model = model_file;
+  request.simulation_model = model_options;
   if (default_pushes) {
-    // The scenario's periodic pushes, or the standing scenario's schedule where it has none.
-    const PeriodicPushes p = scenario->periodic_pushes.value_or(PeriodicPushes());
-    pushes = PeriodicPushSchedule(seconds > 0 ? seconds : 3600, p.every, p.force, p.duration, seed);
+    Scenario pushed = *scenario;
+    if (!pushed.periodic_pushes) pushed.periodic_pushes = PeriodicPushes();
+    std::vector<Push> all = pushed.PushesFor(seconds > 0 ? seconds : 3600, seed);
+    all.insert(all.end(), pushes.begin(), pushes.end());
+    pushes = all;
   }
-
-  if (!ResolveModelPath(model_file, &path, &error)) {
+  request.pushes = pushes;
+  std::unique_ptr<Run> run = BuildRun(*scenario, *behaviors.library, request, &error);
+  if (!run) {
     std::fprintf(stderr, "hmpc sim: error: %s\n", error.c_str());
     return 1;
   }
-  UniqueModel model = LoadSimulationModel(path, model_options, &error);
-  if (!model) {
-    std::fprintf(stderr, "hmpc sim: error: %s\n", error.c_str());
-    return 1;
-  }
-  for (int i = 0; i < model->ngeom; i++) model->geom_friction[3 * i] *= friction_scale;
-  SimulatedRobot robot(std::move(model), "torso");
-  if (scenario->start == Scenario::Start::kStanding) {
-    robot.ResetStanding(seed);
-  } else {
-    robot.ResetLying(seed, scenario->start == Scenario::Start::kLyingOnBack);
-  }
-  robot.SetPushes(pushes);
+  SimulatedRobot& robot = *run->system->robot;
+  const std::string& path = run->system->robot_path;
   const mjModel* m = robot.model();
   mjData* d = const_cast<mjData*>(robot.data());
 
@@ -224,7 +226,7 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
               lockstep > 0 ? ("in lockstep (" + std::to_string(lockstep * 1000).substr(0, 4) + " ms planning time)").c_str()
                            : "on the wall clock",
               scenario->start == Scenario::Start::kStanding ? "standing" : "lying", seed, model_options.mass_scale,
-              friction_scale, seconds > 0 ? "" : ", until stopped");
+              model_options.friction_scale, seconds > 0 ? "" : ", until stopped");
   std::fflush(stdout);
   lcmt_robot_state state_msg{};  // generated LCM types leave members unset
   // The harness: like a real robot hung on its crane until the controller is ready, the physics waits (the state is

@@ -31,6 +31,20 @@ std::string SensorName(const mjModel* m, int id) {
 
 }  // namespace
 
+bool ChoosePlanningContacts(const RobotDescription* robot, const std::string& robot_model,
+                            std::optional<PlanningContacts> choice, PlanningModelOptions* options,
+                            std::string* error) {
+  options->contacts = choice ? *choice : robot ? robot->contacts : PlanningContacts::kMujoco;
+  if (options->contacts != PlanningContacts::kSmooth) return true;
+  if (!robot || robot->smooth.geoms.empty()) {
+    *error = "robot '" + robot_model + "' has no smooth planning contacts (declare them in a " +
+             "behaviors/robots/ description; see spec/robot.md)";
+    return false;
+  }
+  options->smooth = robot->smooth;
+  return true;
+}
+
 UniqueModel LoadPlanningModel(const std::string& robot_path, const BehaviorLibrary& library,
                               const PlanningModelOptions& options, std::string* error) {
   // The wrapper lives in a virtual file beside the robot file, so that the robot's own includes and asset
@@ -116,6 +130,7 @@ UniqueModel LoadSimulationModel(const std::string& robot_path, const SimulationM
       if (m->geom_solref[2 * i] > 0) m->geom_solref[2 * i] = options.contact_timeconst;
     }
   }
+  for (int i = 0; i < m->ngeom; i++) m->geom_friction[3 * i] *= options.friction_scale;
   if (options.mass_scale != 1.0) {
     for (int i = 0; i < m->nbody; i++) {
       m->body_mass[i] *= options.mass_scale;

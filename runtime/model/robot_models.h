@@ -7,7 +7,10 @@
 #include <memory>
 #include <string>
 
+#include <optional>
+
 #include "runtime/cost/behavior_library.h"
+#include "runtime/model/robot_description.h"
 #include "runtime/model/smooth_contact.h"
 
 namespace hmpc {
@@ -44,7 +47,15 @@ struct SimulationModelOptions {
   double timestep = 0.001;  ///< 1 kHz physics
   double mass_scale = 1.0;  ///< multiplies every body mass and inertia
   double contact_timeconst = 0;  ///< when positive, every geom's solref time constant is set to this (s)
+  double friction_scale = 1.0;   ///< multiplies every geom's sliding friction
 };
+
+/// Sets options->contacts and options->smooth for a planning model of `robot_model`, described by `robot`
+/// (null: it has no planning description): `choice` when given, else the description's default, else MuJoCo's
+/// contacts. False and why when smooth contacts are asked of a robot whose description declares none.
+bool ChoosePlanningContacts(const RobotDescription* robot, const std::string& robot_model,
+                            std::optional<PlanningContacts> choice, PlanningModelOptions* options,
+                            std::string* error);
 
 /// Loads the robot file `robot_path` wrapped with one user sensor of library.residual_dim rows (the
 /// residual vector) and userdata for the residual context; applies `options`. On failure returns null and

@@ -10,15 +10,22 @@ std::unique_ptr<ClosedLoopSystem> BuildClosedLoopSystem(const BehaviorLibrary& l
   auto system = std::make_unique<ClosedLoopSystem>();
   const std::string file = options.robot_model.empty() ? library.robot_model : options.robot_model;
   if (!ResolveModelPath(file, &system->robot_path, error)) return nullptr;
-  system->planning_model = LoadPlanningModel(system->robot_path, library, options.planning_model, error);
-  if (!system->planning_model) return nullptr;
-  system->agent = MpcAgent::Create(system->planning_model.get(), library, options.planner, error);
-  if (!system->agent) return nullptr;
+  if (!options.with_agent && !options.with_robot) {
+    *error = "a system needs an agent or a robot";
+    return nullptr;
+  }
+  if (options.with_agent) {
+    system->planning_model = LoadPlanningModel(system->robot_path, library, options.planning_model, error);
+    if (!system->planning_model) return nullptr;
+    system->agent = MpcAgent::Create(system->planning_model.get(), library, options.planner, error);
+    if (!system->agent) return nullptr;
+  }
   if (!options.with_robot) return system;
   UniqueModel simulation = LoadSimulationModel(system->robot_path, options.simulation_model, error);
   if (!simulation) return nullptr;
-  if (simulation->nq != system->planning_model->nq || simulation->nv != system->planning_model->nv ||
-      simulation->nu != system->planning_model->nu || simulation->na != system->planning_model->na) {
+  const mjModel* plan = system->planning_model.get();
+  if (plan && (simulation->nq != plan->nq || simulation->nv != plan->nv || simulation->nu != plan->nu ||
+               simulation->na != plan->na)) {
     *error = "the simulation and planning models differ in their state or control layout";
     return nullptr;
   }

@@ -21,8 +21,17 @@ std::unique_ptr<Run> BuildRun(const Scenario& scenario, const BehaviorLibrary& l
   options.robot_model = request.robot_model;
   options.planner = run->planner;
   options.planning_model = request.planning_model;
+  if (request.with_agent) {
+    const RobotDescription* robot = request.robot_description ? &*request.robot_description : nullptr;
+    const std::string& model = request.robot_model.empty() ? library.robot_model : request.robot_model;
+    if (!ChoosePlanningContacts(robot, model, settings.planning_contacts, &options.planning_model, error)) {
+      return nullptr;
+    }
+  }
   options.simulation_model = request.simulation_model;
   options.with_robot = request.with_robot;
+  options.with_agent = request.with_agent;
+  run->planning_model = options.planning_model;
   run->system = BuildClosedLoopSystem(library, options, error);
   if (!run->system) return nullptr;
 

@@ -29,25 +29,32 @@ struct RunRequest {
   std::string start_cost;                   ///< over the scenario's start cost
   std::vector<AgentCommand> commands;       ///< at the start, after the scenario's own
   std::string robot_model;                  ///< over the behavior's robot
+  /// The robot's planning description (its default planning contacts and its smooth ones); unset: it has none.
+  /// The planning contacts are the planner settings' choice, else this description's default.
+  std::optional<RobotDescription> robot_description;
+  /// The planning model's other options; its contacts are chosen as said above.
   PlanningModelOptions planning_model;
   SimulationModelOptions simulation_model;
   /// False: the planner alone, without a simulated robot (`hmpc plan`, `hmpc replay`).
   bool with_robot = true;
+  /// False: the simulated robot alone, without a planning model or an agent (`hmpc sim`).
+  bool with_agent = true;
 };
 
-/// A run, ready to start: the models, the agent, the robot placed as the scenario starts it (null without
-/// one), and the loop's options with the scenario's commands scheduled.
+/// A run, ready to start: the models, the agent (null without one), the robot placed and pushed as the
+/// scenario starts it (null without one), and the loop's options with the scenario's commands scheduled.
 struct Run {
   Scenario scenario;
   std::unique_ptr<ClosedLoopSystem> system;
   IlqgOptions planner;         ///< what the agent plans with
+  PlanningModelOptions planning_model;  ///< what the planning model was built with (its contacts chosen)
   ClosedLoopOptions loop;      ///< seconds, mode, lockstep iteration, commands (the start cost's switch first)
   std::vector<Push> pushes;    ///< what the robot is pushed with (set on it)
   std::string start_cost;      ///< the cost the run starts in
 };
 
-/// Builds the run; null, and why in `error`, when a model does not load or the start cost is not the library's
-/// (the valid ones listed).
+/// Builds the run; null, and why in `error`, when a model does not load, the start cost is not the library's
+/// (the valid ones listed), or smooth planning contacts are asked of a robot that declares none.
 std::unique_ptr<Run> BuildRun(const Scenario& scenario, const BehaviorLibrary& library, const RunRequest& request,
                               std::string* error);
 

@@ -21,7 +21,7 @@ TEST_CASE("prediction fidelity: both planning contact models follow the shufflin
   request.seconds = 3;
   request.pushes = std::vector<Push>();
   std::string error;
-  REQUIRE(ResolvePlanningContacts(library, scenario.planning.planning_contacts, &request.planning_model, &error));
+  REQUIRE(FindLibraryRobot(library, "", &request.robot_description, &error));
   std::unique_ptr<Run> run = BuildRun(scenario, library, request, &error);
   INFO(error);
   REQUIRE(run);

@@ -44,8 +44,8 @@ ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds,
   request.seconds = seconds;
   request.planner.lockstep_iteration = lockstep_iteration;
   std::string error;
-  REQUIRE(ResolvePlanningContacts(library, contacts ? contacts : scenario.planning.planning_contacts,
-                                  &request.planning_model, &error));
+  if (contacts) request.planner.planning_contacts = contacts;
+  REQUIRE(FindLibraryRobot(library, "", &request.robot_description, &error));
   std::unique_ptr<Run> run = BuildRun(scenario, library, request, &error);
   INFO(error);
   REQUIRE(run);

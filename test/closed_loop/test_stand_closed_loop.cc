@@ -35,7 +35,7 @@ Outcome Stand(unsigned seed, double seconds, const std::vector<Push>& pushes,
   std::string error;
   const Scenario& scenario = test::BuiltinScenario("stand");
   const BehaviorLibrary& library = test::CompiledLibrary("stand");
-  REQUIRE(ResolvePlanningContacts(library, scenario.planning.planning_contacts, &request.planning_model, &error));
+  REQUIRE(FindLibraryRobot(library, "", &request.robot_description, &error));
   std::unique_ptr<Run> run = BuildRun(scenario, library, request, &error);
   INFO(error);
   REQUIRE(run);

@@ -6,8 +6,10 @@
 #include <catch2/catch.hpp>
 
 #include "compiler/scenario_loader.h"
+#include "runtime/cli/robot_catalog.h"
 #include "runtime/cli/scenario_catalog.h"
 #include "runtime/cost/compiled_behaviors.h"
+#include "runtime/model/smooth_contact.h"
 #include "runtime/sim/run_builder.h"
 #include "test/fixtures/compiler_fixtures.h"
 #include "test/fixtures/test_models.h"
@@ -252,6 +254,38 @@ TEST_CASE("scenario files: a command with a time is applied once the run reaches
   for (size_t k = 0; k < terms.size(); k++) {
     if (terms[k].name == "right_hand_reach") CHECK(weights[k] == 3);
   }
+}
+
+TEST_CASE("scenario files: the run builder plans with the scenario's contacts, a flag's over them, and refuses "
+          "smooth contacts for a robot that declares none",
+          "[scenario_file]") {
+  const Parsed p = Parse(
+      "description: stand on smooth contacts\nbehavior: humanoid\nstart: {pose: standing, cost: stand}\n"
+      "seconds: 0.1\nplanning: {contacts: smooth}\n");
+  INFO(p.diagnostics.FormatText());
+  REQUIRE(p.ok);
+  const BehaviorLibrary& library = test::CompiledLibrary("humanoid");
+  RunRequest request;
+  request.planner.threads = 1;
+  request.with_robot = false;
+  std::string error;
+  REQUIRE(FindLibraryRobot(library, "", &request.robot_description, &error));
+  std::unique_ptr<Run> run = BuildRun(p.scenario, library, request, &error);
+  INFO(error);
+  REQUIRE(run);
+  CHECK(run->planning_model.contacts == PlanningContacts::kSmooth);
+  CHECK(CarriesSmoothContacts(run->system->planning_model.get()));
+  // The flag over the scenario.
+  request.planner.planning_contacts = PlanningContacts::kMujoco;
+  run = BuildRun(p.scenario, library, request, &error);
+  REQUIRE(run);
+  CHECK(run->planning_model.contacts == PlanningContacts::kMujoco);
+  CHECK_FALSE(CarriesSmoothContacts(run->system->planning_model.get()));
+  // Without a description the robot has no smooth contacts: the scenario's choice is refused, not dropped.
+  request.planner.planning_contacts.reset();
+  request.robot_description.reset();
+  CHECK_FALSE(BuildRun(p.scenario, library, request, &error));
+  CHECK_THAT(error, Catch::Contains("has no smooth planning contacts"));
 }
 
 }  // namespace hmpc
