@@ -73,8 +73,10 @@ residuals:
   # (knees down, torso at 0.55 m), from the bear stance (feet down, pelvis at 0.75 m), and from balance over
   # the feet (capture point and centre of mass).
   all_fours_offset: "[pos(right_shin).z - 0.08, pos(left_shin).z - 0.08, pos(torso).z - 0.55]"
-  # The soles' heights over the floor (a sole down at 0.03 m).
-  feet_height: "[right_foot_centre.z - 0.03, left_foot_centre.z - 0.03]"
+  # A foot's centre height with its sole flat on the floor: the radius of the foot's capsules.
+  sole_height: 0.027
+  # The soles' heights over the floor (0 with both soles down).
+  feet_height: "[right_foot_centre.z - sole_height, left_foot_centre.z - sole_height]"
   bear_stance_offset: "[feet_height, pos(pelvis).z - 0.75]"
   balance_offset: "[(capture_point - feet_midpoint).xy, 1.33 * (subtree_com(torso) - feet_midpoint).xy]"
   # The back's get-up: the pelvis under its floor of 0.35 m (0 above it), and "on the back with the pelvis down"
@@ -234,7 +236,7 @@ classes:
     description: Stand on the left foot, the right foot lifted 10 cm above it.
     terms:
       single_leg_stability: {residual: (capture_point - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
-      stance_down: {residual: left_foot_centre.z - 0.027, norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      stance_down: {residual: left_foot_centre.z - sole_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
       # The centre of mass goes over the stance foot, not the foot under the centre of mass.
       stance_still: {residual: linvel(left_foot), norm: {type: smooth_abs, a: 0.05}, weight: 50}
       # Both feet stay down for the first 0.1 s (the centre of mass moves over), the foot rises by 0.3 s, and it
@@ -259,7 +261,7 @@ classes:
     description: The mirror of l_stance.
     terms:
       single_leg_stability: {residual: (capture_point - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
-      stance_down: {residual: right_foot_centre.z - 0.027, norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      stance_down: {residual: right_foot_centre.z - sole_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
       # The centre of mass goes over the stance foot, not the foot under the centre of mass.
       stance_still: {residual: linvel(right_foot), norm: {type: smooth_abs, a: 0.05}, weight: 50}
       # The lift profile of l_stance.
@@ -309,7 +311,7 @@ classes:
     description: Left foot carries the robot; the right foot swings to foot_target and lands there.
     terms:
       stance_stability: {residual: "(capture_point - left_foot_centre - step_lead * (foot_target - left_foot_centre)).xy", norm: {type: smooth_abs, a: 0.03}, weight: 150}
-      stance_down: {residual: left_foot_centre.z - 0.027, norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      stance_down: {residual: left_foot_centre.z - sole_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
       stance_still: {residual: linvel(left_foot), norm: {type: smooth_abs, a: 0.05}, weight: 50}
       swing_height:
         residual: right_foot_centre.z - left_foot_centre.z - step_lift * step_clearance
@@ -333,7 +335,7 @@ classes:
     terms:
       transfer: {residual: (capture_point - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
       landed: {residual: (right_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
-      feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      feet_down: {residual: feet_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
       feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
       feet_flat: {residual: "[axis_z(right_foot).xy, axis_z(left_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
@@ -354,7 +356,7 @@ classes:
     description: The mirror of right_step.
     terms:
       stance_stability: {residual: "(capture_point - right_foot_centre - step_lead * (foot_target - right_foot_centre)).xy", norm: {type: smooth_abs, a: 0.03}, weight: 150}
-      stance_down: {residual: right_foot_centre.z - 0.027, norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      stance_down: {residual: right_foot_centre.z - sole_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
       stance_still: {residual: linvel(right_foot), norm: {type: smooth_abs, a: 0.05}, weight: 50}
       swing_height:
         residual: left_foot_centre.z - right_foot_centre.z - step_lift * step_clearance
@@ -372,7 +374,7 @@ classes:
     terms:
       transfer: {residual: (capture_point - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
       landed: {residual: (left_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
-      feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      feet_down: {residual: feet_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
       feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
       feet_flat: {residual: "[axis_z(right_foot).xy, axis_z(left_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
@@ -399,7 +401,7 @@ classes:
     remove: [heading_to_goal]
     terms:
       settle: {residual: (capture_point - feet_midpoint).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
-      feet_down: {residual: "[right_foot_centre.z - 0.027, left_foot_centre.z - 0.027]", norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      feet_down: {residual: feet_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
       feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
       feet_flat: {residual: "[axis_z(right_foot).xy, axis_z(left_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:

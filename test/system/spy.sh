@@ -29,9 +29,12 @@ expect 1 "LCM cannot start on udpm://239.255.76.67:7667\?ttl=0.*scripts/netns-ru
 "$hmpc" up --seconds 4 --lockstep > "$work/up.log" 2>&1 &
 lcm-logger --quiet "$work/live.lcmlog" > /dev/null 2>&1 &
 logger=$!
-sleep 2
+# Until the planner's first policy is on the bus (its warm-up; the robot waits in its harness meanwhile).
+"$hmpc" spy echo HMPC_POLICY --count 1 --timeout 30 > /dev/null || echo "no policy within 30 s"
 expect 0 "HMPC_STATE +hmpc.lcmt_robot_state" -- "$hmpc" spy --count 200 --timeout 20
-expect 0 '"channel":"HMPC_POLICY","type":"hmpc.lcmt_policy"' -- "$hmpc" spy --count 100 --timeout 20 --json
+# In lockstep a policy comes once per planned iteration: with stand's 30 ms, about 62 messages apart (30 states,
+# 30 controls, a policy and a status). 400 messages hold several.
+expect 0 '"channel":"HMPC_POLICY","type":"hmpc.lcmt_policy"' -- "$hmpc" spy --count 400 --timeout 20 --json
 expect 1 "of 100000000 messages before the timeout" -- "$hmpc" spy --count 100000000 --timeout 0.5
 wait %1
 kill -INT "$logger"; wait "$logger" 2>/dev/null
