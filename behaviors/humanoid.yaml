@@ -77,7 +77,11 @@ residuals:
   sole_height: 0.027
   # The soles' heights over the floor (0 with both soles down).
   feet_height: "[right_foot_centre.z - sole_height, left_foot_centre.z - sole_height]"
-  bear_stance_offset: "[feet_height, pos(pelvis).z - 0.75]"
+  # The get-up aims its feet a little above the floor: a bear stance and a fold stand on soles that roll onto
+  # their edges. Aimed at the floor itself (no lift), the back's get-up stands at fewer seeds (BENCHMARKS.md).
+  getup_feet_lift: 0.003
+  getup_feet_height: "[right_foot_centre.z - (sole_height + getup_feet_lift), left_foot_centre.z - (sole_height + getup_feet_lift)]"
+  bear_stance_offset: "[getup_feet_height, pos(pelvis).z - 0.75]"
   balance_offset: "[(capture_point - feet_midpoint).xy, 1.33 * (subtree_com(torso) - feet_midpoint).xy]"
   # The back's get-up: the pelvis under its floor of 0.35 m (0 above it), and "on the back with the pelvis down"
   # (above 0 when the torso's forward axis points up and the pelvis is under 0.3 m).
@@ -456,7 +460,7 @@ classes:
     description: Bear stance, hands and feet on the ground, pelvis up.
     terms:
       hands_down: {residual: hands_height, norm: {type: smooth_abs, a: 0.05}, weight: 20}
-      feet_down: {residual: feet_height, norm: {type: smooth_abs, a: 0.05}, weight: 30}
+      feet_down: {residual: getup_feet_height, norm: {type: smooth_abs, a: 0.05}, weight: 30}
       pelvis_height: {residual: pos(pelvis).z - 0.75, norm: {type: smooth_abs, a: 0.1}, weight: 40}
       feet_apart: {residual: "dot(left_foot_centre - right_foot_centre, axis_y(torso)) - 0.2", norm: {type: smooth_abs, a: 0.05}, weight: 10}
 
@@ -465,7 +469,7 @@ classes:
     abstract: true
     description: Feet down, the centre of mass over them.
     terms:
-      feet_down: {residual: feet_height, norm: {type: smooth_abs, a: 0.05}, weight: 30}
+      feet_down: {residual: getup_feet_height, norm: {type: smooth_abs, a: 0.05}, weight: 30}
       capture_over_feet: {residual: (capture_point - feet_midpoint).xy, norm: {type: smooth_abs, a: 0.05}, weight: 40}
 
   # From the front's bear stance the centre of mass is 0.2-0.3 m ahead of the feet. A squat (the torso upright at
