@@ -5,9 +5,8 @@
 #include <mujoco/mujoco.h>
 
 #include <memory>
-#include <string>
-
 #include <optional>
+#include <string>
 
 #include "runtime/cost/behavior_library.h"
 #include "runtime/model/robot_description.h"
