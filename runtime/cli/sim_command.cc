@@ -15,13 +15,14 @@
 #include "hmpc/lcmt_heartbeat.hpp"
 #include "hmpc/lcmt_planner_status.hpp"
 #include "hmpc/lcmt_robot_state.hpp"
+#include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
+#include "runtime/cli/scenario_catalog.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/lcm/state_message.h"
 #include "runtime/sim/push.h"
-#include "runtime/cli/behavior_selection.h"
-#include "runtime/cli/scenario_catalog.h"
 #include "runtime/sim/run_builder.h"
+#include "runtime/sim/run_constants.h"
 #include "runtime/system/lcm_process.h"
 #include "runtime/system/lcm_transport.h"
 #include "runtime/util/statistics.h"
@@ -283,8 +284,8 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
     lcm->publish(kStateChannel, &state_msg);
     const double h = robot.TorsoHeight();
     lowest = std::min(lowest, h);
-    up = up || h >= 0.8;
-    if (up && h < 0.8 && !fell) {
+    up = up || h >= kFallHeight;
+    if (up && h < kFallHeight && !fell) {
       fell = true;
       std::printf("hmpc sim: t=%.2f s  FELL (torso %.3f m)\n", d->time, h);
     }
