@@ -68,12 +68,20 @@ target_compile_definitions(hmpc_lcmtypes INTERFACE HMPC_LCMTYPES_DIR="${CMAKE_SO
 
 # The runtime core: models, costs, planner, policy, agent, closed loop, and the LCM messages' conversions.
 file(GLOB_RECURSE HMPC_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/*.cc)
-list(FILTER HMPC_RUNTIME_SOURCES EXCLUDE REGEX "/runtime/cli/")
+list(FILTER HMPC_RUNTIME_SOURCES EXCLUDE REGEX "/runtime/(cli|view)/")
 add_library(hmpc_runtime STATIC ${HMPC_RUNTIME_SOURCES})
 target_include_directories(hmpc_runtime PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(hmpc_runtime PUBLIC mujoco::mujoco Eigen3::Eigen Threads::Threads ${CMAKE_DL_LIBS} hmpc_lcmtypes)
 target_compile_definitions(hmpc_runtime PUBLIC
   HMPC_DEFAULT_MODEL_PATH="/usr/share/mujoco/model")
+
+# Seeing the robot: MuJoCo's renderer in a headless OpenGL context (EGL, Mesa's software renderer where there
+# is no GPU) and videos encoded by ffmpeg. Apart from the runtime core, so that the planner and the 1 kHz loop
+# never link OpenGL.
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+file(GLOB HMPC_VIEW_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/view/*.cc)
+add_library(hmpc_view STATIC ${HMPC_VIEW_SOURCES})
+target_link_libraries(hmpc_view PUBLIC hmpc_runtime OpenGL::OpenGL OpenGL::EGL)
 
 # The behavior compiler: YAML specs checked against the MJCF model and turned into C++ (compiler/README.md).
 # hmpcc is its build-time front end; users reach the same code through `hmpc check|explain|compile`.
@@ -157,7 +165,7 @@ hmpc_embed_files(robot behaviors/robots/*.yaml BuiltinRobotFiles runtime/cli/rob
 file(GLOB HMPC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/cli/*.cc)
 list(FILTER HMPC_CLI_SOURCES EXCLUDE REGEX "/runtime/cli/main.cc$")
 add_library(hmpc_cli STATIC ${HMPC_CLI_SOURCES} ${HMPC_EMBEDDED_scenario} ${HMPC_EMBEDDED_robot})
-target_link_libraries(hmpc_cli PUBLIC hmpc_runtime hmpc_compiler hmpc_behaviors)
+target_link_libraries(hmpc_cli PUBLIC hmpc_runtime hmpc_view hmpc_compiler hmpc_behaviors)
 add_executable(hmpc ${CMAKE_SOURCE_DIR}/runtime/cli/main.cc)
 target_link_libraries(hmpc PRIVATE hmpc_cli)
 

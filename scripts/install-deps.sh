@@ -10,6 +10,9 @@ packages=(
   liblcm-dev liblcm-bin
   catch2
   iproute2 util-linux
+  # Seeing the robot: MuJoCo's renderer in a headless OpenGL context (EGL with Mesa's software renderer, no X or
+  # GPU needed) and ffmpeg to encode videos; videos and their test read frames back with ffprobe.
+  libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
   # The test that keeps spec/behavior.schema.json true to the loader validates with them.
   python3 python3-yaml python3-jsonschema
 )

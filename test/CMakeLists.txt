@@ -51,6 +51,9 @@ set(HMPC_SYSTEM_TESTS)
 add_test(NAME "hmpc check, explain, compile and run report and exit as documented"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/behavior_commands.sh $<TARGET_FILE:hmpc> ${CMAKE_SOURCE_DIR})
 list(APPEND HMPC_SYSTEM_TESTS "hmpc check, explain, compile and run report and exit as documented")
+add_test(NAME "hmpc run --video renders a lockstep run headless into a video ffprobe reads back"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/video.sh $<TARGET_FILE:hmpc>)
+list(APPEND HMPC_SYSTEM_TESTS "hmpc run --video renders a lockstep run headless into a video ffprobe reads back")
 
 # The LCM system as separate processes, each test in a network namespace of its own holding only lo
 # (scripts/netns-run.sh), so multicast never leaves the machine.

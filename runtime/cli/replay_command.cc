@@ -1,6 +1,7 @@
 // `hmpc replay FILE`: re-runs the planner offline on the states a run logged (hmpc up --log FILE), one iteration
 // per logged policy from the state that policy was planned from, and reports where the new policies differ
-// from the logged ones (the first knot's controls, and the reference state at the last knot).
+// from the logged ones (the first knot's controls, and the reference state at the last knot). With --video it
+// renders the logged robot states into a video too (only that with --video-only).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include "runtime/cli/planner_flags.h"
 #include "runtime/cli/robot_catalog.h"
 #include "runtime/cli/usage_error.h"
+#include "runtime/cli/video_flags.h"
 #include "runtime/lcm/planner_settings_message.h"
 #include "runtime/lcm/state_message.h"
 #include "runtime/agent/command_schedule.h"
@@ -25,18 +27,63 @@
 #include "runtime/system/lcm_transport.h"
 #include "runtime/util/json_writer.h"
 #include "runtime/util/statistics.h"
+#include "runtime/view/video.h"
+#include "runtime/view/video_encoder.h"
 
 namespace hmpc {
+namespace {
+
+// A logged robot state, with the cost of the newest policy logged before it.
+struct LoggedState {
+  lcmt_robot_state state;
+  std::string cost;
+};
+
+// Renders the logged states into the video (the robot as the simulation loads it). False and why.
+bool ReplayVideo(const std::string& robot_path, const BehaviorLibrary& library, const std::vector<LoggedState>& states,
+                 const VideoOptions& options, VideoReport* report, long* skipped, std::string* error) {
+  const UniqueModel model = LoadSimulationModel(robot_path, SimulationModelOptions(), error);
+  if (!model) return false;
+  std::vector<std::string> cost_names;
+  for (const CostDefinition& c : library.costs) cost_names.push_back(c.name);
+  const double seconds = states.empty() ? 0 : states.back().state.time - states.front().state.time;
+  std::unique_ptr<VideoWriter> writer = VideoWriter::Create(model.get(), cost_names, options, seconds, error);
+  if (!writer) throw UsageError("replay: --video: " + *error);
+  writer->StartRendering();
+  State state;
+  state.Allocate(model.get());
+  for (const LoggedState& l : states) {
+    std::string why;
+    if (!StateFromMessage(l.state, model.get(), &state, &why)) {
+      (*skipped)++;
+      continue;
+    }
+    writer->frames().Record(state.time, state.qpos.data(), library.CostIndex(l.cost));
+  }
+  return writer->Finish(report, error);
+}
+
+JsonObject VideoJson(const VideoOptions& options, const VideoReport& report, long skipped) {
+  JsonObject v;
+  v.Add("file", options.path).Add("frames", report.frames).Add("width", options.render.width)
+      .Add("height", options.render.height).Add("camera", options.render.camera)
+      .Add("states_skipped", static_cast<int>(skipped)).Add("seconds", report.render_seconds);
+  return v;
+}
+
+}  // namespace
 
 int ReplayCommand(const std::vector<std::string>& args) {
   ArgumentCursor cursor(args, "replay");
   std::string file, scenario_name, behaviors_file;  // scenario: the flag's, else the log's
   double threshold = 1e-6;
   bool json = false;
+  bool video_only = false;
+  VideoOptions video;
   PlannerFlagValues planner_flags;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
-    if (planner_flags.Parse(a, cursor)) continue;
+    if (planner_flags.Parse(a, cursor) || ParseVideoFlag(a, cursor, &video)) continue;
     if (a == "--scenario") {
       scenario_name = cursor.Value(a);
     } else if (a == "--behaviors") {
@@ -45,9 +92,13 @@ int ReplayCommand(const std::vector<std::string>& args) {
       threshold = cursor.Number(a, 0, 1e6);
     } else if (a == "--json") {
       json = true;
+    } else if (a == "--video-only") {
+      video_only = true;
     } else if (!a.empty() && a[0] == '-') {
       std::vector<std::string> valid = PlannerFlags();
-      valid.insert(valid.end(), {"--scenario", "--behaviors", "--threshold", "--json"});
+      valid.insert(valid.end(), {"--scenario", "--behaviors", "--threshold", "--json", "--video-only"});
+      const std::vector<std::string> video_flags = VideoFlags();
+      valid.insert(valid.end(), video_flags.begin(), video_flags.end());
       cursor.Unknown(a, valid);
     } else if (file.empty()) {
       file = a;
@@ -55,8 +106,16 @@ int ReplayCommand(const std::vector<std::string>& args) {
       throw UsageError("replay: one log at a time");
     }
   }
-  if (file.empty()) throw UsageError("replay: usage: hmpc replay FILE [--scenario NAME] [--threshold U] [--json]");
+  if (file.empty()) {
+    throw UsageError("replay: usage: hmpc replay FILE [--scenario NAME] [--threshold U] [--json] [--video FILE.mp4 "
+                     "[--video-size WxH] [--video-camera NAME|track] [--video-only]]");
+  }
+  if (video_only && video.path.empty()) throw UsageError("replay: --video-only needs --video FILE");
   std::string error;
+  if (!video.path.empty() && !VideoEncoder::Available(&error)) {
+    std::fprintf(stderr, "hmpc replay: error: --video: %s\n", error.c_str());
+    return 1;
+  }
   if (!scenario_name.empty() && !FindScenario(scenario_name, &error)) throw UsageError("replay: " + error);
 
   // The log: the first state (where the planner warmed up), the policies, the operator's commands.
@@ -77,9 +136,20 @@ int ReplayCommand(const std::vector<std::string>& args) {
   lcmt_planner_status first_status{};  // generated LCM types leave members unset
   bool have_status = false;
   long undecodable = 0;
+  std::vector<LoggedState> states;  // for --video
+  std::string newest_cost;
   while (const lcm::LogEvent* e = log.readNextEvent()) {
     const auto* data = static_cast<const uint8_t*>(e->data);
-    if (e->channel == kStateChannel && !have_first) {
+    if (e->channel == kStateChannel && !video.path.empty()) {
+      LoggedState l{{}, newest_cost};
+      if (l.state.decode(data, 0, e->datalen) == e->datalen) {
+        if (!have_first) first_state = l.state;
+        have_first = true;
+        states.push_back(std::move(l));
+      } else {
+        undecodable++;
+      }
+    } else if (e->channel == kStateChannel && !have_first) {
       have_first = first_state.decode(data, 0, e->datalen) == e->datalen;
       undecodable += !have_first;
     } else if (e->channel == kStatusChannel && !have_status) {
@@ -88,6 +158,7 @@ int ReplayCommand(const std::vector<std::string>& args) {
     } else if (e->channel == kPolicyChannel) {
       Logged l{e->timestamp, true, {}, {}};
       if (l.policy.decode(data, 0, e->datalen) == e->datalen) {
+        newest_cost = l.policy.cost;
         events.push_back(l);
       } else {
         undecodable++;
@@ -101,7 +172,7 @@ int ReplayCommand(const std::vector<std::string>& args) {
       }
     }
   }
-  if (!have_first || events.empty()) {
+  if (!have_first || (events.empty() && !video_only)) {
     std::fprintf(stderr, "hmpc replay: error: the log has no robot state or no policy (record one with hmpc up --log)\n");
     return 1;
   }
@@ -138,6 +209,27 @@ int ReplayCommand(const std::vector<std::string>& args) {
   if (!run) {
     std::fprintf(stderr, "hmpc replay: error: %s\n", error.c_str());
     return 1;
+  }
+  VideoReport video_report;
+  long states_skipped = 0;
+  if (!video.path.empty()) {
+    if (!ReplayVideo(run->system->robot_path, *behaviors.library, states, video, &video_report, &states_skipped,
+                     &error)) {
+      std::fprintf(stderr, "hmpc replay: error: --video: %s\n", error.c_str());
+      return 1;
+    }
+    std::fprintf(json ? stderr : stdout, "hmpc replay: video %s, %d frames of %dx%d at %g frames a second of the "
+                 "log's time, camera %s, from %zu logged states (%ld of another model skipped) in %.2f s\n",
+                 video.path.c_str(), video_report.frames, video.render.width, video.render.height, kVideoFps,
+                 video.render.camera.c_str(), states.size(), states_skipped, video_report.render_seconds);
+    if (video_only) {
+      if (json) {
+        JsonObject o;
+        o.Add("log", file).Add("video", VideoJson(video, video_report, states_skipped));
+        std::printf("%s\n", o.str().c_str());
+      }
+      return 0;
+    }
   }
   MpcAgent& agent = *run->system->agent;
   const mjModel* m = run->system->planning_model.get();
@@ -209,6 +301,7 @@ int ReplayCommand(const std::vector<std::string>& args) {
         .Add("settings_from_log", settings_from_log)
         .Add("scenario", scenario->name)
         .Add("scenario_from_log", scenario_from_log);
+    if (!video.path.empty()) o.Add("video", VideoJson(video, video_report, states_skipped));
     std::printf("%s\n", o.str().c_str());
   } else {
     std::printf("hmpc replay: scenario %s (%s); planner settings from %s\n", scenario->name.c_str(),

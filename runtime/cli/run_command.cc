@@ -12,10 +12,13 @@
 #include "runtime/cli/planner_flags.h"
 #include "runtime/cli/robot_catalog.h"
 #include "runtime/cli/usage_error.h"
+#include "runtime/cli/video_flags.h"
 #include "runtime/sim/closed_loop.h"
 #include "runtime/cli/scenario_catalog.h"
 #include "runtime/sim/run_builder.h"
 #include "runtime/sim/state_trace.h"
+#include "runtime/view/video.h"
+#include "runtime/view/video_encoder.h"
 #include "runtime/util/json_writer.h"
 #include "runtime/util/statistics.h"
 
@@ -72,13 +75,14 @@ int RunCommand(const std::vector<std::string>& args) {
   bool json = false;
   bool no_pushes = false;
   std::string behaviors_file, trace_file;
+  VideoOptions video;
   std::vector<Push> pushes;
   double progress_interval = ClosedLoopOptions().progress_interval;
   std::optional<double> plan_ms;
   PlannerFlagValues planner_flags;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
-    if (planner_flags.Parse(a, cursor)) continue;
+    if (planner_flags.Parse(a, cursor) || ParseVideoFlag(a, cursor, &video)) continue;
     if (a == "--lockstep") {
       request.mode = ClosedLoopOptions::Mode::kLockstep;
     } else if (a == "--realtime") {
@@ -158,6 +162,8 @@ int RunCommand(const std::vector<std::string>& args) {
       valid.insert(valid.end(), {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
                                  "--plan-ms", "--progress", "--model", "--behaviors", "--cost", "--weight", "--param",
                                  "--trace"});
+      const std::vector<std::string> video_flags = VideoFlags();
+      valid.insert(valid.end(), video_flags.begin(), video_flags.end());
       cursor.Unknown(a, valid);
     }
   }
@@ -199,8 +205,28 @@ int RunCommand(const std::vector<std::string>& args) {
   MpcAgent& agent = *run->system->agent;
   const unsigned seed = request.seed;
   // The trace samples every 10 ms of sim time (its rows are allocated here, not at 1 kHz).
-  StateTrace trace(run->system->robot->model(), trace_file.empty() ? 0 : loop.seconds, 0.01);
-  const std::function<void(const mjData*)> record = [&](const mjData* d) { trace.Record(d, agent.active_cost()); };
+  const mjModel* robot_model = run->system->robot->model();
+  StateTrace trace(robot_model, trace_file.empty() ? 0 : loop.seconds, 0.01);
+  // The video's frames are recorded as the run goes and rendered after it, so that rendering takes no time from
+  // the planner or the 1 kHz loop.
+  std::vector<std::string> cost_names;
+  for (const CostDefinition& c : library.costs) cost_names.push_back(c.name);
+  std::unique_ptr<VideoWriter> video_writer;
+  if (!video.path.empty()) {
+    video_writer = VideoWriter::Create(robot_model, cost_names, video, loop.seconds, &error);
+    if (!video_writer) throw UsageError("run: --video: " + error);
+    if (!VideoEncoder::Available(&error)) {
+      std::fprintf(stderr, "hmpc run: error: --video: %s\n", error.c_str());
+      return 1;
+    }
+    // The frames render beside the run, in the time it leaves idle.
+    video_writer->StartRendering();
+  }
+  const std::function<void(const mjData*)> record = [&](const mjData* d) {
+    if (!trace_file.empty()) trace.Record(d, agent.active_cost());
+    if (video_writer) video_writer->frames().Record(d, agent.active_cost());
+  };
+  const bool observed = !trace_file.empty() || !video.path.empty();
 
   FILE* out = json ? stderr : stdout;
   std::fprintf(out, "hmpc run %s: behaviors %s (%s, hash %s); scenario %s\n", scenario.c_str(), library.name.c_str(),
@@ -246,7 +272,7 @@ int RunCommand(const std::vector<std::string>& args) {
       switches.push_back(c);
     }
   };
-  const RunOutcome outcome = RunScenario(*run, trace_file.empty() ? nullptr : record, [&](const ClosedLoopProgress& p) {
+  const RunOutcome outcome = RunScenario(*run, observed ? record : nullptr, [&](const ClosedLoopProgress& p) {
     print_events();
     std::string events;
     while (next_push < run_pushes.size() && run_pushes[next_push].time <= p.sim_time + 5e-4) {  // half a physics step
@@ -265,9 +291,20 @@ int RunCommand(const std::vector<std::string>& args) {
 
   print_events();
   if (!trace_file.empty()) {
-    std::vector<std::string> cost_names;
-    for (const CostDefinition& c : library.costs) cost_names.push_back(c.name);
     if (!trace.Write(trace_file, cost_names, &error)) std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
+  }
+  bool video_failed = false;
+  VideoReport video_report;
+  if (video_writer) {
+    if (video_writer->Finish(&video_report, &error)) {
+      std::fprintf(out, "video: %s, %d frames of %dx%d at %g frames a second of sim time, camera %s; %.2f s of "
+                   "rendering and encoding after the run (%s)\n", video.path.c_str(), video_report.frames,
+                   video.render.width, video.render.height, kVideoFps, video.render.camera.c_str(),
+                   video_report.render_seconds, video_report.renderer.c_str());
+    } else {
+      std::fprintf(stderr, "hmpc run: error: --video: %s\n", error.c_str());
+      video_failed = true;
+    }
   }
   const std::string measure = MeasureSummary(outcome.measure);
   std::fprintf(out, "%s after %.2f s sim (%.2f s wall, real-time factor %.2f): %d iterations, iteration median %.1f ms, "
@@ -325,9 +362,17 @@ int RunCommand(const std::vector<std::string>& args) {
     o.Add("measure", MeasureJson(outcome.measure));
     std::vector<std::string> missed_list;
     for (const std::string& m : outcome.missed) missed_list.push_back(JsonQuote(m));
+    if (!video.path.empty()) {
+      JsonObject v;
+      v.Add("file", video.path).Add("written", !video_failed).Add("frames", video_report.frames)
+          .Add("width", video.render.width).Add("height", video.render.height).Add("camera", video.render.camera)
+          .Add("seconds_after_run", video_report.render_seconds);
+      o.Add("video", v);
+    }
     o.Add("bounds_judged", judged).Add("passed", outcome.missed.empty()).AddRaw("missed", missed_list);
     std::printf("%s\n", o.str().c_str());
   }
+  if (video_failed) return 1;
   if (result.fell || result.diverged) return 3;
   return judged && !outcome.missed.empty() ? 4 : 0;
 }

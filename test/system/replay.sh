@@ -46,5 +46,15 @@ if [ "${policies:-0}" -ge 10 ] && grep -q '"differing":0' <<<"$smooth"; then
 else
   echo "FAIL: replay of a smooth-contact run: $smooth"; failures=$((failures + 1))
 fi
+# The logged robot states as a video (no re-planning with --video-only): 30 frames a second of the log's time.
+video=$("$hmpc" replay "$work/run.lcmlog" --video "$work/run.mp4" --video-size 320x180 --video-only --json)
+frames=$(grep -o '"frames":[0-9]*' <<<"$video" | cut -d: -f2)
+probed=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,width,height -of csv=p=0 "$work/run.mp4")
+if [ "${frames:-0}" -ge 85 ] && [ "${frames:-0}" -le 100 ] && [ "$probed" = "320,180,$frames" ] &&
+   grep -q '"states_skipped":0' <<<"$video"; then
+  echo "ok: the 3 s log's states as $frames frames of 320x180"
+else
+  echo "FAIL: replay --video: $video / ffprobe $probed"; failures=$((failures + 1))
+fi
 echo "$failures failures"
 exit $((failures > 0))
