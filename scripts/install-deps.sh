@@ -13,6 +13,8 @@ packages=(
   # Seeing the robot: MuJoCo's renderer in a headless OpenGL context (EGL with Mesa's software renderer, no X or
   # GPU needed) and ffmpeg to encode videos; videos and their test read frames back with ffprobe.
   libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
+  # scripts/plot.py draws its figures with Debian's matplotlib (/usr/bin/python3).
+  python3-matplotlib
   # The test that keeps spec/behavior.schema.json true to the loader validates with them.
   python3 python3-yaml python3-jsonschema
 )

@@ -359,6 +359,19 @@ int RunCommand(const std::vector<std::string>& args) {
       switch_list.push_back(sw.str());
     }
     o.AddRaw("switches", switch_list);
+    // Every iteration and every policy's lag, as columns, for plots (scripts/plot.py) and scripts.
+    std::vector<std::string> iteration_costs;
+    for (const int c : result.cost_index) iteration_costs.push_back(JsonQuote(library.costs[c].name));
+    JsonObject iterations;
+    iterations.Add("plan_time_s", result.plan_time)
+        .AddRaw("active_cost", iteration_costs)
+        .Add("cost", result.planned_cost)
+        .Add("iteration_ms", result.iteration_ms)
+        .Add("rollout_ms", result.rollout_ms)
+        .Add("derivatives_ms", result.derivatives_ms)
+        .Add("backward_ms", result.backward_ms)
+        .Add("line_search_ms", result.line_search_ms);
+    o.Add("iterations", iterations).Add("policy_lags_ms", result.policy_lag_ms);
     o.Add("measure", MeasureJson(outcome.measure));
     std::vector<std::string> missed_list;
     for (const std::string& m : outcome.missed) missed_list.push_back(JsonQuote(m));

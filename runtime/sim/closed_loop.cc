@@ -175,6 +175,9 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
     result.derivatives_ms.push_back(r.derivatives_ms);
     result.backward_ms.push_back(r.backward_ms);
     result.line_search_ms.push_back(r.line_search_ms);
+    result.plan_time.push_back(records[i].plan_time);
+    result.cost_index.push_back(records[i].cost_index);
+    result.planned_cost.push_back(r.cost_after);
   }
   result.iterations = static_cast<int>(result.iteration_ms.size());
   const std::vector<double> lags = agent.PolicyLags();

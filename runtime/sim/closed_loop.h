@@ -51,9 +51,14 @@ struct ClosedLoopResult {
   double wall_seconds = 0;  ///< of the closed loop, the warm-up not counted
   int iterations = 0;
   double min_torso_height = 0;
+  /// One entry per planning iteration of the loop (the warm-up's left out), in order.
   std::vector<double> iteration_ms;
-  std::vector<double> policy_lag_ms;
   std::vector<double> rollout_ms, derivatives_ms, backward_ms, line_search_ms;
+  std::vector<double> plan_time;      ///< the state time each iteration planned from
+  std::vector<int> cost_index;        ///< the active cost it planned in
+  std::vector<double> planned_cost;   ///< its plan's total cost after the line search
+  /// One entry per policy the 1 kHz loop took up: how old the state it was planned from was then.
+  std::vector<double> policy_lag_ms;
 };
 
 /// Runs the loop until options.seconds of sim time have passed. The agent must plan for a model whose
