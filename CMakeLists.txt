@@ -165,7 +165,9 @@ hmpc_embed_files(robot behaviors/robots/*.yaml BuiltinRobotFiles runtime/cli/rob
 file(GLOB HMPC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/cli/*.cc)
 list(FILTER HMPC_CLI_SOURCES EXCLUDE REGEX "/runtime/cli/main.cc$")
 add_library(hmpc_cli STATIC ${HMPC_CLI_SOURCES} ${HMPC_EMBEDDED_scenario} ${HMPC_EMBEDDED_robot})
-target_link_libraries(hmpc_cli PUBLIC hmpc_runtime hmpc_view hmpc_compiler hmpc_behaviors)
+# `hmpc view`'s window: GLFW from Debian's libglfw3-dev.
+find_package(glfw3 3.3 REQUIRED)
+target_link_libraries(hmpc_cli PUBLIC hmpc_runtime hmpc_view hmpc_compiler hmpc_behaviors glfw)
 add_executable(hmpc ${CMAKE_SOURCE_DIR}/runtime/cli/main.cc)
 target_link_libraries(hmpc PRIVATE hmpc_cli)
 

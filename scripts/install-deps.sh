@@ -15,6 +15,8 @@ packages=(
   libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
   # scripts/plot.py draws its figures with Debian's matplotlib (/usr/bin/python3).
   python3-matplotlib
+  # hmpc view's window (GLFW), and its test: a virtual X display and synthetic clicks.
+  libglfw3-dev xvfb xdotool
   # The test that keeps spec/behavior.schema.json true to the loader validates with them.
   python3 python3-yaml python3-jsonschema
 )

@@ -44,6 +44,8 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopTo
 int RunControl(const std::vector<std::string>& args, lcm::LCM* shared, const StopToken& stop);
 /// `hmpc op ...`: the operator console.
 int OpCommand(const std::vector<std::string>& args);
+/// `hmpc view ...`: the operator's window on a running system.
+int ViewCommand(const std::vector<std::string>& args);
 /// `hmpc spy ...`: the monitor.
 int SpyCommand(const std::vector<std::string>& args);
 /// `hmpc replay FILE`: the planner re-run on a logged run's states, compared with the logged policies.

@@ -39,6 +39,10 @@ const char* kUsage =
     "      the system as separate processes over LCM (sim, plan, control); run it in scripts/netns-run.sh\n"
     "  op [--url URL] status | switch COST | weight [COST.]TERM W | set PARAM V... | pause | resume\n"
     "      the operator console: each command acknowledged or refused with the reason\n"
+    "  view [--url URL] [--size WxH] [--fps N] [--seconds S] [--wait S] [--model FILE] [--screenshot FILE.ppm@S]...\n"
+    "       [--priority idle|low|normal] [--print-layout]\n"
+    "      the operator's window on a running system: the robot, the plan, the planner's timing; switch costs,\n"
+    "      move weights and parameters, pause and resume (needs a display, or xvfb-run)\n"
     "  spy [echo CHANNEL] [--log FILE] [--types PATH]... [--json] [--count N] [--timeout S] [--url URL]\n"
     "      the monitor: a table per channel (type, count, rate, jitter, bandwidth, undecodable, last seen)\n"
     "  replay FILE [--scenario NAME] [--threshold U] [--json] [--video FILE.mp4 [--video-size WxH]\n"
@@ -90,10 +94,11 @@ int main(int argc, char** argv) {
     if (command == "control") return hmpc::ControlCommand(rest);
     if (command == "up") return hmpc::UpCommand(rest);
     if (command == "op") return hmpc::OpCommand(rest);
+    if (command == "view") return hmpc::ViewCommand(rest);
     if (command == "spy") return hmpc::SpyCommand(rest);
     if (command == "replay") return hmpc::ReplayCommand(rest);
     throw hmpc::UsageError("unknown command '" + command +
-                           "' (valid: run, bench, check, explain, compile, sim, plan, control, up, op, spy, replay, help)");
+                           "' (valid: run, bench, check, explain, compile, model, sim, plan, control, up, op, view, spy, replay, help)");
   } catch (const hmpc::UsageError& e) {
     std::fprintf(stderr, "hmpc: error: %s\n", e.what());
     return 2;

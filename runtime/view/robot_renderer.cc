@@ -14,8 +14,7 @@ int RootBody(const mjModel* m) {
   return m->nbody > 1 ? 1 : 0;
 }
 
-// MuJoCo draws an infinite plane as a fine grid of quads, which software OpenGL renders at about a third of the
-// frame rate of everything else; a large thin box with the plane's material looks the same from the robot.
+// A large thin box with the plane's material looks the same as an infinite plane from the robot.
 void PlanesAsBoxes(mjModel* m) {
   const mjtNum half_size = std::max<mjtNum>(m->vis.map.zfar * m->stat.extent, 50);
   const mjtNum half_thickness = 0.01;
@@ -34,6 +33,14 @@ void PlanesAsBoxes(mjModel* m) {
 }
 
 }  // namespace
+
+void PrepareRenderModel(mjModel* m) {
+  m->vis.quality.offsamples = 0;
+  m->vis.quality.shadowsize = 0;
+  m->vis.quality.numslices = 16;  // MuJoCo's default 28: at these sizes the difference does not show
+  m->vis.quality.numstacks = 8;
+  PlanesAsBoxes(m);
+}
 
 std::vector<std::string> CameraChoices(const mjModel* model) {
   std::vector<std::string> choices = {"track"};
@@ -65,10 +72,7 @@ std::unique_ptr<RobotRenderer> RobotRenderer::Create(const mjModel* model, const
   mjModel* m = r->render_model_.get();
   m->vis.global.offwidth = options.width;
   m->vis.global.offheight = options.height;
-  m->vis.quality.offsamples = 0;
-  m->vis.quality.numslices = 16;  // MuJoCo's default 28: at video sizes the difference does not show
-  m->vis.quality.numstacks = 8;
-  PlanesAsBoxes(m);
+  PrepareRenderModel(m);
   r->data_.reset(mj_makeData(m));
 
   mjv_defaultScene(&r->scene_);

@@ -22,6 +22,12 @@ struct RenderOptions {
   std::string camera = "track";
 };
 
+/// Makes `model`'s look affordable for software OpenGL at video rates, keeping its colours and materials: no
+/// multisampling or shadow map, fewer slices for round geoms, and infinite planes drawn as large boxes (MuJoCo
+/// draws such a plane as a fine grid, three times the cost of the rest of a frame with llvmpipe). For a copy of
+/// the model that only renders.
+void PrepareRenderModel(mjModel* model);
+
 /// The camera names RenderOptions::camera accepts for `model`: "track", then the model's cameras in order.
 std::vector<std::string> CameraChoices(const mjModel* model);
 

@@ -1,0 +1,64 @@
+#include "runtime/view/live_feed.h"
+
+#include <algorithm>
+
+#include "runtime/system/lcm_transport.h"
+
+namespace hmpc {
+
+std::unique_ptr<LiveFeed> LiveFeed::Open(const std::string& url, std::string* error) {
+  std::unique_ptr<LiveFeed> feed(new LiveFeed());
+  feed->endpoint_ = LcmEndpoint::Open(nullptr, url, error);
+  if (!feed->endpoint_) return nullptr;
+  feed->endpoint_->Subscribe(kStateChannel, &LiveFeed::OnState, feed.get());
+  feed->endpoint_->Subscribe(kStatusChannel, &LiveFeed::OnStatus, feed.get());
+  feed->endpoint_->Subscribe(kPolicyChannel, &LiveFeed::OnPolicy, feed.get());
+  feed->endpoint_->StartHandling();
+  return feed;
+}
+
+LiveFeed::~LiveFeed() { endpoint_.reset(); }  // joins the receiving thread
+
+template <typename T>
+void LiveFeed::Store(const lcm::ReceiveBuffer* rbuf, T LiveSnapshot::*newest, long LiveSnapshot::*count) {
+  T message{};  // generated LCM types leave members unset
+  if (!Decode(rbuf, &message)) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  latest_.*newest = std::move(message);
+  latest_.*count += 1;
+}
+
+void LiveFeed::OnState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  Store(rbuf, &LiveSnapshot::state, &LiveSnapshot::states);
+}
+void LiveFeed::OnStatus(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  Store(rbuf, &LiveSnapshot::status, &LiveSnapshot::statuses);
+}
+void LiveFeed::OnPolicy(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  Store(rbuf, &LiveSnapshot::policy, &LiveSnapshot::policies);
+}
+
+void LiveFeed::Read(LiveSnapshot* snapshot, bool with_policy) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  snapshot->state = latest_.state;
+  snapshot->status = latest_.status;
+  snapshot->states = latest_.states;
+  snapshot->statuses = latest_.statuses;
+  if (with_policy && latest_.policies != snapshot->policies) {
+    snapshot->policy = latest_.policy;
+    snapshot->policies = latest_.policies;
+  }
+}
+
+int64_t LiveFeed::Send(lcmt_operator_command command) {
+  // Ids from the wall clock, as hmpc op's, and increasing even for two commands in one microsecond.
+  const int64_t id = std::max(NowMicros(), last_id_ + 1);
+  last_id_ = id;
+  command.id = id;
+  command.utime = NowMicros();
+  command.nvalues = static_cast<int32_t>(command.values.size());
+  endpoint_->lcm().publish(kCommandChannel, &command);
+  return id;
+}
+
+}  // namespace hmpc

@@ -1,0 +1,59 @@
+#include "runtime/view/plan_overlay.h"
+
+namespace hmpc {
+namespace {
+
+// One colour per path, in the order of kPathBodies.
+constexpr const char* kPathBodies[] = {"torso", "right_hand", "left_hand", "right_foot", "left_foot"};
+constexpr float kPathColours[][4] = {
+    {1.0f, 0.9f, 0.2f, 1}, {0.3f, 0.8f, 1.0f, 1}, {0.3f, 1.0f, 0.5f, 1}, {1.0f, 0.4f, 0.4f, 1}, {0.8f, 0.5f, 1.0f, 1}};
+
+}  // namespace
+
+PlanOverlay::PlanOverlay(const mjModel* model) : model_(model), data_(mj_makeData(model)) {
+  for (const char* name : kPathBodies) bodies_.push_back(mj_name2id(model, mjOBJ_BODY, name));
+}
+
+void PlanOverlay::SetPolicy(const lcmt_policy& policy) {
+  if (policy.nq != model_->nq || policy.knots < 1 || policy.qpos_size != policy.knots * policy.nq) return;
+  knots_ = policy.knots;
+  paths_.assign(static_cast<size_t>(knots_) * bodies_.size() * 3, 0);
+  for (int k = 0; k < knots_; k++) {
+    mju_copy(data_->qpos, policy.qpos.data() + static_cast<size_t>(k) * model_->nq, model_->nq);
+    mj_kinematics(model_, data_.get());
+    for (size_t b = 0; b < bodies_.size(); b++) {
+      if (bodies_[b] < 0) continue;
+      mju_copy3(&paths_[(k * bodies_.size() + b) * 3], data_->xpos + 3 * bodies_[b]);
+    }
+  }
+  last_qpos_.assign(policy.qpos.end() - model_->nq, policy.qpos.end());
+}
+
+void PlanOverlay::AddTo(const mjvOption& option, mjvScene* scene) {
+  if (knots_ == 0) return;
+  for (size_t b = 0; b < bodies_.size(); b++) {
+    if (bodies_[b] < 0) continue;
+    for (int k = 0; k + 1 < knots_ && scene->ngeom < scene->maxgeom; k++) {
+      const double* from = &paths_[(k * bodies_.size() + b) * 3];
+      const double* to = &paths_[((k + 1) * bodies_.size() + b) * 3];
+      mjvGeom* g = scene->geoms + scene->ngeom++;
+      const mjtNum size[3] = {0, 0, 0};
+      mjv_initGeom(g, mjGEOM_CAPSULE, size, nullptr, nullptr, kPathColours[b]);
+      mjv_makeConnector(g, mjGEOM_CAPSULE, 0.008, from[0], from[1], from[2], to[0], to[1], to[2]);
+      g->category = mjCAT_DECOR;
+    }
+  }
+  // The ghost: the robot's own geoms at the plan's last knot, translucent.
+  mju_copy(data_->qpos, last_qpos_.data(), model_->nq);
+  mj_kinematics(model_, data_.get());
+  mj_camlight(model_, data_.get());
+  const int first = scene->ngeom;
+  mjvOption ghost = option;
+  mjv_addGeoms(model_, data_.get(), &ghost, nullptr, mjCAT_DYNAMIC, scene);
+  for (int g = first; g < scene->ngeom; g++) {
+    scene->geoms[g].rgba[3] = 0.25f;
+    scene->geoms[g].segid = -1;
+  }
+}
+
+}  // namespace hmpc
