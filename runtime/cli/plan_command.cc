@@ -315,6 +315,9 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopTo
       std::printf("hmpc plan: t=%.2f switch %s -> %s (%s)\n", s.time, library.costs[s.from].name.c_str(),
                   library.costs[s.to].name.c_str(), s.reason.c_str());
     }
+    status.spec_hash = library.content_hash;
+    status.parameters = agent.Parameters();
+    status.nparameters = static_cast<int32_t>(status.parameters.size());
     status.switch_count = static_cast<int32_t>(agent.switch_count());
     if (status.switch_count > 0) {
       const CostSwitch s = agent.LastSwitch();

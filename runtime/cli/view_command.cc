@@ -425,6 +425,9 @@ int ViewCommand(const std::vector<std::string>& args) {
     const mjrRect view = input.state.rect[2];
     mjv_updateScene(model.get(), data.get(), &option, nullptr, &camera, mjCAT_ALL, &scene);
     plan.AddTo(option, &scene);
+    if (library && live.status.spec_hash == library->content_hash) {
+      AddParameterTargets(*library, live.status.parameters, &scene);
+    }
     mjr_render(view, &scene, &context);
     char labels[512], values[768];
     std::snprintf(labels, sizeof(labels), "time\ncost\nplanner\niteration\npolicy lag\nswitches\nlast switch\noperator");

@@ -106,6 +106,17 @@ void OperatorPanel::Update(const lcmt_planner_status& status, bool editing, cons
       changed = changed || weights_[k] != status.term_weight[k];
       weights_[k] = status.term_weight[k];
     }
+    // The parameters as the planner has them now (the operator's changes and the transitions' alterations).
+    if (library_ && status.spec_hash == library_->content_hash &&
+        static_cast<int>(status.parameters.size()) == library_->parameter_dim) {
+      for (size_t p = 0; p < parameters_.size(); p++) {
+        for (size_t i = 0; i < parameters_[p].size(); i++) {
+          const double v = status.parameters[library_->parameters[p].offset + i];
+          changed = changed || parameters_[p][i] != v;
+          parameters_[p][i] = v;
+        }
+      }
+    }
     const auto active = std::find(cost_names_.begin(), cost_names_.end(), active_cost_);
     const int choice = active == cost_names_.end() ? 0 : static_cast<int>(active - cost_names_.begin());
     changed = changed || choice != cost_choice_;

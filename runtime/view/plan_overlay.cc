@@ -1,5 +1,7 @@
 #include "runtime/view/plan_overlay.h"
 
+#include <cstdio>
+
 namespace hmpc {
 namespace {
 
@@ -53,6 +55,21 @@ void PlanOverlay::AddTo(const mjvOption& option, mjvScene* scene) {
   for (int g = first; g < scene->ngeom; g++) {
     scene->geoms[g].rgba[3] = 0.25f;
     scene->geoms[g].segid = -1;
+  }
+}
+
+void AddParameterTargets(const BehaviorLibrary& library, const std::vector<double>& parameters, mjvScene* scene) {
+  if (static_cast<int>(parameters.size()) != library.parameter_dim) return;
+  const float colour[4] = {1.0f, 0.2f, 0.6f, 0.8f};
+  for (const ParameterDefinition& p : library.parameters) {
+    if (p.value.size() != 3 || p.unit != "m" || scene->ngeom >= scene->maxgeom) continue;
+    mjvGeom* g = scene->geoms + scene->ngeom++;
+    const mjtNum size[3] = {0.035, 0, 0};
+    mjtNum pos[3];
+    mju_copy3(pos, parameters.data() + p.offset);
+    mjv_initGeom(g, mjGEOM_SPHERE, size, pos, nullptr, colour);
+    g->category = mjCAT_DECOR;
+    std::snprintf(g->label, sizeof(g->label), "%s", p.name.c_str());
   }
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hmpc/lcmt_policy.hpp"
+#include "runtime/cost/behavior_library.h"
 #include "runtime/model/robot_models.h"
 
 namespace hmpc {
@@ -31,5 +32,10 @@ class PlanOverlay {
   int knots_ = 0;
   std::vector<double> last_qpos_;
 };
+
+/// Marks the behavior's targets in `scene`: every position parameter (three values in metres: a goal, a foot
+/// target, a look-at point, a hand target) as a small labelled sphere at its value in `parameters` (the
+/// library's parameter vector).
+void AddParameterTargets(const BehaviorLibrary& library, const std::vector<double>& parameters, mjvScene* scene);
 
 }  // namespace hmpc
