@@ -136,8 +136,12 @@ int ReplayCommand(const std::vector<std::string>& args) {
   lcmt_planner_status first_status{};  // generated LCM types leave members unset
   bool have_status = false;
   long undecodable = 0;
-  std::vector<LoggedState> states;  // for --video
+  // For --video: the first state of each frame's slot (1/kVideoFps of the log's time from the first state), not
+  // every state of a 1 kHz log.
+  std::vector<LoggedState> states;
+  long logged_states = 0;
   std::string newest_cost;
+  const auto slot = [&](double time) { return std::floor((time - first_state.time + 5e-7) * kVideoFps); };
   while (const lcm::LogEvent* e = log.readNextEvent()) {
     const auto* data = static_cast<const uint8_t*>(e->data);
     if (e->channel == kStateChannel && !video.path.empty()) {
@@ -145,7 +149,8 @@ int ReplayCommand(const std::vector<std::string>& args) {
       if (l.state.decode(data, 0, e->datalen) == e->datalen) {
         if (!have_first) first_state = l.state;
         have_first = true;
-        states.push_back(std::move(l));
+        logged_states++;
+        if (states.empty() || slot(l.state.time) > slot(states.back().state.time)) states.push_back(std::move(l));
       } else {
         undecodable++;
       }
@@ -219,9 +224,9 @@ int ReplayCommand(const std::vector<std::string>& args) {
       return 1;
     }
     std::fprintf(json ? stderr : stdout, "hmpc replay: video %s, %d frames of %dx%d at %g frames a second of the "
-                 "log's time, camera %s, from %zu logged states (%ld of another model skipped) in %.2f s\n",
+                 "log's time, camera %s, from the log's %ld states (%ld of another model skipped) in %.2f s\n",
                  video.path.c_str(), video_report.frames, video.render.width, video.render.height, kVideoFps,
-                 video.render.camera.c_str(), states.size(), states_skipped, video_report.render_seconds);
+                 video.render.camera.c_str(), logged_states, states_skipped, video_report.render_seconds);
     if (video_only) {
       if (json) {
         JsonObject o;
