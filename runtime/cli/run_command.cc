@@ -207,8 +207,8 @@ int RunCommand(const std::vector<std::string>& args) {
   // The trace samples every 10 ms of sim time (its rows are allocated here, not at 1 kHz).
   const mjModel* robot_model = run->system->robot->model();
   StateTrace trace(robot_model, trace_file.empty() ? 0 : loop.seconds, 0.01);
-  // The video's frames are recorded as the run goes and rendered after it, so that rendering takes no time from
-  // the planner or the 1 kHz loop.
+  // The video's frames are recorded as the run goes (allocation-free at 1 kHz) and rendered beside it at
+  // SCHED_IDLE, in the time the planner and the 1 kHz loop leave; what is left renders after the run.
   std::vector<std::string> cost_names;
   for (const CostDefinition& c : library.costs) cost_names.push_back(c.name);
   std::unique_ptr<VideoWriter> video_writer;
@@ -219,7 +219,6 @@ int RunCommand(const std::vector<std::string>& args) {
       std::fprintf(stderr, "hmpc run: error: --video: %s\n", error.c_str());
       return 1;
     }
-    // The frames render beside the run, in the time it leaves idle.
     video_writer->StartRendering();
   }
   const std::function<void(const mjData*)> record = [&](const mjData* d) {
