@@ -118,9 +118,10 @@ int OpCommand(const std::vector<std::string>& args) {
       std::fprintf(stderr, "hmpc op: no status from the planner in %g s (is hmpc plan running?)\n", timeout);
       return 1;
     }
-    std::printf("planner at t=%.2f s%s: cost '%s', total %.4f, iteration %.1f ms, policy lag %.1f ms, %d switches%s%s\n",
+    std::printf("planner at t=%.2f s%s: cost '%s', total %.4f, iteration %.1f ms, policy lag %.1f ms, "
+                "regularization %.3g, step %.2f, %d switches%s%s\n",
                 status.plan_time, status.paused ? " (PAUSED)" : "", status.active_cost.c_str(), status.cost,
-                status.iteration_ms, status.policy_lag_ms, status.switch_count,
+                status.iteration_ms, status.policy_lag_ms, status.regularization, status.step, status.switch_count,
                 status.last_switch.empty() ? "" : ", last: ", status.last_switch.c_str());
     std::printf("costs:");
     for (int k = 0; k < status.ncosts; k++) {

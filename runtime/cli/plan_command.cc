@@ -305,6 +305,8 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopTo
     status.backward_ms = record.report.backward_ms;
     status.line_search_ms = record.report.line_search_ms;
     status.iteration_ms = record.report.total_ms;
+    status.regularization = record.report.mu;
+    status.step = record.report.alpha;
     // The policy's age when it leaves: the newest state's time minus the time it was planned from.
     State newest = from;
     inbox.Latest(&newest);

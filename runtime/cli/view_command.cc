@@ -230,12 +230,12 @@ int ViewCommand(const std::vector<std::string>& args) {
     return 1;
   }
   const UniqueModel model = LoadSimulationModel(model_path, SimulationModelOptions(), &error);
-  if (model) PrepareRenderModel(model.get());  // the view's own copy: it only renders
   if (!model) {
     std::fprintf(stderr, "hmpc view: error: %s\n", error.c_str());
     glfwTerminate();
     return 1;
   }
+  PrepareRenderModel(model.get());  // the view's own copy: it only renders
 
   glfwWindowHint(GLFW_SAMPLES, 0);
   GLFWwindow* window = glfwCreateWindow(size.width, size.height, "hmpc view", nullptr, nullptr);
@@ -430,10 +430,12 @@ int ViewCommand(const std::vector<std::string>& args) {
     }
     mjr_render(view, &scene, &context);
     char labels[512], values[768];
-    std::snprintf(labels, sizeof(labels), "time\ncost\nplanner\niteration\npolicy lag\nswitches\nlast switch\noperator");
-    std::snprintf(values, sizeof(values), "%.2f s\n%s\n%s, %d threads\n%.1f ms\n%.1f ms\n%d\n%s\n%s", data->time,
-                  live.status.active_cost.c_str(), live.status.paused ? "PAUSED" : "planning", live.status.threads,
-                  live.status.iteration_ms, live.status.policy_lag_ms, live.status.switch_count,
+    std::snprintf(labels, sizeof(labels),
+                  "time\ncost\nplanner\niteration\npolicy lag\nregularization\nstep\nswitches\nlast switch\noperator");
+    std::snprintf(values, sizeof(values), "%.2f s\n%s\n%s, %d threads\n%.1f ms\n%.1f ms\n%.3g\n%.2f\n%d\n%s\n%s",
+                  data->time, live.status.active_cost.c_str(), live.status.paused ? "PAUSED" : "planning",
+                  live.status.threads, live.status.iteration_ms, live.status.policy_lag_ms,
+                  live.status.regularization, live.status.step, live.status.switch_count,
                   live.status.last_switch.empty() ? "-" : live.status.last_switch.c_str(),
                   operator_line.empty() ? "-" : operator_line.c_str());
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPRIGHT, view, labels, values, &context);

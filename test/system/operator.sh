@@ -19,7 +19,7 @@ for try in $(seq 120); do
   kill -0 "$up" 2>/dev/null || break
   sleep 0.1
 done
-expect 0 "planner at t=.*cost 'stand'" -- "$hmpc" op status
+expect 0 "planner at t=.*cost 'stand'.*regularization [0-9.e+-]+, step [01]\.[0-9]{2}" -- "$hmpc" op status
 expect 0 "face_look_at +1 " -- "$hmpc" op status
 expect 0 "costs: stand \(active\) l_stance r_stance right_step right_stance" -- "$hmpc" op status
 expect 0 "accepted: weight of 'stand.stand_height' set to 90" -- "$hmpc" op weight stand.stand_height 90
