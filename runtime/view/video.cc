@@ -12,13 +12,6 @@
 namespace hmpc {
 namespace {
 
-bool EndsWithAny(const std::string& path, const std::vector<std::string>& suffixes) {
-  for (const std::string& s : suffixes) {
-    if (path.size() > s.size() && path.compare(path.size() - s.size(), s.size(), s) == 0) return true;
-  }
-  return false;
-}
-
 std::string List(const std::vector<std::string>& items) {
   std::string list;
   for (const std::string& i : items) list += (list.empty() ? "" : ", ") + i;
@@ -45,10 +38,7 @@ bool ParseVideoSize(const std::string& text, RenderOptions* options, std::string
 
 std::unique_ptr<VideoWriter> VideoWriter::Create(const mjModel* model, std::vector<std::string> cost_names,
                                                  const VideoOptions& options, double seconds, std::string* error) {
-  if (!EndsWithAny(options.path, VideoEncoder::Extensions())) {
-    *error = "the video '" + options.path + "' needs one of the extensions " + List(VideoEncoder::Extensions());
-    return nullptr;
-  }
+  if (!VideoEncoder::CheckPath(options.path, error)) return nullptr;
   if (options.render.camera != "track" && mj_name2id(model, mjOBJ_CAMERA, options.render.camera.c_str()) < 0) {
     *error = "the robot has no camera '" + options.render.camera + "' (valid: " + List(CameraChoices(model)) + ")";
     return nullptr;

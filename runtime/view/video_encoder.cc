@@ -40,18 +40,20 @@ const std::vector<std::string>& VideoEncoder::Extensions() {
   return extensions;
 }
 
-std::unique_ptr<VideoEncoder> VideoEncoder::Open(const std::string& path, int width, int height, double fps,
-                                                 std::string* error) {
+bool VideoEncoder::CheckPath(const std::string& path, std::string* error) {
   bool known = false;
   std::string valid;
   for (const std::string& e : Extensions()) {
     known = known || EndsWith(path, e);
     valid += (valid.empty() ? "" : ", ") + e;
   }
-  if (!known) {
-    *error = "the video '" + path + "' needs one of the extensions " + valid;
-    return nullptr;
-  }
+  if (!known) *error = "the video '" + path + "' needs one of the extensions " + valid;
+  return known;
+}
+
+std::unique_ptr<VideoEncoder> VideoEncoder::Open(const std::string& path, int width, int height, double fps,
+                                                 std::string* error) {
+  if (!CheckPath(path, error)) return nullptr;
   if (width % 2 != 0 || height % 2 != 0) {
     *error = "the video size " + std::to_string(width) + "x" + std::to_string(height) +
              " must be even on both sides (H.264)";

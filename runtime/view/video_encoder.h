@@ -17,6 +17,8 @@ class VideoEncoder {
   static bool Available(std::string* error);
   /// The file extensions Open accepts.
   static const std::vector<std::string>& Extensions();
+  /// Whether `path` ends in one of Extensions(); false and the message listing them.
+  static bool CheckPath(const std::string& path, std::string* error);
   /// Starts ffmpeg writing `path`; null and why when the extension is not one of Extensions() (they are
   /// listed), the size is odd (H.264's colour planes need even sides) or ffmpeg cannot be started.
   static std::unique_ptr<VideoEncoder> Open(const std::string& path, int width, int height, double fps,
