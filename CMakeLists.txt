@@ -78,10 +78,12 @@ target_compile_definitions(hmpc_runtime PUBLIC
 # Seeing the robot: MuJoCo's renderer in a headless OpenGL context (EGL, Mesa's software renderer where there
 # is no GPU) and videos encoded by ffmpeg. Apart from the runtime core, so that the planner and the 1 kHz loop
 # never link OpenGL.
+# The operator's window (`hmpc view`, `hmpc run --view`) uses GLFW from Debian's libglfw3-dev.
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(glfw3 3.3 REQUIRED)
 file(GLOB HMPC_VIEW_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/view/*.cc)
 add_library(hmpc_view STATIC ${HMPC_VIEW_SOURCES})
-target_link_libraries(hmpc_view PUBLIC hmpc_runtime OpenGL::OpenGL OpenGL::EGL)
+target_link_libraries(hmpc_view PUBLIC hmpc_runtime OpenGL::OpenGL OpenGL::EGL glfw)
 
 # The behavior compiler: YAML specs checked against the MJCF model and turned into C++ (compiler/README.md).
 # hmpcc is its build-time front end; users reach the same code through `hmpc check|explain|compile`.
@@ -165,9 +167,7 @@ hmpc_embed_files(robot behaviors/robots/*.yaml BuiltinRobotFiles runtime/cli/rob
 file(GLOB HMPC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/cli/*.cc)
 list(FILTER HMPC_CLI_SOURCES EXCLUDE REGEX "/runtime/cli/main.cc$")
 add_library(hmpc_cli STATIC ${HMPC_CLI_SOURCES} ${HMPC_EMBEDDED_scenario} ${HMPC_EMBEDDED_robot})
-# `hmpc view`'s window: GLFW from Debian's libglfw3-dev.
-find_package(glfw3 3.3 REQUIRED)
-target_link_libraries(hmpc_cli PUBLIC hmpc_runtime hmpc_view hmpc_compiler hmpc_behaviors glfw)
+target_link_libraries(hmpc_cli PUBLIC hmpc_runtime hmpc_view hmpc_compiler hmpc_behaviors)
 add_executable(hmpc ${CMAKE_SOURCE_DIR}/runtime/cli/main.cc)
 target_link_libraries(hmpc PRIVATE hmpc_cli)
 

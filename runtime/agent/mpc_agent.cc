@@ -138,7 +138,7 @@ void MpcAgent::PredictState(const State& from, double start_time, int cost, Stat
 }
 
 bool MpcAgent::PlanIterationStartingAt(std::optional<double> start_time) {
-  if (!have_state_.load(std::memory_order_acquire)) return false;
+  if (!have_state_.load(std::memory_order_acquire) || paused_.load()) return false;
   // The planner's own copy of the newest state: Fetch keeps the previous one if nothing new arrived.
   states_.Fetch();
   const State& estimate = states_.read_buffer();
@@ -204,6 +204,11 @@ void MpcAgent::RecordSwitch(const CostSwitch& event) {
 
 void MpcAgent::PublishPolicy() {
   if (!pending_) return;
+  if (watching_.load()) {
+    std::lock_guard<std::mutex> lock(watched_mutex_);
+    watched_policy_ = policies_.write_buffer();
+    watched_from_ = planning_state_;
+  }
   policies_.Publish();
   pending_ = false;
 }
@@ -303,6 +308,24 @@ std::vector<double> MpcAgent::Weights(int cost_index) const {
   return weights_.at(cost_index);
 }
 
+CommandResult MpcAgent::LastCommandResult() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_result_;
+}
+
+long MpcAgent::command_result_count() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return result_count_;
+}
+
+bool MpcAgent::CopyPublishedPolicy(uint64_t seen, LinearFeedbackPolicy* out, State* from) const {
+  std::lock_guard<std::mutex> lock(watched_mutex_);
+  if (watched_policy_.knots == 0 || watched_policy_.sequence == seen) return false;
+  *out = watched_policy_;
+  *from = watched_from_;
+  return true;
+}
+
 void MpcAgent::ApplyCommands(double time, bool transition_fired) {
   std::deque<AgentCommand> pending, deferred;
   {
@@ -319,6 +342,8 @@ void MpcAgent::ApplyCommands(double time, bool transition_fired) {
     CommandResult result = Apply(c, time);
     std::lock_guard<std::mutex> lock(mutex_);
     results_.push_back(result);
+    last_result_ = result;
+    result_count_++;
   }
   if (!deferred.empty()) {
     std::lock_guard<std::mutex> lock(mutex_);

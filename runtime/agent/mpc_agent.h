@@ -114,6 +114,21 @@ class MpcAgent {
   int active_cost() const { return active_cost_.load(); }
   std::vector<double> Weights(int cost_index) const;
 
+  /// The operator's pause: while paused, PlanIteration plans nothing and returns false, so the robot runs on
+  /// the last policy (past its last knot, that knot's law); resuming plans again from the newest state. A
+  /// lockstep loop, whose robot time advances with the iterations, holds the robot while paused.
+  void SetPaused(bool paused) { paused_.store(paused); }
+  bool paused() const { return paused_.load(); }
+  /// The newest command result and how many there have been (a reader that does not take them, as a viewer).
+  CommandResult LastCommandResult() const;
+  long command_result_count() const;
+  /// Keeps a copy of each policy PublishPolicy hands over, for a viewer on another thread. Off until called:
+  /// the copy costs the planning thread a short lock and a copy of the policy every iteration.
+  void WatchPolicies() { watching_.store(true); }
+  /// Copies the newest published policy into `out`, and the estimate it was planned from into `from`, when its
+  /// sequence is not `seen`; false when there is none newer (or WatchPolicies was not called).
+  bool CopyPublishedPolicy(uint64_t seen, LinearFeedbackPolicy* out, State* from) const;
+
  private:
   MpcAgent(const mjModel* planning_model, const BehaviorLibrary& library, std::unique_ptr<IlqgPlanner> planner,
            std::unique_ptr<CostMachine> machine);
@@ -158,6 +173,14 @@ class MpcAgent {
   std::deque<CostSwitch> switches_;      // untaken
   CostSwitch last_switch_;
   long switch_count_ = 0;
+  CommandResult last_result_;
+  long result_count_ = 0;
+  std::atomic<bool> paused_{false};
+  // The watched copy of the newest published policy, under its own lock (copied while mutex_ is free).
+  std::atomic<bool> watching_{false};
+  mutable std::mutex watched_mutex_;
+  LinearFeedbackPolicy watched_policy_;
+  State watched_from_;
   void RecordSwitch(const CostSwitch& event);  // with mutex_ held
 
   // Policy lags, written by the policy thread into preallocated slots.

@@ -24,6 +24,7 @@
 #include "runtime/cli/usage_error.h"
 #include "runtime/cost/residual_sensor.h"
 #include "runtime/lcm/planner_settings_message.h"
+#include "runtime/lcm/planner_status_message.h"
 #include "runtime/lcm/policy_message.h"
 #include "runtime/lcm/state_message.h"
 #include "runtime/agent/command_schedule.h"
@@ -280,33 +281,14 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopTo
     context.parameters = parameters.data();
     context.ids = ids.data();
     library.residual(m, scratch.get(), context, residual.data());
-    const std::vector<double> weights = agent.Weights(record.cost_index);
-    status.utime = NowMicros();
-    status.plan_time = record.plan_time;
-    status.policy_sequence = last_sequence;
-    status.paused = false;
-    status.active_cost = cost.name;
-    status.ncosts = static_cast<int32_t>(library.costs.size());
-    status.cost_names.resize(library.costs.size());
-    for (size_t k = 0; k < library.costs.size(); k++) status.cost_names[k] = library.costs[k].name;
-    status.cost = record.report.cost_after;
-    status.nterms = static_cast<int32_t>(cost.terms.size());
-    status.term_name.resize(cost.terms.size());
-    status.term_weight.resize(cost.terms.size());
-    status.term_cost.resize(cost.terms.size());
+    FillIterationStatus(agent, record, &status);
     for (size_t k = 0; k < cost.terms.size(); k++) {
       const TermDefinition& t = cost.terms[k];
-      status.term_name[k] = t.name;
-      status.term_weight[k] = weights[k];
-      status.term_cost[k] = weights[k] * NormValue(t.norm, residual.data() + t.residual_offset, t.dim);
+      status.term_cost[k] = status.term_weight[k] * NormValue(t.norm, residual.data() + t.residual_offset, t.dim);
     }
-    status.rollout_ms = record.report.rollout_ms;
-    status.derivatives_ms = record.report.derivatives_ms;
-    status.backward_ms = record.report.backward_ms;
-    status.line_search_ms = record.report.line_search_ms;
-    status.iteration_ms = record.report.total_ms;
-    status.regularization = record.report.mu;
-    status.step = record.report.alpha;
+    status.utime = NowMicros();
+    status.policy_sequence = last_sequence;
+    status.paused = false;
     // The policy's age when it leaves: the newest state's time minus the time it was planned from.
     State newest = from;
     inbox.Latest(&newest);
@@ -316,17 +298,6 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopTo
     for (const CostSwitch& s : agent.TakeSwitches()) {
       std::printf("hmpc plan: t=%.2f switch %s -> %s (%s)\n", s.time, library.costs[s.from].name.c_str(),
                   library.costs[s.to].name.c_str(), s.reason.c_str());
-    }
-    status.spec_hash = library.content_hash;
-    status.parameters = agent.Parameters();
-    status.nparameters = static_cast<int32_t>(status.parameters.size());
-    status.switch_count = static_cast<int32_t>(agent.switch_count());
-    if (status.switch_count > 0) {
-      const CostSwitch s = agent.LastSwitch();
-      char line[600];
-      std::snprintf(line, sizeof(line), "t=%.2f %s -> %s (%s)", s.time, library.costs[s.from].name.c_str(),
-                    library.costs[s.to].name.c_str(), s.reason.c_str());
-      status.last_switch = line;
     }
     const std::vector<CommandResult> results = agent.TakeCommandResults();
     for (const CommandResult& r : results) answer(r);

@@ -1,10 +1,13 @@
 // `hmpc run SCENARIO`: the closed loop in simulation.
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <optional>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "runtime/cli/behavior_selection.h"
@@ -13,10 +16,13 @@
 #include "runtime/cli/robot_catalog.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/cli/video_flags.h"
+#include "runtime/cli/view_flags.h"
 #include "runtime/sim/closed_loop.h"
 #include "runtime/cli/scenario_catalog.h"
 #include "runtime/sim/run_builder.h"
 #include "runtime/sim/state_trace.h"
+#include "runtime/view/operator_window.h"
+#include "runtime/view/run_feed.h"
 #include "runtime/view/video.h"
 #include "runtime/view/video_encoder.h"
 #include "runtime/util/json_writer.h"
@@ -76,6 +82,9 @@ int RunCommand(const std::vector<std::string>& args) {
   bool no_pushes = false;
   std::string behaviors_file, trace_file;
   VideoOptions video;
+  bool with_view = false;
+  bool view_flag_given = false;
+  ViewFlagValues view;
   std::vector<Push> pushes;
   double progress_interval = ClosedLoopOptions().progress_interval;
   std::optional<double> plan_ms;
@@ -83,7 +92,13 @@ int RunCommand(const std::vector<std::string>& args) {
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (planner_flags.Parse(a, cursor) || ParseVideoFlag(a, cursor, &video)) continue;
-    if (a == "--lockstep") {
+    if (ParseViewFlag(a, cursor, "view-", &view)) {
+      view_flag_given = true;
+      continue;
+    }
+    if (a == "--view") {
+      with_view = true;
+    } else if (a == "--lockstep") {
       request.mode = ClosedLoopOptions::Mode::kLockstep;
     } else if (a == "--realtime") {
       request.mode = ClosedLoopOptions::Mode::kRealtime;
@@ -162,8 +177,10 @@ int RunCommand(const std::vector<std::string>& args) {
       valid.insert(valid.end(), {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
                                  "--plan-ms", "--progress", "--model", "--behaviors", "--cost", "--weight", "--param",
                                  "--trace"});
-      const std::vector<std::string> video_flags = VideoFlags();
+      const std::vector<std::string> video_flags = VideoFlags(), view_flags = ViewFlags("view-");
       valid.insert(valid.end(), video_flags.begin(), video_flags.end());
+      valid.push_back("--view");
+      valid.insert(valid.end(), view_flags.begin(), view_flags.end());
       cursor.Unknown(a, valid);
     }
   }
@@ -175,6 +192,7 @@ int RunCommand(const std::vector<std::string>& args) {
     throw UsageError("run: --no-push drops the default pushes and --push replaces them; give one or the other");
   }
   if (no_pushes || !pushes.empty()) request.pushes = pushes;
+  if (view_flag_given && !with_view) throw UsageError("run: the --view-* flags shape the window of --view; add --view");
 
   const SelectedBehaviors behaviors = SelectBehaviors(setup->behavior, behaviors_file, &error);
   if (!behaviors.library) {
@@ -221,11 +239,23 @@ int RunCommand(const std::vector<std::string>& args) {
     }
     video_writer->StartRendering();
   }
+  // The operator's window on this run: the display is checked before the run starts (no display: one line,
+  // exit 1), and the window watches the loop through a feed the 1 kHz thread fills without locks.
+  std::unique_ptr<RunFeed> feed;
+  if (with_view) {
+    if (!OpenDisplay(&error)) {
+      std::fprintf(stderr, "hmpc run: --view: no display (%s); run it where there is one, or under Xvfb\n",
+                   error.c_str());
+      return 1;
+    }
+    feed = std::make_unique<RunFeed>(agent, robot_model, scenario, run->planning_model.contacts);
+  }
   const std::function<void(const mjData*)> record = [&](const mjData* d) {
     if (!trace_file.empty()) trace.Record(d, agent.active_cost());
     if (video_writer) video_writer->frames().Record(d, agent.active_cost());
+    if (feed) feed->Record(d);
   };
-  const bool observed = !trace_file.empty() || !video.path.empty();
+  const bool observed = !trace_file.empty() || !video.path.empty() || feed;
 
   FILE* out = json ? stderr : stdout;
   std::fprintf(out, "hmpc run %s: behaviors %s (%s, hash %s); scenario %s\n", scenario.c_str(), library.name.c_str(),
@@ -271,7 +301,7 @@ int RunCommand(const std::vector<std::string>& args) {
       switches.push_back(c);
     }
   };
-  const RunOutcome outcome = RunScenario(*run, observed ? record : nullptr, [&](const ClosedLoopProgress& p) {
+  const std::function<void(const ClosedLoopProgress&)> progress = [&](const ClosedLoopProgress& p) {
     print_events();
     std::string events;
     while (next_push < run_pushes.size() && run_pushes[next_push].time <= p.sim_time + 5e-4) {  // half a physics step
@@ -285,7 +315,44 @@ int RunCommand(const std::vector<std::string>& args) {
                  p.sim_time, p.cost, p.policy_lag_ms, p.iteration_ms, p.mu, p.alpha, p.torso_height,
                  p.active_cost.c_str(), events.c_str());
     std::fflush(out);
-  });
+  };
+  RunOutcome outcome;
+  std::atomic<bool> stop_run{false};
+  bool window_failed = false;
+  if (feed) {
+    // GLFW's window belongs to the main thread: the run goes to a thread of its own, started before the main
+    // thread lowers its priority (so that it keeps its own) but running only once the window is open (opening
+    // it at a low priority beside a running planner would take seconds of the run). Closing the window stops
+    // the run.
+    run->loop.stop = &stop_run;
+    enum { kWait, kGo, kSkip };
+    std::atomic<int> start{kWait};
+    std::atomic<bool> run_done{false};
+    std::thread runner([&] {
+      while (start.load() == kWait) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      if (start.load() == kGo) outcome = RunScenario(*run, record, progress);
+      run_done.store(true);
+    });
+    ApplyViewPriority(view.priority);
+    view.window.name = "hmpc run";
+    view.window.on_open = [&start] { start.store(kGo); };
+    bool closed_by_user = false;
+    window_failed = RunOperatorWindow(*feed, robot_model, &library, view.window, [&] { return run_done.load(); },
+                                      &closed_by_user) != 0;
+    const bool ran = start.exchange(kSkip) == kGo;
+    stop_run.store(true);
+    runner.join();
+    CloseDisplay();
+    if (!ran) {
+      std::fprintf(stderr, "hmpc run: error: --view: the window did not open; nothing ran\n");
+      return 1;
+    }
+    if (closed_by_user) {
+      std::fprintf(out, "hmpc run %s: the window was closed; stopping the run\n", scenario.c_str());
+    }
+  } else {
+    outcome = RunScenario(*run, observed ? record : nullptr, progress);
+  }
   const ClosedLoopResult& result = outcome.result;
 
   print_events();
@@ -314,10 +381,10 @@ int RunCommand(const std::vector<std::string>& args) {
                library.costs[agent.active_cost()].name.c_str(), measure.empty() ? "" : "; ", measure.c_str());
   // The bounds hold for the scenario's whole run: a run shortened or lengthened with --seconds reports them but
   // is not judged by them.
-  const bool judged = !setup->pass.empty() && loop.seconds == setup->seconds && !result.diverged;
+  const bool judged = !setup->pass.empty() && loop.seconds == setup->seconds && !result.diverged && !result.stopped;
   if (!setup->pass.empty() && !judged) {
     std::fprintf(out, "bounds of %s not judged: they hold for its %g s, this run lasted %g s%s\n", setup->source.c_str(),
-                 setup->seconds, result.sim_seconds, result.diverged ? " and diverged" : "");
+                 setup->seconds, result.sim_seconds, result.diverged ? " and diverged" : result.stopped ? " (stopped)" : "");
   } else if (judged) {
     if (outcome.missed.empty()) {
       std::fprintf(out, "PASS: every bound of %s holds\n", setup->source.c_str());
@@ -342,6 +409,7 @@ int RunCommand(const std::vector<std::string>& args) {
         .Add("fell", result.fell)
         .Add("fall_height_m", loop.fall_height)
         .Add("diverged", result.diverged)
+        .Add("stopped", result.stopped)
         .Add("sim_seconds", result.sim_seconds)
         .Add("wall_seconds", result.wall_seconds)
         .Add("realtime_factor", result.wall_seconds > 0 ? result.sim_seconds / result.wall_seconds : 0.0)
@@ -384,7 +452,7 @@ int RunCommand(const std::vector<std::string>& args) {
     o.Add("bounds_judged", judged).Add("passed", outcome.missed.empty()).AddRaw("missed", missed_list);
     std::printf("%s\n", o.str().c_str());
   }
-  if (video_failed) return 1;
+  if (video_failed || window_failed) return 1;
   if (result.fell || result.diverged) return 3;
   return judged && !outcome.missed.empty() ? 4 : 0;
 }

@@ -100,9 +100,16 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
   double next_report = robot.time() + options.progress_interval;
   const double end = robot.time() + options.seconds;
 
+  const auto stop_requested = [&options] { return options.stop && options.stop->load(std::memory_order_relaxed); };
   if (options.mode == ClosedLoopOptions::Mode::kLockstep) {
     int iterations = 0;
-    while (robot.time() < end - 0.5 * dt && !result.diverged) {
+    while (robot.time() < end - 0.5 * dt && !result.diverged && !stop_requested()) {
+      // The robot's time advances with the planner's iterations here, so a paused planner holds it (a run on
+      // the wall clock goes on under the last policy, as a robot would).
+      if (agent.paused()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        continue;
+      }
       ticker.PublishOnly();
       commands.SubmitDue(robot.time(), agent);
       agent.PlanIteration();
@@ -111,7 +118,7 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
       const double plan_time =
           options.measured_plan_time ? agent.LastIteration().report.total_ms / 1000 : options.lockstep_plan_time;
       const int ticks = std::max(1, static_cast<int>(std::lround(plan_time / dt)));
-      for (int k = 0; k < ticks && robot.time() < end - 0.5 * dt; k++) {
+      for (int k = 0; k < ticks && robot.time() < end - 0.5 * dt && !stop_requested(); k++) {
         ticker.Tick();
         if (robot.time() >= next_report - 0.5 * dt) {
           Report(agent, robot.time(), robot.TorsoHeight(), iterations, progress);
@@ -135,7 +142,7 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
     std::thread policy_thread([&] {
       const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
       auto next = Clock::now();
-      while (robot.time() < end - 0.5 * dt && !result.diverged) {
+      while (robot.time() < end - 0.5 * dt && !result.diverged && !stop_requested()) {
         ticker.Tick();
         now.store(robot.time(), std::memory_order_relaxed);
         if (robot.time() >= next_report - 0.5 * dt) {
@@ -166,6 +173,7 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
   }
 
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  result.stopped = stop_requested() && robot.time() < end - 0.5 * dt;
   result.sim_seconds = options.seconds - std::max(0.0, end - robot.time());
   collect();
   for (size_t i = 0; i < records.size(); i++) {

@@ -1,6 +1,7 @@
 // The closed loop in simulation: robot, MPC agent and the 1 kHz policy evaluation.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -29,6 +30,9 @@ struct ClosedLoopOptions {
   /// block or allocate).
   std::function<void(const mjData*)> observer;
   double progress_interval = 1.0;  ///< seconds of sim time between progress reports
+  /// When set, the loop ends early once it reads true (the operator closed `hmpc run --view`'s window); checked
+  /// every physics step without a lock.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// One line of progress.
@@ -46,6 +50,7 @@ struct ClosedLoopProgress {
 
 struct ClosedLoopResult {
   bool fell = false;
+  bool stopped = false;  ///< ended early by ClosedLoopOptions::stop
   bool diverged = false;
   double sim_seconds = 0;
   double wall_seconds = 0;  ///< of the closed loop, the warm-up not counted

@@ -8,6 +8,7 @@ namespace hmpc {
 
 std::unique_ptr<LiveFeed> LiveFeed::Open(const std::string& url, std::string* error) {
   std::unique_ptr<LiveFeed> feed(new LiveFeed());
+  feed->url_ = ResolveLcmUrl(url);
   feed->endpoint_ = LcmEndpoint::Open(nullptr, url, error);
   if (!feed->endpoint_) return nullptr;
   feed->endpoint_->Subscribe(kStateChannel, &LiveFeed::OnState, feed.get());

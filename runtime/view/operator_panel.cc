@@ -56,6 +56,9 @@ void OperatorPanel::Build(const lcmt_planner_status& status, mjrContext* context
   defs.push_back(Item(mjITEM_SECTION, "Planner", 1, nullptr, ""));
   defs.push_back(Item(mjITEM_BUTTON, "Pause", 1, nullptr, ""));
   defs.push_back(Item(mjITEM_BUTTON, "Resume", 1, nullptr, ""));
+  defs.push_back(Item(mjITEM_CHECKINT, "Contacts", 1, &toggles_.contacts, ""));
+  defs.push_back(Item(mjITEM_CHECKINT, "Plan", 1, &toggles_.plan, ""));
+  defs.push_back(Item(mjITEM_CHECKINT, "Ghost", 1, &toggles_.ghost, ""));
   defs.push_back(Item(mjITEM_SECTION, "Cost", 1, nullptr, ""));
   std::string names;
   for (size_t i = 0; i < cost_names_.size() && i < mjMAXUIMULTI; i++) names += (i ? "\n" : "") + cost_names_[i];
@@ -135,6 +138,7 @@ std::optional<lcmt_operator_command> OperatorPanel::Event(mjuiState* state, mjrC
   lcmt_operator_command c{};  // generated LCM types leave members unset
   switch (item->sectionid) {
     case kPlanner:
+      if (item->itemid > 1) return std::nullopt;  // a display toggle: mjui has set it
       c.kind = item->itemid == 0 ? lcmt_operator_command::PAUSE : lcmt_operator_command::RESUME;
       return c;
     case kCosts:

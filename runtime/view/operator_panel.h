@@ -1,4 +1,5 @@
-// The seed's operator controls in `hmpc view`, drawn with MuJoCo's mjui: pause and resume, a menu of every cost
+// The seed's operator controls in `hmpc view`, drawn with MuJoCo's mjui: pause and resume, what the 3D view
+// shows (contacts, the plan, its ghost), a menu of every cost
 // of the running behavior to switch to, a slider for every term weight of the active cost within its declared
 // range, and each parameter (a slider for a scalar with a finite range, edit fields otherwise). A change becomes
 // the operator command `hmpc op` would send.
@@ -17,6 +18,13 @@
 
 namespace hmpc {
 
+/// What the 3D view draws besides the robot (the panel's checkboxes; mjui reads and writes them as ints).
+struct ViewToggles {
+  int contacts = 0;  ///< contact points and forces
+  int plan = 1;      ///< the newest plan's paths of the torso, hands and feet
+  int ghost = 0;     ///< a translucent robot at the plan's last knot
+};
+
 class OperatorPanel {
  public:
   /// `library` (may be null; then the weights' ranges are guessed from their values and no parameters are
@@ -32,6 +40,7 @@ class OperatorPanel {
 
   void Render(const mjuiState& state, const mjrContext& context) { mjui_render(&ui_, &state, &context); }
 
+  const ViewToggles& toggles() const { return toggles_; }
   int width() const { return ui_.width; }
   bool built() const { return built_; }
   /// Every control's name ("Planner/Pause", "Cost/stand" for a row of the menu, "Weights of stand/TERM",
@@ -50,6 +59,7 @@ class OperatorPanel {
   std::string active_cost_;
   std::vector<std::string> term_names_;
   int cost_choice_ = 0;
+  ViewToggles toggles_;
   mjtNum weights_[mjMAXUIITEM] = {};
   std::vector<std::vector<mjtNum>> parameters_;  // each parameter's values as shown (the library's to begin with)
 };

@@ -31,27 +31,29 @@ void PlanOverlay::SetPolicy(const lcmt_policy& policy) {
   last_qpos_.assign(policy.qpos.end() - model_->nq, policy.qpos.end());
 }
 
-void PlanOverlay::AddTo(const mjvOption& option, mjvScene* scene) {
+void PlanOverlay::AddTo(const mjvOption& option, bool paths, bool ghost, mjvScene* scene) {
   if (knots_ == 0) return;
-  for (size_t b = 0; b < bodies_.size(); b++) {
+  for (size_t b = 0; b < bodies_.size() && paths; b++) {
     if (bodies_[b] < 0) continue;
     for (int k = 0; k + 1 < knots_ && scene->ngeom < scene->maxgeom; k++) {
       const double* from = &paths_[(k * bodies_.size() + b) * 3];
       const double* to = &paths_[((k + 1) * bodies_.size() + b) * 3];
       mjvGeom* g = scene->geoms + scene->ngeom++;
       const mjtNum size[3] = {0, 0, 0};
-      mjv_initGeom(g, mjGEOM_CAPSULE, size, nullptr, nullptr, kPathColours[b]);
-      mjv_makeConnector(g, mjGEOM_CAPSULE, 0.008, from[0], from[1], from[2], to[0], to[1], to[2]);
+      // Lines (their width in pixels): a software renderer draws a capsule per segment at a cost.
+      mjv_initGeom(g, mjGEOM_LINE, size, nullptr, nullptr, kPathColours[b]);
+      mjv_makeConnector(g, mjGEOM_LINE, 3, from[0], from[1], from[2], to[0], to[1], to[2]);
       g->category = mjCAT_DECOR;
     }
   }
+  if (!ghost) return;
   // The ghost: the robot's own geoms at the plan's last knot, translucent.
   mju_copy(data_->qpos, last_qpos_.data(), model_->nq);
   mj_kinematics(model_, data_.get());
   mj_camlight(model_, data_.get());
   const int first = scene->ngeom;
-  mjvOption ghost = option;
-  mjv_addGeoms(model_, data_.get(), &ghost, nullptr, mjCAT_DYNAMIC, scene);
+  mjvOption ghost_option = option;
+  mjv_addGeoms(model_, data_.get(), &ghost_option, nullptr, mjCAT_DYNAMIC, scene);
   for (int g = first; g < scene->ngeom; g++) {
     scene->geoms[g].rgba[3] = 0.25f;
     scene->geoms[g].segid = -1;

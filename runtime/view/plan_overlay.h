@@ -21,8 +21,9 @@ class PlanOverlay {
   /// Takes a new policy's knots (ignored when its sizes are not the model's).
   void SetPolicy(const lcmt_policy& policy);
 
-  /// Appends the paths and the ghost to `scene` (as far as it has room); `option` decides the ghost's geoms.
-  void AddTo(const mjvOption& option, mjvScene* scene);
+  /// Appends the paths (when `paths`) and the ghost (when `ghost`) to `scene`, as far as it has room; `option`
+  /// decides the ghost's geoms.
+  void AddTo(const mjvOption& option, bool paths, bool ghost, mjvScene* scene);
 
  private:
   const mjModel* model_;

@@ -3,6 +3,8 @@
 # to a lockstep system shows the robot (screenshots through mjr_readPixels: not blank, the robot's pixels in the
 # 3D view, changing as it moves), and a click on a weight's slider and on the cost menu (xdotool, at the places
 # --print-layout gives) sends the operator command, which the planner acknowledges.
+# The same window in process (`hmpc run reach --view`): its screenshots, a cost switch from the menu reaching the
+# run's agent, and pause and resume (a lockstep run holds the robot while paused).
 # Usage: view.sh HMPC
 set -uo pipefail
 hmpc=$1
@@ -11,8 +13,10 @@ work=$(mktemp -d)
 pids=()
 trap 'kill "${pids[@]}" 2>/dev/null; wait 2>/dev/null; rm -rf "$work"' EXIT
 
-# Without a display it says so in one line and exits 1.
+# Without a display it says so in one line and exits 1 (the run before it starts).
 expect 1 "^hmpc view: no display \(.*\); run it where there is one, or under Xvfb" -- env -u DISPLAY "$hmpc" view --seconds 1
+expect 1 "^hmpc run: --view: no display \(.*\); run it where there is one, or under Xvfb" -- env -u DISPLAY "$hmpc" run stand --view
+expect 2 "flags shape the window of --view; add --view" -- "$hmpc" run stand --view-size 640x360
 
 Xvfb -displayfd 3 -screen 0 1024x1400x24 -nolisten tcp 3> "$work/display" 2> "$work/xvfb.log" &
 pids+=($!)
@@ -56,12 +60,16 @@ if wait_for "^hmpc view: sent switch r_stance " && wait_for "^hmpc view: accepte
 else
   echo "FAIL: the menu sent no switch, or no acknowledgement"; grep -v "^layout" "$work/view.log"; failures=$((failures + 1))
 fi
-wait "$view"
-status=$?
-grep -E "frames in" "$work/view.log"
-[ $status -eq 0 ] || { echo "FAIL: hmpc view exited $status"; failures=$((failures + 1)); }
+finished() {  # PID LOG WHAT: waits for the process, shows its summary, and requires exit status 0
+  wait "$1"
+  local status=$?
+  grep -E "frames in|did not fall|FELL" "$2"
+  [ $status -eq 0 ] || { echo "FAIL: $3 exited $status"; failures=$((failures + 1)); }
+}
+finished "$view" "$work/view.log" "hmpc view"
 # The screenshots: not blank, the robot's orange in the 3D view (right of the panel), and the two differ there.
-/usr/bin/python3 - "$work/a.ppm" "$work/b.ppm" "$(grep '^layout: Planner/Resume' "$work/view.log" | awk '{print $3 + $5}')" <<'PY' || failures=$((failures + 1))
+check_screenshots() {  # A.ppm B.ppm LOG
+  /usr/bin/python3 - "$1" "$2" "$(grep '^layout: Planner/Resume' "$3" | head -1 | awk '{print $3 + $5}')" <<'PY'
 import sys
 def read(path):
     data = open(path, "rb").read()
@@ -84,5 +92,47 @@ ok = (wa, ha) == (800, 1300) and len(set(a[::997])) > 20 and oa > 500 and ob > 5
 print(("ok" if ok else "FAIL") + f": screenshots {wa}x{ha}: robot pixels {oa} and {ob}, {changed} pixels of the 3D view changed")
 sys.exit(0 if ok else 1)
 PY
+}
+check_screenshots "$work/a.ppm" "$work/b.ppm" "$work/view.log" || failures=$((failures + 1))
+
+# In process: `hmpc run SCENARIO --view` shows its own closed loop, and the same controls act on it.
+"$hmpc" run reach --lockstep --seconds 10 --view --view-size 800x1300 --view-print-layout --view-priority normal \
+  --view-screenshot "$work/c.ppm@3" --view-screenshot "$work/d.ppm@6" > "$work/run.log" 2>&1 &
+run=$!
+pids+=($run)
+log="$work/run.log"
+for _ in $(seq 300); do grep -q "^layout: Cost/stand " "$log" && break; sleep 0.1; done
+window=$(xdotool search --name "hmpc run" | head -1)
+place_in() {  # NAME
+  grep "^layout: $1 " "$log" | head -1 | awk '{print $(NF-3), $(NF-2), $(NF-1), $NF}'
+}
+wait_in() {  # PATTERN
+  for _ in $(seq 300); do grep -qE -- "$1" "$log" && return 0; sleep 0.1; done
+  return 1
+}
+# The menu's row of the running cost: a switch the run's agent applies (and the robot stays up).
+read -r x y w h < <(place_in "Cost/stand")
+click $((x + w / 2)) $((y + h / 2))
+if wait_in "^hmpc run: sent switch stand " && wait_in "^hmpc run: accepted: switched to cost 'stand'"; then
+  echo "ok: in process, the menu: $(grep -E "^hmpc run: (sent switch|accepted: switched)" "$log" | tr '\n' ' ' | cut -c1-200)"
+else
+  echo "FAIL: in process, the menu's switch did not reach the agent"; grep -v "^layout" "$log"; failures=$((failures + 1))
+fi
+read -r x y w h < <(place_in "Planner/Pause")
+click $((x + w / 2)) $((y + h / 2))
+if wait_in "^hmpc run: accepted: paused"; then
+  read -r x y w h < <(place_in "Planner/Resume")
+  click $((x + w / 2)) $((y + h / 2))
+fi
+if wait_in "^hmpc run: accepted: paused" && wait_in "^hmpc run: accepted: resumed"; then
+  echo "ok: in process, pause and resume: $(grep -E '^hmpc run: (sent|accepted)' "$log" | tr '\n' ' ' | cut -c1-200)"
+else
+  echo "FAIL: in process, pause and resume were not acknowledged"; grep -v "^layout" "$log"; failures=$((failures + 1))
+fi
+finished "$run" "$log" "hmpc run --view"
+# The run printed the agent's answer too (the scenario's own switch at the start, then the menu's).
+[ "$(grep -c "^  operator: switched to cost 'stand'" "$log")" -ge 2 ] ||
+  { echo "FAIL: the run did not report the menu's switch"; failures=$((failures + 1)); }
+check_screenshots "$work/c.ppm" "$work/d.ppm" "$log" || failures=$((failures + 1))
 [ "$failures" -eq 0 ] && echo "all view checks passed"
 exit $((failures > 0))
