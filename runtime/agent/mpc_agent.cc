@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "runtime/agent/command_check.h"
 #include "runtime/model/planning_dynamics.h"
 
 namespace hmpc {
@@ -356,82 +357,38 @@ CommandResult MpcAgent::Apply(const AgentCommand& c, double time) {
   r.id = c.id;
   r.time = time;
   std::lock_guard<std::mutex> lock(mutex_);
+  r.message = CommandError(library_, c, cost_state_.cost);
+  if (!r.message.empty()) return r;
+  r.accepted = true;
   switch (c.kind) {
     case AgentCommand::Kind::kSwitchCost: {
       const int index = library_.CostIndex(c.cost);
-      if (index < 0) {
-        r.message = "unknown cost '" + c.cost + "'";
-        return r;
-      }
       if (index != cost_state_.cost) {
         RecordSwitch({time, cost_state_.cost, index, -1, "operator"});
         cost_state_.cost = index;
         cost_state_.entered_time = time;
         active_cost_ = index;
       }
-      r.accepted = true;
       r.message = "switched to cost '" + c.cost + "'";
       return r;
     }
     case AgentCommand::Kind::kSetWeight: {
       const int cost_index = c.cost.empty() ? cost_state_.cost : library_.CostIndex(c.cost);
-      if (cost_index < 0) {
-        r.message = "unknown cost '" + c.cost + "'";
-        return r;
-      }
       const CostDefinition& cost = library_.costs[cost_index];
-      int term = -1;
       for (size_t k = 0; k < cost.terms.size(); k++) {
-        if (cost.terms[k].name == c.term) term = static_cast<int>(k);
+        if (cost.terms[k].name == c.term) weights_[cost_index][k] = c.values[0];
       }
-      if (term < 0) {
-        r.message = "cost '" + cost.name + "' has no term '" + c.term + "'";
-        return r;
-      }
-      if (c.values.size() != 1 || !std::isfinite(c.values[0])) {
-        r.message = "a weight is one finite number";
-        return r;
-      }
-      const TermDefinition& t = cost.terms[term];
-      if (c.values[0] < t.weight_min || c.values[0] > t.weight_max) {
-        r.message = "weight " + std::to_string(c.values[0]) + " of term '" + t.name + "' is outside [" +
-                    std::to_string(t.weight_min) + ", " + std::to_string(t.weight_max) + "]";
-        return r;
-      }
-      weights_[cost_index][term] = c.values[0];
-      r.accepted = true;
-      r.message = "weight of '" + cost.name + "." + t.name + "' set to " + std::to_string(c.values[0]);
+      r.message = "weight of '" + cost.name + "." + c.term + "' set to " + std::to_string(c.values[0]);
       return r;
     }
     case AgentCommand::Kind::kSetParameter: {
-      const int index = library_.ParameterIndex(c.parameter);
-      if (index < 0) {
-        r.message = "unknown parameter '" + c.parameter + "'";
-        return r;
-      }
-      const ParameterDefinition& p = library_.parameters[index];
-      if (c.values.size() != p.value.size()) {
-        r.message = "parameter '" + p.name + "' has " + std::to_string(p.value.size()) + " values, got " +
-                    std::to_string(c.values.size());
-        return r;
-      }
-      for (double v : c.values) {
-        if (!std::isfinite(v)) {
-          r.message = "parameter values must be finite";
-          return r;
-        }
-        if (v < p.min || v > p.max) {
-          r.message = "parameter '" + p.name + "': value " + std::to_string(v) + " is outside [" +
-                      std::to_string(p.min) + ", " + std::to_string(p.max) + "]";
-          return r;
-        }
-      }
+      const ParameterDefinition& p = library_.parameters[library_.ParameterIndex(c.parameter)];
       for (size_t i = 0; i < c.values.size(); i++) cost_state_.parameters[p.offset + i] = c.values[i];
-      r.accepted = true;
       r.message = "parameter '" + p.name + "' set";
       return r;
     }
   }
+  r.accepted = false;
   r.message = "unknown command";
   return r;
 }

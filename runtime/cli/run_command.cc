@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "runtime/agent/command_check.h"
 #include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
 #include "runtime/cli/planner_flags.h"
@@ -216,6 +217,26 @@ int RunCommand(const std::vector<std::string>& args) {
   if (!run) {
     std::fprintf(stderr, "hmpc: error: %s\n", error.c_str());
     return 1;
+  }
+  // The command line's --weight and --param, checked against the cost active when they apply (after the start
+  // cost and the scenario's commands at the start): a mistake is a usage error, not a rejection in a run that
+  // goes on.
+  {
+    const std::string& start = run->start_cost.empty() ? library.default_cost : run->start_cost;
+    int active = std::max(0, library.CostIndex(start));
+    const size_t first_own = run->loop.commands.size() - request.commands.size();
+    for (size_t i = 0; i < run->loop.commands.size(); i++) {
+      const AgentCommand& c = run->loop.commands[i].command;
+      if (run->loop.commands[i].time > 0) continue;
+      if (i >= first_own) {
+        const std::string why = CommandError(library, c, active);
+        if (!why.empty()) {
+          throw UsageError(std::string("run: ") + (c.kind == AgentCommand::Kind::kSetWeight ? "--weight" : "--param") +
+                           ": " + why);
+        }
+      }
+      if (c.kind == AgentCommand::Kind::kSwitchCost && library.CostIndex(c.cost) >= 0) active = library.CostIndex(c.cost);
+    }
   }
   run->loop.progress_interval = progress_interval;
   const ClosedLoopOptions& loop = run->loop;

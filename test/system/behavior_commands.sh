@@ -35,6 +35,16 @@ expect 0 "^0\.101,l_stance,1\.[0-9]{4}(,-?[0-9]+\.[0-9]{4}){55}$" -- cat "$work/
 rows=$(($(wc -l < "$work/trace.csv") - 1))
 if [ "$rows" -ne 30 ]; then echo "FAIL: the trace of 0.3 s has $rows rows, not 30"; failures=$((failures + 1)); fi
 expect 2 "run: unknown argument '--tarce'" -- "$hmpc" run stand --tarce x.csv
+# --weight and --param that name nothing, or a value out of range, are usage errors before the run, with the
+# valid choices (checked against the cost active when they apply: reach starts in stand).
+expect 2 "run: --weight: cost 'stand' has no term 'stand_hieght' \(valid: joint_torques, .*stand_height" -- \
+  "$hmpc" run stand --weight stand.stand_hieght=3
+expect 2 "run: --weight: cost 'stand' has no term 'face_lookat' \(valid: .*face_look_at" -- \
+  "$hmpc" run reach --weight face_lookat=1
+expect 2 "run: --weight: unknown cost 'wlak' \(valid: stand\)" -- "$hmpc" run stand --weight wlak.joint_torques=1
+expect 2 "run: --weight: weight -3.000000 of term 'stand_height' is outside \[0" -- "$hmpc" run stand --weight stand_height=-3
+expect 2 "run: --param: unknown parameter 'look_targte' \(valid: stand_height\)" -- "$hmpc" run stand --param look_targte=1,2,3
+expect 2 "run: --param: parameter 'right_hand_target' has 3 values, got 2" -- "$hmpc" run reach --param right_hand_target=1,2
 # --push replaces the default pushes, --no-push drops them; both together is a usage error, not a silent drop.
 expect 2 "run: --no-push drops the default pushes and --push replaces them; give one or the other" -- \
   "$hmpc" run stand --no-push --push 50@1 --seconds 0.1

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "runtime/agent/command_check.h"
 #include "runtime/agent/mpc_agent.h"
 #include "runtime/model/robot_models.h"
 #include "test/fixtures/test_models.h"
@@ -229,6 +230,43 @@ TEST_CASE("agent without plan-ahead plans from the estimate whatever the lag", "
   REQUIRE(agent.PlanIteration());
   CHECK(agent.planner().policy().time[0] == p.state.time);
   CHECK(agent.planner().policy().qpos[0] == p.state.qpos[0]);
+}
+
+}  // namespace
+}  // namespace hmpc
+
+namespace hmpc {
+namespace {
+
+TEST_CASE("command check: one set of rules, names the valid choices, resolves a weight without a cost to the active one",
+          "[agent]") {
+  const BehaviorLibrary& library = test::PendulumLibrary();
+  AgentCommand c;
+  c.kind = AgentCommand::Kind::kSwitchCost;
+  c.cost = "down";
+  CHECK(CommandError(library, c, 0).empty());
+  c.cost = "dwon";
+  CHECK(CommandError(library, c, 0).find("unknown cost 'dwon' (valid: ") == 0);
+  CHECK(CommandError(library, c, 0).find("down") != std::string::npos);
+
+  c.kind = AgentCommand::Kind::kSetWeight;
+  c.cost = "";
+  c.term = "torque";
+  c.values = {0.5};
+  CHECK(CommandError(library, c, 1).empty());
+  c.term = "torqeu";
+  const std::string wrong = CommandError(library, c, 1);
+  CHECK(wrong.find("cost '" + library.costs[1].name + "' has no term 'torqeu' (valid: ") == 0);
+  CHECK(wrong.find("torque") != std::string::npos);
+  c.term = "torque";
+  c.values = {-1};
+  CHECK(CommandError(library, c, 0).find("outside") != std::string::npos);
+  c.values = {1, 2};
+  CHECK(CommandError(library, c, 0) == "a weight is one finite number");
+
+  c.kind = AgentCommand::Kind::kSetParameter;
+  c.parameter = "nothing";
+  CHECK(CommandError(library, c, 0).find("unknown parameter 'nothing' (valid: ") == 0);
 }
 
 }  // namespace
