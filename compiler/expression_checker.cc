@@ -265,12 +265,22 @@ class Checker {
                   " (the shapes must match, or one must be a scalar)");
     }
     if (e.op == '/' && b.shape.is_matrix()) Fail(e, "cannot divide by a matrix");
+    // What is provably not finite at every state is refused here: at run time it would make the cost inf or
+    // NaN, and the planner could only refuse the iteration.
+    if (e.op == '/' && b.op == Op::kConstant) {
+      for (const double y : b.values) {
+        if (y == 0) Fail(*e.args[1], "division by the constant 0: the residual would be inf or NaN at every state");
+      }
+    }
     const Shape shape = a.shape.is_scalar() ? b.shape : a.shape;
     if (a.op == Op::kConstant && b.op == Op::kConstant) {
       std::vector<double> values(shape.size());
       for (int i = 0; i < shape.size(); i++) {
         const double x = a.values[a.shape.is_scalar() ? 0 : i], y = b.values[b.shape.is_scalar() ? 0 : i];
         values[i] = e.op == '+' ? x + y : e.op == '-' ? x - y : e.op == '*' ? x * y : x / y;
+        if (!std::isfinite(values[i])) {
+          Fail(e, "this constant expression is not finite (" + std::to_string(values[i]) + ")");
+        }
       }
       return Constant(values);
     }
@@ -468,7 +478,16 @@ class Checker {
     }
     if (f == "normalize") return elementwise(Op::kNormalize);
     if (f == "abs") return elementwise(Op::kAbs);
-    if (f == "sqrt") return elementwise(Op::kSqrt);
+    if (f == "sqrt") {
+      if (args.size() == 1 && args[0].op == Op::kConstant) {
+        for (const double x : args[0].values) {
+          if (x < 0) {
+            Fail(*e.args[0], "sqrt of the negative constant " + std::to_string(x) + ": the residual would be NaN at every state");
+          }
+        }
+      }
+      return elementwise(Op::kSqrt);
+    }
     if (f == "sin") return elementwise(Op::kSin);
     if (f == "cos") return elementwise(Op::kCos);
     if (f == "atan2" || f == "min" || f == "max") {

@@ -183,12 +183,20 @@ bool MpcAgent::PlanIterationStartingAt(std::optional<double> start_time) {
   record.sequence = planner_->policy().sequence;
 
   // Copy into the policy hand-over's write slot: the vectors have equal sizes, so assignment reuses their storage.
-  // Its plan time is the estimate's, so that the lag the policy thread measures is the whole delay.
-  policies_.write_buffer() = planner_->policy();
-  policies_.write_buffer().plan_time = state.time;
-  pending_ = true;
+  // Its plan time is the estimate's, so that the lag the policy thread measures is the whole delay. An
+  // iteration that met a value that is not finite made no policy: the robot keeps the last good one.
+  const bool refused = !record.report.non_finite.empty();
+  if (!refused) {
+    policies_.write_buffer() = planner_->policy();
+    policies_.write_buffer().plan_time = state.time;
+    pending_ = true;
+  }
 
   std::lock_guard<std::mutex> lock(mutex_);
+  if (refused) {
+    non_finite_count_++;
+    if (non_finite_count_ == 1) first_non_finite_ = record.report.non_finite;
+  }
   records_.push_back(record);
   if (records_.size() > kHistoryCapacity) records_.pop_front();
   last_record_ = record;
@@ -307,6 +315,16 @@ double MpcAgent::TimeInCost(double time) const {
 std::vector<double> MpcAgent::Weights(int cost_index) const {
   std::lock_guard<std::mutex> lock(mutex_);
   return weights_.at(cost_index);
+}
+
+long MpcAgent::non_finite_count() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return non_finite_count_;
+}
+
+std::string MpcAgent::FirstNonFinite() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return first_non_finite_;
 }
 
 CommandResult MpcAgent::LastCommandResult() const {

@@ -119,6 +119,10 @@ class MpcAgent {
   /// lockstep loop, whose robot time advances with the iterations, holds the robot while paused.
   void SetPaused(bool paused) { paused_.store(paused); }
   bool paused() const { return paused_.load(); }
+  /// Iterations that met a residual or a derivative that was not finite (IterationReport::non_finite) and so
+  /// published no policy, and the first one's report.
+  long non_finite_count() const;
+  std::string FirstNonFinite() const;
   /// The newest command result and how many there have been (a reader that does not take them, as a viewer).
   CommandResult LastCommandResult() const;
   long command_result_count() const;
@@ -174,6 +178,8 @@ class MpcAgent {
   CostSwitch last_switch_;
   long switch_count_ = 0;
   CommandResult last_result_;
+  long non_finite_count_ = 0;
+  std::string first_non_finite_;
   long result_count_ = 0;
   std::atomic<bool> paused_{false};
   // The watched copy of the newest published policy, under its own lock (copied while mutex_ is free).

@@ -255,6 +255,15 @@ int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopTo
     // their policies, planned from scratch, are not worth following; the controller holds meanwhile.
     if (iterations <= kWarmupIterations) continue;
     const IterationRecord record = agent.LastIteration();
+    if (!record.report.non_finite.empty()) {
+      // No policy came of it (the controller keeps the last good one); said once, as the later ones repeat it.
+      if (agent.non_finite_count() == 1) {
+        std::printf("hmpc plan: error: an iteration met a value that is not finite and made no policy: %s\n",
+                    record.report.non_finite.c_str());
+        std::fflush(stdout);
+      }
+      continue;
+    }
     const std::vector<double> parameters = agent.Parameters();
     if (parameters != last_parameters) {
       parameter_version++;

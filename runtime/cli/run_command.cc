@@ -400,6 +400,11 @@ int RunCommand(const std::vector<std::string>& args) {
                result.wall_seconds > 0 ? result.sim_seconds / result.wall_seconds : 0.0, result.iterations,
                Median(result.iteration_ms), Median(result.policy_lag_ms), result.min_torso_height,
                library.costs[agent.active_cost()].name.c_str(), measure.empty() ? "" : "; ", measure.c_str());
+  if (result.non_finite_iterations > 0) {
+    std::fprintf(out, "DIVERGED: %ld planning iterations met a value that is not finite and made no policy (the "
+                 "robot kept its last good policy, if it had one); the first: %s\n", result.non_finite_iterations,
+                 result.non_finite.c_str());
+  }
   // The bounds hold for the scenario's whole run: a run shortened or lengthened with --seconds reports them but
   // is not judged by them.
   const bool judged = !setup->pass.empty() && loop.seconds == setup->seconds && !result.diverged && !result.stopped;
@@ -430,6 +435,8 @@ int RunCommand(const std::vector<std::string>& args) {
         .Add("fell", result.fell)
         .Add("fall_height_m", loop.fall_height)
         .Add("diverged", result.diverged)
+        .Add("non_finite_iterations", static_cast<int>(result.non_finite_iterations))
+        .Add("non_finite", result.non_finite)
         .Add("stopped", result.stopped)
         .Add("sim_seconds", result.sim_seconds)
         .Add("wall_seconds", result.wall_seconds)

@@ -188,6 +188,11 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
     result.planned_cost.push_back(r.cost_after);
   }
   result.iterations = static_cast<int>(result.iteration_ms.size());
+  result.non_finite_iterations = agent.non_finite_count();
+  if (result.non_finite_iterations > 0) {
+    result.diverged = true;
+    result.non_finite = agent.FirstNonFinite();
+  }
   const std::vector<double> lags = agent.PolicyLags();
   // The warm-up's policies were taken up before the clock started; skip them.
   for (size_t i = std::min(lags.size(), static_cast<size_t>(1)); i < lags.size(); i++) {

@@ -51,6 +51,10 @@ struct ClosedLoopProgress {
 struct ClosedLoopResult {
   bool fell = false;
   bool stopped = false;  ///< ended early by ClosedLoopOptions::stop
+  /// Planning iterations that met a value that was not finite (the robot kept the last good policy), and the
+  /// first one's report naming the cost and the term; any makes the run `diverged`.
+  long non_finite_iterations = 0;
+  std::string non_finite;
   bool diverged = false;
   double sim_seconds = 0;
   double wall_seconds = 0;  ///< of the closed loop, the warm-up not counted

@@ -26,6 +26,24 @@ expect 0 "compiled library 'stand'" -- "$hmpc" compile "$src"/behaviors/stand.ya
 expect 0 "behaviors stand \(.*stand.yaml, hash [0-9a-f]{16}\)" -- \
   "$hmpc" run stand --behaviors "$work/stand.so" --seconds 0.3 --no-push
 expect 1 "cannot load behavior library" -- "$hmpc" run stand --behaviors "$work/nothing.so" --seconds 0.1
+# A residual that is not finite at run time (the root of a negative number at every standing state; `check`
+# cannot prove it, as it can for constants): the planner names the cost, the term and the component, makes no
+# policy of it, and the run says it diverged (exit 3), in its JSON too.
+cat > "$work/nan.yaml" <<'YAML'
+robot: humanoid/humanoid.xml
+default_cost: stand
+classes:
+  stand:
+    terms:
+      height: {residual: pos(torso).z - 1.25, norm: quadratic, weight: 100}
+      broken: {residual: sqrt(pos(torso).z - 5), norm: quadratic, weight: 1}
+YAML
+expect 0 "compiled library 'nan'" -- "$hmpc" compile "$work/nan.yaml" -o "$work/nan.so"
+expect 3 "DIVERGED: [0-9]+ planning iterations met a value that is not finite .* the first: cost 'stand', term 'broken', residual component 0 at knot 0 \(t=0.000 s\) is NaN" -- \
+  "$hmpc" run stand --behaviors "$work/nan.so" --seconds 0.1 --no-push
+expect 3 '"diverged":true,"non_finite_iterations":[1-9][0-9]*,"non_finite":"cost .stand., term .broken.' -- \
+  "$hmpc" run stand --behaviors "$work/nan.so" --seconds 0.1 --no-push --json
+expect 1 "division by the constant 0" -- sh -c "sed 's|sqrt(pos(torso).z - 5)|pos(torso).z / 0|' '$work/nan.yaml' > '$work/div.yaml' && '$hmpc' check '$work/div.yaml'"
 expect 2 "has no cost 'walk' \(valid: stand\)" -- "$hmpc" run stand --cost walk --seconds 0.1
 # --trace: a header, then a row every 10 ms of sim time: time, the active cost and 35 numbers (the last 18 the
 # positions of the head, pelvis, hands and shins), then the humanoid's 21 hinge joints' angles.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -381,7 +382,18 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   substeps_ = &substeps_by_cost_[snapshot.cost_index];
   report.max_substep = substeps_->longest;
   RolloutWarmStart(state, snapshot, &report);       // 1) rollout
-  Differentiate(snapshot, &report);                  // 2) derivatives
+  // A residual that is not finite would make the cost inf or NaN and the gains garbage: the iteration stops
+  // there, naming the term, and the previous policy stays.
+  report.non_finite = FindNonFiniteResidual();
+  if (report.non_finite.empty()) {
+    Differentiate(snapshot, &report);                // 2) derivatives
+    report.non_finite = FindNonFiniteDerivative();
+  }
+  if (!report.non_finite.empty()) {
+    report.cost_after = nominal_.total_cost;
+    report.total_ms = MillisecondsSince(start);
+    return report;
+  }
   const bool have_gains = Sweeps(state, snapshot, &report);  // 3-4) backward pass and line search
   if (!have_gains) gains_.assign(static_cast<size_t>(nominal_.knots) * nu_ * ndx_, 0.0);
   report.cost_after = nominal_.total_cost;
@@ -390,6 +402,85 @@ IterationReport IlqgPlanner::Iterate(const State& state, const CostSnapshot& sna
   MakePolicy(state, snapshot);                       // 5) the new policy
   report.total_ms = MillisecondsSince(start);
   return report;
+}
+
+namespace {
+
+// True when every value of `values` is finite: their sum is, unless finite values overflowed it (then each is
+// looked at).
+bool AllFinite(const double* values, size_t n) {
+  double sum = 0;
+  for (size_t i = 0; i < n; i++) sum += values[i];
+  if (std::isfinite(sum)) return true;
+  for (size_t i = 0; i < n; i++) {
+    if (!std::isfinite(values[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string IlqgPlanner::DescribeResidualRow(int knot, int row) const {
+  const CostDefinition& cost = library_.costs[nominal_.cost_index[knot]];
+  char where[160];
+  std::snprintf(where, sizeof(where), " at knot %d (t=%.3f s)", knot, nominal_.time[knot]);
+  for (const TermDefinition& t : cost.terms) {
+    if (row >= t.residual_offset && row < t.residual_offset + t.dim) {
+      return "cost '" + cost.name + "', term '" + t.name + "', residual component " +
+             std::to_string(row - t.residual_offset) + where;
+    }
+  }
+  return "cost '" + cost.name + "', residual row " + std::to_string(row) + " (no term of the cost)" + where;
+}
+
+std::string IlqgPlanner::FindNonFiniteResidual() const {
+  const Trajectory& tr = nominal_;
+  for (int i = 0; i < tr.knots; i++) {
+    // A state that is not finite is the dynamics' divergence (Trajectory::diverged), not a term's.
+    if (!AllFinite(tr.qpos.data() + static_cast<size_t>(i) * tr.nq, tr.nq) ||
+        !AllFinite(tr.qvel.data() + static_cast<size_t>(i) * tr.nv, tr.nv)) {
+      return "";
+    }
+    const double* r = tr.residual.data() + static_cast<size_t>(i) * nr_;
+    if (AllFinite(r, nr_)) continue;
+    for (int row = 0; row < nr_; row++) {
+      if (!std::isfinite(r[row])) {
+        return DescribeResidualRow(i, row) + " is " + (std::isnan(r[row]) ? "NaN" : r[row] > 0 ? "inf" : "-inf");
+      }
+    }
+  }
+  return "";
+}
+
+std::string IlqgPlanner::FindNonFiniteDerivative() const {
+  const int T = nominal_.knots;
+  for (int i = 0; i < T; i++) {
+    const double* C = C_.data() + static_cast<size_t>(i) * nr_ * ndx_;
+    if (!AllFinite(C, static_cast<size_t>(nr_) * ndx_)) {
+      for (int row = 0; row < nr_; row++) {
+        if (!AllFinite(C + static_cast<size_t>(row) * ndx_, ndx_)) {
+          return "the state derivative of " + DescribeResidualRow(i, row) + " is not finite";
+        }
+      }
+    }
+    if (i < T - 1) {
+      const double* D = D_.data() + static_cast<size_t>(i) * nr_ * nu_;
+      if (!AllFinite(D, static_cast<size_t>(nr_) * nu_)) {
+        for (int row = 0; row < nr_; row++) {
+          if (!AllFinite(D + static_cast<size_t>(row) * nu_, nu_)) {
+            return "the control derivative of " + DescribeResidualRow(i, row) + " is not finite";
+          }
+        }
+      }
+      if (!AllFinite(A_.data() + static_cast<size_t>(i) * ndx_ * ndx_, static_cast<size_t>(ndx_) * ndx_) ||
+          !AllFinite(B_.data() + static_cast<size_t>(i) * ndx_ * nu_, static_cast<size_t>(ndx_) * nu_)) {
+        char where[96];
+        std::snprintf(where, sizeof(where), " at knot %d (t=%.3f s)", i, nominal_.time[i]);
+        return std::string("the dynamics' derivatives are not finite") + where;
+      }
+    }
+  }
+  return "";
 }
 
 void IlqgPlanner::CheckSnapshot(const CostSnapshot& snapshot) const {

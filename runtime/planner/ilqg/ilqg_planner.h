@@ -112,6 +112,10 @@ struct IterationReport {
   int predicted_cost = -1;           ///< the cost at the last knot of the followed trajectory
   int jumped_knots = 0;              ///< differentiated knots whose Jacobians exceeded fd_jump_limit
   double max_substep = 0;            ///< the iteration's longest substep (IlqgPlanner::MaxSubstep)
+  /// Not empty when a residual or a derivative was not finite at a finite state (a term that divides by zero,
+  /// takes the root of a negative number, ...): what and where, naming the cost, the term and the residual's
+  /// component. The iteration then stops and the policy stays the previous one.
+  std::string non_finite;
 };
 
 /// One planning model, one behavior library, a thread pool, and the warm start between iterations.
@@ -214,6 +218,11 @@ class IlqgPlanner {
   // The local LQ model, one slot per knot.
   std::vector<double> A_, B_, lx_, lu_, lxx_, luu_, lux_;
   std::vector<double> C_, D_;  // residual Jacobians, knots x nr x ndx and knots x nr x nu
+  // Where the nominal's residuals, or their or the dynamics' derivatives, are not finite at a finite state
+  // (IterationReport::non_finite); empty when they all are.
+  std::string FindNonFiniteResidual() const;
+  std::string FindNonFiniteDerivative() const;
+  std::string DescribeResidualRow(int knot, int row) const;
   std::vector<int> fd_knots_;  // the knots differentiated by finite differences, ascending
   std::vector<int> sources_;   // of those, the ones whose derivatives did not jump (reserved: fd_knots_' size)
   uint64_t sequence_ = 0;
