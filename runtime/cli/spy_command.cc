@@ -1,7 +1,9 @@
 // `hmpc spy`: an lcm-spy for the terminal. A live table per channel (type, count, rate, jitter, bandwidth,
-// undecodable, last seen), `echo CHANNEL` to print decoded messages, `--log FILE` to read an lcm-logger log
+// undecodable, last seen; rates over the last --window seconds), `echo CHANNEL` to print decoded messages, `--log FILE` to read an lcm-logger log
 // instead of the network, `--json` for scripts, `--count N` / `--timeout S` with an exit status for CI. Types are
 // decoded from .lcm definitions parsed at run time (our own built in; more with --types), never by generated code.
+#include <sys/stat.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,8 +13,10 @@
 #include <thread>
 #include <vector>
 
+#include "compiler/diagnostics.h"
 #include "runtime/cli/commands.h"
 #include "runtime/cli/usage_error.h"
+#include "runtime/spy/channel_stats.h"
 #include "runtime/spy/generic_decoder.h"
 #include "runtime/spy/lcm_schema.h"
 #include "runtime/system/lcm_process.h"
@@ -22,21 +26,10 @@
 namespace hmpc {
 namespace {
 
-struct ChannelStats {
-  std::string type = "?";
-  long count = 0;
-  long undecodable = 0;
-  long bytes = 0;
-  int64_t first_us = 0, last_us = 0;
-  // Inter-arrival times, for the jitter (standard deviation), over the whole run.
-  double sum = 0, sum2 = 0;
-  long intervals = 0;
-  std::string last_error;
-};
-
 class Spy {
  public:
-  Spy(const LcmSchema& schema, std::string echo, bool json) : schema_(schema), echo_(std::move(echo)), json_(json) {}
+  Spy(const LcmSchema& schema, std::string echo, bool json, double window)
+      : schema_(schema), echo_(std::move(echo)), json_(json), window_(window) {}
 
   void OnMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     Handle(channel, static_cast<const uint8_t*>(rbuf->data), rbuf->data_size, rbuf->recv_utime);
@@ -49,25 +42,10 @@ class Spy {
     const bool echoing = !echo_.empty() && channel == echo_;
     const bool decoded = DecodeMessage(schema_, data, size, &message, &why, echoing);
     std::lock_guard<std::mutex> lock(mutex_);
-    ChannelStats& s = stats_[channel];
-    if (s.count > 0) {
-      const double dt = (utime - s.last_us) / 1e6;
-      s.sum += dt;
-      s.sum2 += dt * dt;
-      s.intervals++;
-    } else {
-      s.first_us = utime;
-    }
-    s.count++;
-    s.bytes += static_cast<long>(size);
-    s.last_us = utime;
+    auto it = stats_.find(channel);
+    if (it == stats_.end()) it = stats_.emplace(channel, ChannelStats(window_)).first;
+    it->second.Add(utime, size, decoded, decoded ? message.type->full_name() : "", why);
     total_++;
-    if (decoded) {
-      s.type = message.type->full_name();
-    } else {
-      s.undecodable++;
-      s.last_error = why;
-    }
     if (!echo_.empty() && channel == echo_) {
       echoed_++;
       if (json_) {
@@ -96,6 +74,25 @@ class Spy {
     return echo_.empty() ? total_ : echoed_;
   }
 
+  long total() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return total_;
+  }
+
+  // When echo's channel has had no message: what was seen instead, with the closest name ("" when it had some,
+  // or nothing at all was seen).
+  std::string EchoMiss() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (echo_.empty() || echoed_ > 0 || stats_.empty()) return "";
+    std::vector<std::string> seen;
+    for (const auto& entry : stats_) seen.push_back(entry.first);
+    std::string list;
+    for (const std::string& c : seen) list += (list.empty() ? "" : ", ") + c;
+    const std::string suggestion = compiler::SuggestName(echo_, seen);
+    return "no message on '" + echo_ + "'; channels seen: " + list +
+           (suggestion.rfind(" (did you mean", 0) == 0 ? suggestion : "");
+  }
+
   // The table, at `now_us` (the wall clock live, the last event's time for a log).
   std::string Table(int64_t now_us, bool as_json) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -107,17 +104,16 @@ class Spy {
       return o.str() + "\n";
     }
     char line[300];
-    std::snprintf(line, sizeof(line), "%-16s %-28s %8s %9s %10s %11s %6s %9s\n", "channel", "type", "count", "rate Hz",
-                  "jitter ms", "bandwidth", "undec.", "last seen");
+    char window[32];
+    std::snprintf(window, sizeof(window), "(last %g s)", window_);
+    std::snprintf(line, sizeof(line), "%-16s %-28s %8s %9s %10s %11s %6s %9s  rate, jitter, bandwidth %s\n", "channel",
+                  "type", "count", "rate Hz", "jitter ms", "bandwidth", "undec.", "last seen", window);
     std::string out = line;
     for (const auto& [channel, s] : stats_) {
-      const double span = (s.last_us - s.first_us) / 1e6;
-      const double rate = span > 0 ? (s.count - 1) / span : 0;
-      const double mean = s.intervals ? s.sum / s.intervals : 0;
-      const double jitter = s.intervals > 1 ? std::sqrt(std::max(0.0, s.sum2 / s.intervals - mean * mean)) : 0;
-      const double bandwidth = span > 0 ? s.bytes / span / 1024 : 0;
+      const ChannelStats::Recent r = s.Over(now_us);
       std::snprintf(line, sizeof(line), "%-16s %-28s %8ld %9.1f %10.3f %8.1f kB/s %6ld %7.2f s\n", channel.c_str(),
-                    s.type.c_str(), s.count, rate, 1000 * jitter, bandwidth, s.undecodable, (now_us - s.last_us) / 1e6);
+                    s.type().c_str(), s.count(), r.rate_hz, r.jitter_ms, r.bandwidth_bytes_s / 1024, s.undecodable(),
+                    (now_us - s.last_us()) / 1e6);
       out += line;
     }
     return out;
@@ -125,24 +121,25 @@ class Spy {
 
  private:
   JsonObject Row(const std::string& channel, const ChannelStats& s, int64_t now_us) const {
-    const double span = (s.last_us - s.first_us) / 1e6;
-    const double mean = s.intervals ? s.sum / s.intervals : 0;
+    const ChannelStats::Recent r = s.Over(now_us);
     JsonObject o;
     o.Add("channel", channel)
-        .Add("type", s.type)
-        .Add("count", static_cast<double>(s.count))
-        .Add("rate_hz", span > 0 ? (s.count - 1) / span : 0.0)
-        .Add("jitter_ms", s.intervals > 1 ? 1000 * std::sqrt(std::max(0.0, s.sum2 / s.intervals - mean * mean)) : 0.0)
-        .Add("bandwidth_bytes_s", span > 0 ? s.bytes / span : 0.0)
-        .Add("undecodable", static_cast<double>(s.undecodable))
-        .Add("last_seen_s", (now_us - s.last_us) / 1e6);
-    if (!s.last_error.empty()) o.Add("last_error", s.last_error);
+        .Add("type", s.type())
+        .Add("count", static_cast<double>(s.count()))
+        .Add("rate_hz", r.rate_hz)
+        .Add("jitter_ms", r.jitter_ms)
+        .Add("bandwidth_bytes_s", r.bandwidth_bytes_s)
+        .Add("window_s", window_)
+        .Add("undecodable", static_cast<double>(s.undecodable()))
+        .Add("last_seen_s", (now_us - s.last_us()) / 1e6);
+    if (!s.last_error().empty()) o.Add("last_error", s.last_error());
     return o;
   }
 
   const LcmSchema& schema_;
   std::string echo_;
   bool json_;
+  double window_;
   std::mutex mutex_;
   std::map<std::string, ChannelStats> stats_;
   long total_ = 0, echoed_ = 0;
@@ -156,7 +153,7 @@ int SpyCommand(const std::vector<std::string>& args) {
   std::vector<std::string> types = {HMPC_LCMTYPES_DIR};
   bool json = false;
   long count = 0;
-  double timeout = 0;
+  double timeout = 0, window = 2;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (a == "echo") {
@@ -174,8 +171,10 @@ int SpyCommand(const std::vector<std::string>& args) {
       count = cursor.Integer(a, 1, 1 << 30);
     } else if (a == "--timeout") {
       timeout = cursor.Number(a, 0.01, 1e6);
+    } else if (a == "--window") {
+      window = cursor.Number(a, 0.1, 3600);
     } else {
-      cursor.Unknown(a, {"echo", "--url", "--log", "--types", "--json", "--count", "--timeout"});
+      cursor.Unknown(a, {"echo", "--url", "--log", "--types", "--json", "--count", "--timeout", "--window"});
     }
   }
   LcmSchema schema;
@@ -186,7 +185,7 @@ int SpyCommand(const std::vector<std::string>& args) {
       return 1;
     }
   }
-  Spy spy(schema, echo, json);
+  Spy spy(schema, echo, json, window);
   const bool table = echo.empty();
 
   if (!log.empty()) {
@@ -195,13 +194,34 @@ int SpyCommand(const std::vector<std::string>& args) {
       std::fprintf(stderr, "hmpc spy: error: cannot read the log '%s'\n", log.c_str());
       return 1;
     }
+    // LCM's reader skips what is not an event to the next one it recognizes, and stops at one cut short: the
+    // events' bytes against the file's size tell whether it read the log whole.
     int64_t last = 0;
+    long events = 0;
+    long long event_bytes = 0;
     while (const lcm::LogEvent* e = file.readNextEvent()) {
+      events++;
+      event_bytes += 28 + e->channel.size() + e->datalen;  // sync word, number, time, two lengths, then both
       spy.Handle(e->channel, static_cast<const uint8_t*>(e->data), static_cast<size_t>(e->datalen), e->timestamp);
       last = e->timestamp;
       if (count > 0 && spy.counted() >= count) break;
     }
+    const bool stopped_early = count > 0 && spy.counted() >= count;
+    struct stat info {};
+    const long long size = stat(log.c_str(), &info) == 0 ? static_cast<long long>(info.st_size) : -1;
+    if (!stopped_early && size >= 0 && event_bytes != size) {
+      std::fprintf(stderr, "hmpc spy: error: the log '%s' is not an lcm-logger log read whole: %lld of its %lld bytes are "
+                   "%ld events, the rest is not (corrupt, cut short, or another format)\n", log.c_str(), event_bytes,
+                   size, events);
+      if (table && events > 0) std::fputs(spy.Table(last, json).c_str(), stdout);
+      return 1;
+    }
     if (table) std::fputs(spy.Table(last, json).c_str(), stdout);
+    const std::string miss = spy.EchoMiss();
+    if (!miss.empty()) {
+      std::fprintf(stderr, "hmpc spy: %s\n", miss.c_str());
+      return 1;
+    }
     if (count > 0 && spy.counted() < count) {
       std::fprintf(stderr, "hmpc spy: %ld of %ld messages in the log\n", spy.counted(), count);
       return 1;
@@ -218,11 +238,25 @@ int SpyCommand(const std::vector<std::string>& args) {
   InstallStopSignals();
   const auto start = std::chrono::steady_clock::now();
   auto next_table = start + std::chrono::seconds(1);
+  // Silence for a few seconds gets one line saying what the spy listens on and why it may hear nothing; an
+  // echo whose channel stays silent while others talk gets the channels seen.
+  const auto hint_time = start + std::chrono::seconds(3);
+  bool hinted = false;
   for (;;) {
     lcm->handleTimeout(20);
     const auto now = std::chrono::steady_clock::now();
     const bool done = StopToken().stop_requested() || (count > 0 && spy.counted() >= count) ||
                       (timeout > 0 && std::chrono::duration<double>(now - start).count() >= timeout);
+    if (!hinted && now >= hint_time) {
+      hinted = true;
+      if (spy.total() == 0) {
+        std::fprintf(stderr, "hmpc spy: nothing received on %s in 3 s: is the system running on this URL, and in "
+                     "this network namespace (a system started by scripts/netns-run.sh is heard only inside it)?\n",
+                     ResolveLcmUrl(url).c_str());
+      } else if (const std::string miss = spy.EchoMiss(); !miss.empty()) {
+        std::fprintf(stderr, "hmpc spy: %s\n", miss.c_str());
+      }
+    }
     // Text: a fresh table every second; JSON: one object, at the end.
     if (table && ((!json && now >= next_table) || done)) {
       next_table += std::chrono::seconds(1);
@@ -231,6 +265,9 @@ int SpyCommand(const std::vector<std::string>& args) {
       std::fflush(stdout);
     }
     if (done) break;
+  }
+  if (const std::string miss = spy.EchoMiss(); !miss.empty() && !hinted) {
+    std::fprintf(stderr, "hmpc spy: %s\n", miss.c_str());
   }
   if (count > 0 && spy.counted() < count) {
     std::fprintf(stderr, "hmpc spy: %ld of %ld messages before the timeout\n", spy.counted(), count);

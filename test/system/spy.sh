@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The monitor, end to end (inside a network namespace, via scripts/netns-run.sh): a log file read field for
-# field, LCM's self-test hidden, undecodable messages counted, a live system's channels, and --count/--timeout
+# field, LCM's self-test hidden, undecodable messages counted, a corrupt or cut log refused, echo of a missing
+# channel answered with the channels seen, silence explained, a live system's channels, and --count/--timeout
 # exit statuses. Usage: spy.sh HMPC INJECT
 set -uo pipefail
 hmpc=$1
@@ -22,6 +23,22 @@ expect 0 'HMPC_CONTROL: undecodable \(5 bytes\)' -- "$hmpc" spy echo HMPC_CONTRO
 expect 1 "5 of 100 messages in the log" -- "$hmpc" spy --log "$work/test.lcmlog" --count 100
 expect 1 "cannot read the log" -- "$hmpc" spy --log "$work/missing.lcmlog"
 expect 2 "spy: echo needs a CHANNEL" -- "$hmpc" spy echo
+# A log that is not read whole is an error naming how much of it was events (garbage after the events, a last
+# event cut short, a file that is no log at all), never an empty table with exit 0.
+cp "$work/test.lcmlog" "$work/garbage.lcmlog"
+printf 'not an event, just bytes' >> "$work/garbage.lcmlog"
+expect 1 "the log '.*garbage.lcmlog' is not an lcm-logger log read whole: [0-9]+ of its [0-9]+ bytes are 5 events" -- \
+  "$hmpc" spy --log "$work/garbage.lcmlog"
+head -c $(($(stat -c %s "$work/test.lcmlog") - 3)) "$work/test.lcmlog" > "$work/cut.lcmlog"
+expect 1 "is not an lcm-logger log read whole: [0-9]+ of its [0-9]+ bytes are 5 events" -- "$hmpc" spy --log "$work/cut.lcmlog"
+printf 'hello\n' > "$work/text.lcmlog"
+expect 1 "0 of its 6 bytes are 0 events" -- "$hmpc" spy echo HMPC_STATE --log "$work/text.lcmlog"
+# echo of a channel the log does not have: the channels it has, and the closest.
+expect 1 "no message on 'HMPC_STAT'; channels seen: .*HMPC_STATE.* \(did you mean 'HMPC_STATE'\?\)" -- \
+  "$hmpc" spy echo HMPC_STAT --log "$work/test.lcmlog"
+# Live, with nothing on the bus: after 3 s one line says what it listens on and why it may hear nothing.
+expect 0 "nothing received on udpm://239.255.76.67:7667\?ttl=0[^ ]* in 3 s: is the system running on this URL" -- \
+  "$hmpc" spy --timeout 3.5
 # Without a multicast route LCM cannot start: the error says what to do.
 expect 1 "LCM cannot start on udpm://239.255.76.67:7667\?ttl=0.*scripts/netns-run.sh" -- unshare --net "$hmpc" spy --timeout 1
 

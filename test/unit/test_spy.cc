@@ -14,6 +14,7 @@
 #include "hmpc/lcmt_planner_status.hpp"
 #include "hmpc/lcmt_policy.hpp"
 #include "hmpc/lcmt_robot_state.hpp"
+#include "runtime/spy/channel_stats.h"
 #include "runtime/spy/generic_decoder.h"
 #include "runtime/spy/lcm_schema.h"
 
@@ -41,6 +42,39 @@ const DecodedField& Field(const DecodedMessage& m, const std::string& path) {
   }
   FAIL("no field " << path);
   throw std::logic_error("unreachable");
+}
+
+TEST_CASE("spy: rate, jitter and bandwidth are over the recent window, totals over the session", "[spy]") {
+  ChannelStats s(2.0);
+  int64_t t = 0;
+  // 10 Hz for 5 s, then 100 Hz for 3 s, 100-byte messages.
+  for (int i = 0; i < 50; i++, t += 100000) s.Add(t, 100, true, "hmpc.lcmt_robot_state", "");
+  for (int i = 0; i < 300; i++, t += 10000) s.Add(t, 100, true, "hmpc.lcmt_robot_state", "");
+  const int64_t last = t - 10000;
+  ChannelStats::Recent r = s.Over(last);
+  CHECK(s.count() == 350);
+  CHECK(s.type() == "hmpc.lcmt_robot_state");
+  CHECK(r.messages == 201);  // 2 s at 100 Hz, both ends in
+  CHECK(r.rate_hz == Approx(100).epsilon(1e-9));
+  CHECK(r.jitter_ms == Approx(0).margin(1e-6));
+  CHECK(r.bandwidth_bytes_s == Approx(100 * 100).epsilon(1e-9));
+  // Silent for longer than the window: nothing recent, the totals stay.
+  r = s.Over(last + 2500000);
+  CHECK(r.messages == 0);
+  CHECK(r.rate_hz == 0);
+  CHECK(s.count() == 350);
+  // Irregular arrivals: intervals of 10 and 30 ms alternate (mean 20, standard deviation 10).
+  ChannelStats irregular(10.0);
+  int64_t u = 0;
+  for (int i = 0; i < 101; i++) {
+    irregular.Add(u, 10, i % 7 != 0, "t", "bad");
+    u += i % 2 ? 30000 : 10000;
+  }
+  r = irregular.Over(u);
+  CHECK(r.rate_hz == Approx(50).epsilon(1e-9));
+  CHECK(r.jitter_ms == Approx(10).epsilon(1e-9));
+  CHECK(irregular.undecodable() == 15);
+  CHECK(irregular.last_error() == "bad");
 }
 
 }  // namespace
