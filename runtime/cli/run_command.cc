@@ -58,9 +58,18 @@ void ListScenarios() {
 
 }  // namespace
 
-int RunCommand(const std::vector<std::string>& args) {
+int RunCommand(const std::vector<std::string>& given) {
+  // `hmpc run --behaviors LIB.so ...` without a scenario runs one's own library in the neutral scenario.
+  std::vector<std::string> args = given;
+  const bool flag_first = !args.empty() && args[0].rfind("--", 0) == 0 && args[0] != "--list";
+  if (flag_first && std::find(args.begin(), args.end(), "--behaviors") != args.end()) {
+    args.insert(args.begin(), "free");
+  }
   ArgumentCursor cursor(args, "run");
-  if (cursor.done()) throw UsageError("run: name a scenario (valid: " + BuiltinScenarioNames() + ", or FILE.yaml)");
+  if (cursor.done() || (flag_first && args[0] != "free")) {
+    throw UsageError("run: name a scenario before the flags (valid: " + BuiltinScenarioNames() +
+                     ", or FILE.yaml; without one, --behaviors LIB.so runs 'free')");
+  }
   const std::string scenario = cursor.Next();
   if (scenario == "--list") {
     if (!cursor.done()) throw UsageError("run: --list takes no other argument");

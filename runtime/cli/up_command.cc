@@ -21,6 +21,7 @@
 
 #include "hmpc/lcmt_heartbeat.hpp"
 #include "hmpc/lcmt_planner_status.hpp"
+#include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
 #include "runtime/cli/planner_flags.h"
 #include "runtime/cli/usage_error.h"
@@ -134,7 +135,7 @@ int UpCommand(const std::vector<std::string>& args) {
   std::vector<std::string> sim_extra, plan_extra;
   PlannerFlagValues planner_flags;
   bool lockstep = false, in_process = false;
-  std::string log_path;
+  std::string log_path, behaviors_file, start_cost;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (a == "--scenario") {
@@ -152,6 +153,10 @@ int UpCommand(const std::vector<std::string>& args) {
       sim_extra.push_back(cursor.Value(a));
     } else if (a == "--log") {
       log_path = cursor.Value(a);
+    } else if (a == "--behaviors") {
+      behaviors_file = cursor.Value(a);
+    } else if (a == "--cost") {
+      start_cost = cursor.Value(a);
     } else if (a == "--in-process") {
       in_process = true;
     } else if (a == "--lockstep") {
@@ -161,7 +166,8 @@ int UpCommand(const std::vector<std::string>& args) {
     } else {
       std::vector<std::string> valid = PlannerFlags();
       valid.insert(valid.end(), {"--scenario", "--seconds", "--seed", "--url", "--pushes", "--mass-scale",
-                                 "--friction-scale", "--contact-timeconst", "--lockstep", "--log", "--in-process"});
+                                 "--friction-scale", "--contact-timeconst", "--lockstep", "--log", "--in-process",
+                                 "--behaviors", "--cost"});
       cursor.Unknown(a, valid);
     }
   }
@@ -170,6 +176,22 @@ int UpCommand(const std::vector<std::string>& args) {
   std::string error;
   const std::optional<Scenario> scenario = FindScenario(scenario_name, &error);
   if (!scenario) throw UsageError("up: " + error);
+  // A user's own library (and the cost to start in) is the planner's: checked here, before any process starts.
+  if (!behaviors_file.empty() || !start_cost.empty()) {
+    const SelectedBehaviors behaviors = SelectBehaviors(scenario->behavior, behaviors_file, &error);
+    if (!behaviors.library) {
+      std::fprintf(stderr, "hmpc up: error: %s\n", error.c_str());
+      return 1;
+    }
+    if (!start_cost.empty() && behaviors.library->CostIndex(start_cost) < 0) {
+      std::string costs;
+      for (const CostDefinition& c : behaviors.library->costs) costs += (costs.empty() ? "" : ", ") + c.name;
+      throw UsageError("up: --cost: library '" + behaviors.library->name + "' has no cost '" + start_cost +
+                       "' (valid: " + costs + ")");
+    }
+    if (!behaviors_file.empty()) plan_extra.insert(plan_extra.end(), {"--behaviors", behaviors_file});
+    if (!start_cost.empty()) plan_extra.insert(plan_extra.end(), {"--cost", start_cost});
+  }
   if (lockstep) {
     sim_extra.push_back("--lockstep-plan-ms");
     sim_extra.push_back(std::to_string(scenario->planning.lockstep_iteration.value_or(kDefaultLockstepIteration) * 1000));

@@ -29,7 +29,7 @@ using Clock = std::chrono::steady_clock;
 
 int ViewCommand(const std::vector<std::string>& args) {
   ArgumentCursor cursor(args, "view");
-  std::string url, model_file;
+  std::string url, model_file, behaviors_file;
   double wait = 30;
   ViewFlagValues view;
   while (!cursor.done()) {
@@ -41,8 +41,10 @@ int ViewCommand(const std::vector<std::string>& args) {
       wait = cursor.Number(a, 0.1, 3600);
     } else if (a == "--model") {
       model_file = cursor.Value(a);
+    } else if (a == "--behaviors") {
+      behaviors_file = cursor.Value(a);
     } else {
-      std::vector<std::string> valid = {"--url", "--wait", "--model"};
+      std::vector<std::string> valid = {"--url", "--wait", "--model", "--behaviors"};
       const std::vector<std::string> window = ViewFlags("");
       valid.insert(valid.end(), window.begin(), window.end());
       cursor.Unknown(a, valid);
@@ -85,8 +87,18 @@ int ViewCommand(const std::vector<std::string>& args) {
   std::string robot_model = model_file;
   if (const std::optional<Scenario> scenario = FindScenario(live.status.scenario.empty() ? "stand" : live.status.scenario,
                                                             &error)) {
-    behaviors = SelectBehaviors(scenario->behavior, "", &error);
+    behaviors = SelectBehaviors(scenario->behavior, behaviors_file, &error);
     library = behaviors.library;
+    if (!library && !behaviors_file.empty()) {
+      std::fprintf(stderr, "hmpc view: error: %s\n", error.c_str());
+      CloseDisplay();
+      return 1;
+    }
+  }
+  if (library && !live.status.spec_hash.empty() && live.status.spec_hash != library->content_hash) {
+    std::printf("hmpc view: the planner's behaviors (hash %s) are not library '%s' (hash %s): the weights' ranges "
+                "are guessed and the targets not drawn (--behaviors LIB.so names the planner's)\n",
+                live.status.spec_hash.c_str(), library->name.c_str(), library->content_hash.c_str());
   }
   if (robot_model.empty()) {
     if (!library) {

@@ -46,7 +46,9 @@ TEST_CASE("scenario files: every built-in scenario checks against its behavior",
     INFO(s.source);
     CHECK(s.source == "behaviors/scenarios/" + s.name + ".yaml");
     CHECK_FALSE(s.description.empty());
-    CHECK_FALSE(s.pass.empty());  // every built-in scenario says what a good run is
+    // Every built-in scenario says what a good run is, but `free`: the neutral run of one's own behavior, where
+    // only a fall (exit 3) is judged.
+    CHECK(s.pass.empty() == (s.name == "free"));
   }
   // By name, and the same file by path.
   std::string error;
@@ -60,7 +62,7 @@ TEST_CASE("scenario files: every built-in scenario checks against its behavior",
   CHECK(walk->target == std::vector<double>{3, 0, 0});  // the goal its commands set
   CHECK(walk->planning.lockstep_iteration == 0.005);
   CHECK_FALSE(FindScenario("wlak", &error));
-  CHECK(error.find("unknown scenario 'wlak' (valid: getup-back,") == 0);
+  CHECK(error.find("unknown scenario 'wlak' (valid: free, getup-back,") == 0);
 }
 
 TEST_CASE("scenario files: every error class has a message that points at its line and column", "[scenario_file]") {

@@ -26,6 +26,10 @@ expect 0 "compiled library 'stand'" -- "$hmpc" compile "$src"/behaviors/stand.ya
 expect 0 "behaviors stand \(.*stand.yaml, hash [0-9a-f]{16}\)" -- \
   "$hmpc" run stand --behaviors "$work/stand.so" --seconds 0.3 --no-push
 expect 1 "cannot load behavior library" -- "$hmpc" run stand --behaviors "$work/nothing.so" --seconds 0.1
+# Without a scenario, one's own library runs in the neutral one: standing, no pushes, nothing measured.
+expect 0 "hmpc run free: behaviors stand \(.*stand.yaml, hash [0-9a-f]{16}\); scenario behaviors/scenarios/free.yaml" -- \
+  "$hmpc" run --behaviors "$work/stand.so" --seconds 0.2
+expect 2 "name a scenario" -- "$hmpc" run --seconds 0.2
 # A residual that is not finite at run time (the root of a negative number at every standing state; `check`
 # cannot prove it, as it can for constants): the planner names the cost, the term and the component, makes no
 # policy of it, and the run says it diverged (exit 3), in its JSON too.

@@ -42,5 +42,21 @@ if [ "$up_status" -eq 0 ] && grep -q "the robot did not fall" "$work/up.log"; th
 else
   echo "FAIL: hmpc up exited $up_status:"; tail -5 "$work/up.log"; failures=$((failures + 1))
 fi
+# A user's own behavior library over LCM: hmpc up hands --behaviors and --cost to the planner, which plans with
+# it (its status names the library's hash), and refuses a cost the library lacks before anything starts.
+# (A copy with another default standing height: its hash is not the built-in library's.)
+sed 's/stand_height: {value: 1.25,/stand_height: {value: 1.24,/' "$(dirname "$0")/../../behaviors/stand.yaml" > "$work/stand.yaml"
+"$hmpc" compile "$work/stand.yaml" -o "$work/stand.so" > /dev/null
+expect 2 "up: --cost: library 'stand' has no cost 'walk' \(valid: stand\)" -- "$hmpc" up --behaviors "$work/stand.so" --cost walk
+expect 1 "cannot load behavior library" -- "$hmpc" up --behaviors "$work/missing.so"
+hash=$("$hmpc" check --no-compile "$work/stand.yaml" | grep -oE "hash [0-9a-f]{16}" | head -1)
+own_status=0
+"$hmpc" up --lockstep --seconds 3 --behaviors "$work/stand.so" --cost stand > "$work/own.log" 2>&1 || own_status=$?
+if [ "$own_status" -eq 0 ] && grep -q "hmpc plan: behaviors stand ($hash)" "$work/own.log"; then
+  echo "ok: hmpc up --behaviors LIB.so --cost stand planned with the library ($hash) and finished cleanly"
+else
+  echo "FAIL: hmpc up --behaviors exited $own_status, or planned without the library ($hash):"
+  grep -E "hmpc plan: behaviors|hmpc up:" "$work/own.log"; failures=$((failures + 1))
+fi
 echo "$failures failures"
 exit $((failures > 0))

@@ -67,6 +67,12 @@ finished() {  # PID LOG WHAT: waits for the process, shows its summary, and requ
   [ $status -eq 0 ] || { echo "FAIL: $3 exited $status"; failures=$((failures + 1)); }
 }
 finished "$view" "$work/view.log" "hmpc view"
+# --behaviors names the planner's library; one that is not the planner's (another hash) is said, and a library
+# that does not load is an error (exit 1).
+"$hmpc" compile "$(dirname "$0")/../../behaviors/stand.yaml" -o "$work/stand.so" > /dev/null
+expect 0 "^hmpc view: the planner's behaviors \(hash [0-9a-f]{16}\) are not library 'stand' \(hash [0-9a-f]{16}\)" -- \
+  "$hmpc" view --seconds 1 --behaviors "$work/stand.so"
+expect 1 "^hmpc view: error: cannot load behavior library" -- "$hmpc" view --seconds 1 --behaviors "$work/missing.so"
 # The screenshots: not blank, the robot's orange in the 3D view (right of the panel), and the two differ there.
 check_screenshots() {  # A.ppm B.ppm LOG
   /usr/bin/python3 - "$1" "$2" "$(grep '^layout: Planner/Resume' "$3" | head -1 | awk '{print $3 + $5}')" <<'PY'
