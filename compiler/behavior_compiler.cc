@@ -134,7 +134,7 @@ class Compilation {
       def.min = p.min;
       def.max = p.max;
       out_->parameters.push_back(def);
-      scope_.parameters.push_back({p.name, offset, static_cast<int>(p.value.size())});
+      scope_.parameters[p.name] = {p.name, offset, static_cast<int>(p.value.size())};
       offset += static_cast<int>(p.value.size());
     }
     out_->parameter_dim = offset;
@@ -143,14 +143,12 @@ class Compilation {
   void DeclareResiduals() {
     for (const ResidualSpec& r : spec_.residuals) {
       if (NameIsReserved(r.name, r.location, "residual")) continue;
-      bool clash = false;
-      for (const ParameterSymbol& p : scope_.parameters) clash = clash || p.name == r.name;
-      if (clash) {
+      if (scope_.parameters.count(r.name)) {
         d_->Error(r.location, "residual '" + r.name + "' has the name of a parameter; names must be unique");
         continue;
       }
       residuals_[r.name] = &r;
-      scope_.residual_names.push_back(r.name);
+      scope_.residual_names.insert(r.name);
     }
     scope_.residual = [this](const std::string& name, TypedExpression* out, std::string* why) {
       referenced_.insert(name);
@@ -179,10 +177,10 @@ class Compilation {
     }
     s.state = 1;
     const ResidualSpec& spec = *residuals_.at(name);
-    const NameScope saved = scope_;
+    const bool allow_time = scope_.allow_time_in_cost;
     TypedExpression typed;
-    const bool ok = Check(spec.expression, "residual '" + name + "'", &typed, saved.allow_time_in_cost);
-    scope_.allow_time_in_cost = saved.allow_time_in_cost;
+    const bool ok = Check(spec.expression, "residual '" + name + "'", &typed, allow_time);
+    scope_.allow_time_in_cost = allow_time;
     ResidualState& after = residual_states_[name];
     if (!ok) {
       after.state = 3;
@@ -328,12 +326,10 @@ class Compilation {
     CompiledAlteration alteration;
     int dim = 0;
     std::vector<std::string> parameter_names;
-    for (const ParameterSymbol& p : scope_.parameters) parameter_names.push_back(p.name);
+    for (const auto& p : scope_.parameters) parameter_names.push_back(p.first);
     if (target->kind == Expression::Kind::kName) {
-      const ParameterSymbol* found = nullptr;
-      for (const ParameterSymbol& p : scope_.parameters) {
-        if (p.name == target->name) found = &p;
-      }
+      const auto named = scope_.parameters.find(target->name);
+      const ParameterSymbol* found = named == scope_.parameters.end() ? nullptr : &named->second;
       if (!found) {
         d_->Error(a.target.location, what + ": alteration target '" + target->name +
                                          "' is not a parameter" + SuggestName(target->name, parameter_names) +
@@ -448,6 +444,7 @@ bool CompileSource(const std::string& path, const YamlSource& source, Diagnostic
   ReadBehaviorSpec(source, diagnostics, &spec);
   spec.name = Stem(path);
   if (spec.robot.name.empty()) return false;  // reported by the reader; nothing can be checked without a model
+  if (diagnostics->Stopped()) return false;  // past the limit, most of what would follow follows from these
   ModelCatalog model;
   std::string error;
   if (!LoadModelCatalog(spec.robot.name, Directory(path), &model, &error)) {

@@ -8,26 +8,20 @@
 namespace hmpc {
 namespace compiler {
 
-// An inherited term is checked once per cost that has it; its errors are reported once.
-bool Diagnostics::Seen(Severity severity, const SourceLocation& where, const std::string& message) const {
-  for (const Diagnostic& d : all_) {
-    if (d.severity == severity && d.location.file == where.file && d.location.line == where.line &&
-        d.location.column == where.column && d.message == message) {
-      return true;
-    }
-  }
-  return false;
+bool Diagnostics::FirstTime(Severity severity, const SourceLocation& where, const std::string& message) {
+  std::string key = severity == Severity::kError ? "e" : "w";
+  key += where.file + '\0' + std::to_string(where.line) + ':' + std::to_string(where.column) + '\0' + message;
+  return seen_.insert(std::move(key)).second;
 }
 
 void Diagnostics::Error(const SourceLocation& where, const std::string& message) {
-  if (Seen(Severity::kError, where, message)) return;
-  all_.push_back({Severity::kError, where, message});
-  error_count_++;
+  if (!FirstTime(Severity::kError, where, message)) return;
+  if (error_count_++ < kShownLimit) all_.push_back({Severity::kError, where, message});
 }
 
 void Diagnostics::Warning(const SourceLocation& where, const std::string& message) {
-  if (Seen(Severity::kWarning, where, message)) return;
-  all_.push_back({Severity::kWarning, where, message});
+  if (!FirstTime(Severity::kWarning, where, message)) return;
+  if (warning_count_++ < kShownLimit) all_.push_back({Severity::kWarning, where, message});
 }
 
 namespace {
@@ -68,6 +62,13 @@ std::string Diagnostics::FormatText() const {
     out += d.location.file;
     if (d.location.line > 0) out += ":" + std::to_string(d.location.line) + ":" + std::to_string(d.location.column);
     out += std::string(": ") + SeverityName(d.severity) + ": " + d.message + "\n";
+  }
+  if (error_count_ > kShownLimit) {
+    out += "error: too many errors: " + std::to_string(error_count_) + " in all, the first " +
+           std::to_string(kShownLimit) + " shown (fix these first: the checks that depend on them were skipped)\n";
+  }
+  if (warning_count_ > kShownLimit) {
+    out += "warning: " + std::to_string(warning_count_ - kShownLimit) + " more warnings not shown\n";
   }
   return out;
 }

@@ -80,7 +80,9 @@ std::string ExplainCostText(const CompiledBehavior& b, int index) {
     const TransitionDefinition& t = ct.definition;
     out += "  " + FormatNumber(number++) + ". to '" + b.costs[t.to_cost].name + "' when " + DescribeCondition(cost, t) +
            "  (from " + t.origin + ")\n";
-    for (const AlterationDefinition& a : t.alterations) out += "       then " + a.target + " = " + a.expression + "\n";
+    // Alterations are simultaneous: every value is computed from the state and parameters before the switch.
+    if (!t.alterations.empty()) out += "       sets, all from the state before the switch:\n";
+    for (const AlterationDefinition& a : t.alterations) out += "         " + a.target + " = " + a.expression + "\n";
   }
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include "compiler/diagnostics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -193,26 +194,23 @@ class Checker {
       t.object_type = mjOBJ_BODY;
       return t;
     }
-    for (const ParameterSymbol& p : scope_.parameters) {
-      if (p.name == n) {
-        TypedExpression t = Node(Op::kParameter, Vector(p.dim), "param_" + n, {});
-        t.offset = p.offset;
-        return t;
-      }
+    const auto parameter = scope_.parameters.find(n);
+    if (parameter != scope_.parameters.end()) {
+      TypedExpression t = Node(Op::kParameter, Vector(parameter->second.dim), "param_" + n, {});
+      t.offset = parameter->second.offset;
+      return t;
     }
-    for (const std::string& r : scope_.residual_names) {
-      if (r == n) {
-        TypedExpression t;
-        std::string why;
-        if (!scope_.residual(n, &t, &why)) Fail(e, why);
-        return t;
-      }
+    if (scope_.residual_names.count(n)) {
+      TypedExpression t;
+      std::string why;
+      if (!scope_.residual(n, &t, &why)) Fail(e, why);
+      return t;
     }
     for (const std::string& f : BuiltinFunctions()) {
       if (f == n) Fail(e, "'" + n + "' is a function: write " + n + "(...)");
     }
     std::vector<std::string> candidates = BuiltinNames();
-    for (const ParameterSymbol& p : scope_.parameters) candidates.push_back(p.name);
+    for (const auto& p : scope_.parameters) candidates.push_back(p.first);
     for (const std::string& r : scope_.residual_names) candidates.push_back(r);
     std::string hint = SuggestName(n, candidates);
     if (model_.Find(mjOBJ_BODY, n) >= 0 || model_.Find(mjOBJ_SITE, n) >= 0) {
@@ -353,9 +351,33 @@ class Checker {
                     " or " + ObjectTypeWord(found[1].type) + ":" + arg.name);
     }
     if (found.empty()) {
-      Fail(arg, "the model has no " + allowed_words + " named '" + arg.name + "'" + SuggestName(arg.name, candidates));
+      Fail(arg, "the model has no " + allowed_words + " named '" + arg.name + "'" +
+                    (OtherKindHint(arg.name, bare).empty() ? SuggestName(arg.name, candidates)
+                                                              : OtherKindHint(arg.name, bare)));
     }
     return found[0];
+  }
+
+  // A name of the model that is an object of another kind than the function takes: what takes that kind.
+  std::string OtherKindHint(const std::string& name, const std::vector<mjtObj>& allowed) const {
+    struct Use {
+      mjtObj type;
+      const char* how;
+    };
+    static const Use kUses[] = {{mjOBJ_JOINT, "qpos(NAME) or qvel(NAME)"},
+                                {mjOBJ_ACTUATOR, "ctrl(NAME)"},
+                                {mjOBJ_SENSOR, "sensor(NAME)"},
+                                {mjOBJ_BODY, "pos(NAME), linvel(NAME), mat(NAME), ..."},
+                                {mjOBJ_GEOM, "geom:NAME"}};
+    for (const Use& use : kUses) {
+      if (std::find(allowed.begin(), allowed.end(), use.type) != allowed.end()) continue;
+      if (model_.Find(use.type, name) < 0) continue;
+      std::string how = use.how;
+      for (size_t at = how.find("NAME"); at != std::string::npos; at = how.find("NAME")) how.replace(at, 4, name);
+      return " ('" + name + "' is " + (use.type == mjOBJ_ACTUATOR ? "an " : "a ") + ObjectTypeWord(use.type) +
+             ": use " + how + ")";
+    }
+    return "";
   }
 
   void Arity(const Expression& e, size_t n) {

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -31,9 +33,10 @@ struct ParameterSymbol {
 };
 
 /// The spec's own names that expressions may use besides the built-ins.
+/// Looked up by name for every name an expression uses, so a map and a set: a file's check stays n log n.
 struct NameScope {
-  std::vector<ParameterSymbol> parameters;
-  std::vector<std::string> residual_names;
+  std::map<std::string, ParameterSymbol> parameters;
+  std::set<std::string> residual_names;
   /// Resolves a named residual: true and the typed expression, or false and why (a cycle, an error in it).
   std::function<bool(const std::string& name, TypedExpression* out, std::string* why)> residual;
   bool allow_time_in_cost = true;

@@ -1,6 +1,7 @@
 #include "compiler/spec_loader.h"
 
 #include <cctype>
+#include <set>
 
 #include "runtime/util/json_writer.h"
 
@@ -53,7 +54,7 @@ class SpecReader {
       d_->Error(source_.Where(node), what + ": expected a mapping of names, found " + NodeKind(node));
       return;
     }
-    std::vector<std::string> seen;
+    std::set<std::string> seen;
     for (const auto& item : node) {
       if (!item.first.IsScalar() || !IsIdentifier(item.first.Scalar())) {
         d_->Error(source_.Where(item.first),
@@ -62,13 +63,10 @@ class SpecReader {
         continue;
       }
       const std::string& name = item.first.Scalar();
-      bool duplicate = false;
-      for (const std::string& s : seen) duplicate = duplicate || s == name;
-      if (duplicate) {
+      if (!seen.insert(name).second) {
         d_->Error(source_.Where(item.first), what + ": '" + name + "' is defined twice");
         continue;
       }
-      seen.push_back(name);
       f(name, source_.Where(item.first), item.second);
     }
   }
@@ -77,7 +75,8 @@ class SpecReader {
     ExpressionText e;
     if (!node.IsDefined()) return e;
     if (!node.IsScalar()) {
-      d_->Error(source_.Where(node), what + ": expected an expression (a string), found " + NodeKind(node));
+      d_->Error(source_.Where(node), what + ": expected an expression (a string), found " + NodeKind(node) +
+                                         (node.IsSequence() ? " (quote an expression that starts with '[': \"[a, b]\")" : ""));
       return e;
     }
     e.text = node.Scalar();

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace hmpc {
@@ -66,6 +67,44 @@ SourceLocation LocationOfOffset(const std::string& file, const std::string& text
   return {file, line, column};
 }
 
+// A quoted scalar ('150', "true") is a string: yaml-cpp tags it "!", a plain one "?".
+bool Quoted(const YAML::Node& node) { return node.Tag() == "!"; }
+
+// The first tab in the leading whitespace of a line up to `last_line` (all lines when 0); line 0 when none.
+SourceLocation FirstIndentingTab(const std::string& file, const std::string& text, int last_line) {
+  int line = 1, column = 1;
+  bool leading = true;
+  for (const char c : text) {
+    if (last_line > 0 && line > last_line) break;
+    if (c == '\n') {
+      line++;
+      column = 1;
+      leading = true;
+      continue;
+    }
+    if (leading && c == '\t') return {file, line, column};
+    if (c != ' ') leading = false;
+    column++;
+  }
+  return {file, 0, 0};
+}
+
+// Where the failing line holds an unquoted value that starts with '[' and has a call in it, it was meant as an
+// expression: YAML read a flow sequence.
+std::string UnquotedExpressionHint(const std::string& text, int line) {
+  if (line <= 0) return "";
+  size_t begin = 0;
+  for (int l = 1; l < line && begin != std::string::npos; l++) {
+    begin = text.find('\n', begin);
+    if (begin != std::string::npos) begin++;
+  }
+  if (begin == std::string::npos) return "";
+  const std::string row = text.substr(begin, text.find('\n', begin) - begin);
+  const size_t bracket = row.find(": [");
+  if (bracket == std::string::npos || row.find('(', bracket) == std::string::npos) return "";
+  return " (an expression is a string: quote one that starts with '[', e.g. residual: \"[a - b, c]\")";
+}
+
 }  // namespace
 
 bool ParseYamlSource(const std::string& file, std::string text, Diagnostics* diagnostics, YamlSource* source) {
@@ -88,7 +127,13 @@ bool ParseYamlSource(const std::string& file, std::string text, Diagnostics* dia
     const YAML::Mark mark = e.mark;
     const SourceLocation where = mark.is_null() ? SourceLocation{file, 0, 0}
                                                 : SourceLocation{file, mark.line + 1, mark.column + 1};
-    diagnostics->Error(where, "invalid YAML: " + e.msg);
+    // yaml-cpp's messages name the parser's state; the two mistakes people make get their fix.
+    const SourceLocation tab = FirstIndentingTab(file, source->text, where.line);
+    if (tab.line > 0) {
+      diagnostics->Error(tab, "invalid YAML: a tab in the indentation (YAML forbids tabs there: indent with spaces)");
+    } else {
+      diagnostics->Error(where, "invalid YAML: " + e.msg + UnquotedExpressionHint(source->text, where.line));
+    }
     return false;
   }
   if (!source->root.IsDefined() || source->root.IsNull()) {
@@ -160,7 +205,7 @@ YAML::Node MappingReader::Required(const std::string& key) {
 
 void MappingReader::Finish() {
   if (!ok_) return;
-  std::vector<std::string> seen;
+  std::set<std::string> seen;
   for (const auto& item : node_) {
     if (!item.first.IsScalar()) {
       diagnostics_->Error(source_.Where(item.first), what_ + ": keys must be plain names, found " + NodeKind(item.first));
@@ -172,10 +217,7 @@ void MappingReader::Finish() {
     if (!known) {
       diagnostics_->Error(source_.Where(item.first), what_ + ": unknown key '" + key + "'" + SuggestName(key, allowed_));
     }
-    for (const std::string& s : seen) {
-      if (s == key) diagnostics_->Error(source_.Where(item.first), what_ + ": key '" + key + "' appears twice");
-    }
-    seen.push_back(key);
+    if (!seen.insert(key).second) diagnostics_->Error(source_.Where(item.first), what_ + ": key '" + key + "' appears twice");
   }
 }
 
@@ -196,6 +238,10 @@ bool ReadNumber(const YamlSource& source, const YAML::Node& node, const std::str
     return false;
   }
   const std::string& text = node.Scalar();
+  if (Quoted(node)) {
+    d->Error(source.Where(node), what + ": expected a number, found the string '" + text + "' (remove the quotes)");
+    return false;
+  }
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) {
@@ -208,11 +254,13 @@ bool ReadNumber(const YamlSource& source, const YAML::Node& node, const std::str
 
 bool ReadBool(const YamlSource& source, const YAML::Node& node, const std::string& what, Diagnostics* d,
               bool* value) {
-  if (node.IsScalar() && (node.Scalar() == "true" || node.Scalar() == "false")) {
+  if (node.IsScalar() && !Quoted(node) && (node.Scalar() == "true" || node.Scalar() == "false")) {
     *value = node.Scalar() == "true";
     return true;
   }
-  d->Error(source.Where(node), what + ": expected true or false, found " + NodeKind(node));
+  d->Error(source.Where(node), what + ": expected true or false, found " +
+                                   (node.IsScalar() && Quoted(node) ? "the string '" + node.Scalar() + "' (remove the quotes)"
+                                                                    : NodeKind(node)));
   return false;
 }
 

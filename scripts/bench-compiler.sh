@@ -28,3 +28,28 @@ for i in $(seq "$runs"); do
   "$hmpc" run stand --behaviors "$work/stand.so" --seconds 0.02 --no-push > /dev/null
   awk -v a="$(now)" -v b="$start" 'BEGIN { print a - b }'
 done | { printf 'edit -> compile -> running closed loop: '; median_spread; }
+
+# Size: every pass of the checker is linear or n log n in the file. Two 1-2 MB files made from stand.yaml: 60 000
+# residuals (each one warned unused), and 60 000 unknown top-level keys (past 50 errors, counted and not shown);
+# then the project's own behaviors without the C++ compile.
+/usr/bin/python3 - "$work" <<'PY'
+import sys
+base = open("behaviors/stand.yaml").read()
+n = 60000
+open(f"{sys.argv[1]}/residuals.yaml", "w").write(
+    base.replace("residuals:\n", "residuals:\n" + "".join(f"  r{i}: pos(torso).z - {i}\n" for i in range(n))))
+open(f"{sys.argv[1]}/keys.yaml", "w").write(base + "".join(f"junk_key_{i}: 1\n" for i in range(n)))
+PY
+for file in residuals keys; do
+  size=$(stat -c %s "$work/$file.yaml")
+  for i in $(seq "$runs"); do
+    start=$(now)
+    "$hmpc" check --no-compile "$work/$file.yaml" > /dev/null 2>&1 || true
+    awk -v a="$(now)" -v b="$start" 'BEGIN { print a - b }'
+  done | { printf 'hmpc check --no-compile, %s bytes of 60000 %s: ' "$size" "$file"; median_spread; }
+done
+for i in $(seq "$runs"); do
+  start=$(now)
+  "$hmpc" check --no-compile behaviors/*.yaml > /dev/null
+  awk -v a="$(now)" -v b="$start" 'BEGIN { print a - b }'
+done | { printf 'hmpc check --no-compile behaviors/*.yaml: '; median_spread; }

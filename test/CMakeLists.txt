@@ -40,9 +40,10 @@ add_executable(hmpc_bench ${HMPC_BENCH_SOURCES})
 target_link_libraries(hmpc_bench PRIVATE hmpc_test_fixtures)
 
 # The JSON Schema of the behavior format agrees with the loader (python3-jsonschema, python3-yaml).
-add_test(NAME "behavior JSON Schema accepts the project's behaviors and rejects malformed specs"
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compiler/check_schema.py ${CMAKE_SOURCE_DIR})
-set_tests_properties("behavior JSON Schema accepts the project's behaviors and rejects malformed specs"
+add_test(NAME "behavior JSON Schema and hmpc check: the project's behaviors valid, every fixture the same verdict"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compiler/check_schema.py ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:hmpc>)
+set_tests_properties("behavior JSON Schema and hmpc check: the project's behaviors valid, every fixture the same verdict"
                      PROPERTIES LABELS compiler TIMEOUT 120)
 
 # The program end to end. hmpc check, explain, compile, run (scenario files included) and run --behaviors: their

@@ -66,8 +66,7 @@ int CheckCommand(const std::vector<std::string>& args) {
     }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  int warnings = 0;
-  for (const compiler::Diagnostic& d : diagnostics.all()) warnings += d.severity == compiler::Severity::kWarning;
+  const int warnings = diagnostics.warning_count();
 
   if (json) {
     std::vector<std::string> results;

@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
-"""Checks spec/behavior.schema.json against the loader: every behavior file of the project validates, and specs
-the loader rejects for their structure are rejected by the schema too (python3-jsonschema, python3-yaml)."""
+"""Checks spec/behavior.schema.json against the loader, one set of rules: every behavior file of the project
+validates, and every fixture below gets the same verdict from the schema and from `hmpc check --no-compile`
+(python3-jsonschema, python3-yaml). Usage: check_schema.py ROOT HMPC"""
 import glob
 import os
+import subprocess
 import sys
+import tempfile
 
 import jsonschema
 import yaml
 
-root = sys.argv[1]
+root, hmpc = sys.argv[1], sys.argv[2]
 with open(os.path.join(root, "spec", "behavior.schema.json")) as f:
     schema = yaml.safe_load(f)
 jsonschema.Draft7Validator.check_schema(schema)
@@ -44,20 +47,46 @@ invalid = {
     "bad name": HEADER + "classes:\n  2stand:\n    terms:\n" + TERM,
     "bad parameter type": HEADER + "parameters: {g: {value: 1, type: matrix}}\nclasses:\n  stand:\n    terms:\n" + TERM,
 }
-for what, text in invalid.items():
-    if validator.is_valid(yaml.safe_load(text)):
-        failures.append(f"schema accepts a spec the loader rejects: {what}")
+valid = {
+    "every kind of declaration": HEADER + (
+        "parameters: {g: 1, v: [1, 2], p: {value: [1, 2, 3], type: position, unit: m, min: -5, max: 5}}\n"
+        "residuals: {r: pos(torso)}\n"
+        "classes:\n  base:\n    abstract: true\n    terms:\n" + TERM +
+        "  stand:\n    extends: base\n    override: {h: {weight: {value: 2, max: 10}}}\n    remove: []\n"
+        "    transitions:\n      - to: stand\n        when: {residual: r, norm: {type: smooth_abs, a: 0.1}, above: 1}\n"
+        "        after: 0.5\n        alter: {g: '2', v: '[g, 2 * g]'}\n"),
+    # A YAML number where an expression goes is an expression.
+    "a literal number as an alteration's value": HEADER + "parameters: {g: 1}\nclasses:\n  stand:\n    terms:\n" + TERM +
+        "    transitions:\n      - {to: stand, after: 1, alter: {g: 2}}\n",
+    "a literal number as a residual": HEADER + "classes:\n  stand:\n    terms:\n      h: {residual: 1, norm: quadratic, weight: 1}\n",
+}
+# Where a number goes, a quoted one is a string: a wrong type for both.
+invalid["a quoted number as a weight"] = HEADER + "classes:\n  stand:\n    terms:\n      h: {residual: ctrl, norm: quadratic, weight: '150'}\n"
+invalid["a quoted number as a norm's parameter"] = (HEADER + "classes:\n  stand:\n    terms:\n"
+                                                   "      h: {residual: ctrl, norm: {type: smooth_abs, a: '0.1'}, weight: 1}\n")
+invalid["a quoted flag"] = HEADER + "classes:\n  stand:\n    abstract: 'false'\n    terms:\n" + TERM
 
-valid = HEADER + ("parameters: {g: 1, v: [1, 2], p: {value: [1, 2, 3], type: position, unit: m, min: -5, max: 5}}\n"
-                  "residuals: {r: pos(torso)}\n"
-                  "classes:\n  base:\n    abstract: true\n    terms:\n" + TERM +
-                  "  stand:\n    extends: base\n    override: {h: {weight: {value: 2, max: 10}}}\n    remove: []\n"
-                  "    transitions:\n      - to: stand\n        when: {residual: r, norm: {type: smooth_abs, a: 0.1}, above: 1}\n"
-                  "        after: 0.5\n        alter: {g: '2', 'mocap_pos(target)': r}\n")
-for e in validator.iter_errors(yaml.safe_load(valid)):
-    failures.append(f"schema rejects a valid spec: {e.message} at {list(e.path)}")
+
+def loader_accepts(text):
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml") as f:
+        f.write(text)
+        f.flush()
+        result = subprocess.run([hmpc, "check", "--no-compile", f.name], capture_output=True, text=True)
+    if result.returncode not in (0, 1):
+        failures.append(f"hmpc check exited {result.returncode}: {result.stderr.strip()}")
+    return result.returncode == 0, result.stderr.strip()
+
+
+for fixtures, want in ((invalid, False), (valid, True)):
+    for what, text in fixtures.items():
+        schema_ok = validator.is_valid(yaml.safe_load(text))
+        loader_ok, message = loader_accepts(text)
+        if schema_ok != want:
+            failures.append(f"the schema {'accepts' if schema_ok else 'rejects'} '{what}'")
+        if loader_ok != want:
+            failures.append(f"hmpc check {'accepts' if loader_ok else 'rejects'} '{what}': {message}")
 
 for failure in failures:
     print(failure)
-print(f"{len(files)} behavior files, {len(invalid)} invalid and 1 valid example: {len(failures)} failures")
+print(f"{len(files)} behavior files, {len(invalid)} invalid and {len(valid)} valid fixtures: {len(failures)} failures")
 sys.exit(1 if failures else 0)

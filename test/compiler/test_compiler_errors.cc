@@ -142,6 +142,18 @@ std::vector<ErrorCase> Cases() {
       {"term that is not a mapping", h + stand_class + "      height: 3\n", 6, "3", "expected a mapping, found the scalar '3'"},
       {"invalid name", h + stand_class + "      2height: {residual: ctrl, norm: quadratic, weight: 1}\n", 6, "2height",
        "'2height' is not a valid name"},
+      {"tab in the indentation", h + stand_class + "\theight: {residual: ctrl, norm: quadratic, weight: 1}\n", 6, "\t",
+       "invalid YAML: a tab in the indentation (YAML forbids tabs there: indent with spaces)"},
+      {"unquoted expression that starts with '['",
+       h + stand_class + "      up: {residual: [axis_z(torso) - [0, 0, 1]], norm: quadratic, weight: 1}\n", 6, "[0, 0",
+       "(an expression is a string: quote one that starts with '['"},
+      {"a sequence where an expression is expected",
+       h + stand_class + "      up:\n        residual: [pos(torso).z, pos(head).z]\n        norm: quadratic\n        weight: 1\n", 7,
+       "[pos", "found a sequence (quote an expression that starts with '[': \"[a, b]\")"},
+      {"a joint where a body is expected", h + stand_class + "      up: {residual: pos(right_knee).z, norm: quadratic, weight: 1}\n",
+       6, "right_knee", "no body or site named 'right_knee' ('right_knee' is a joint: use qpos(right_knee) or qvel(right_knee))"},
+      {"a body where a joint is expected", h + stand_class + "      up: {residual: qpos(torso), norm: quadratic, weight: 1}\n",
+       6, "torso", "('torso' is a body: use pos(torso), linvel(torso), mat(torso), ...)"},
   };
 }
 
@@ -236,6 +248,47 @@ TEST_CASE("warnings: unreachable costs, terms at weight zero everywhere, unused 
   CHECK(test::HasDiagnostic(result, Severity::kWarning, 4, 3, "residual 'unused' is not used"));
   CHECK(test::HasDiagnostic(result, Severity::kWarning, 9, 7, "term 'b' has weight 0 in every cost"));
   CHECK(test::HasDiagnostic(result, Severity::kWarning, 11, 3, "cost 'island' is not the default cost, no transition reaches it"));
+}
+
+TEST_CASE("past 50 errors they are counted, not shown, and the checks that follow are skipped", "[compiler][errors]") {
+  // 60 unknown top-level keys and a term with an unknown body: the reader's 60 errors pass the limit, so the
+  // body (an error of the later check) is never looked at.
+  std::string yaml =
+      "robot: humanoid/humanoid.xml\n"
+      "default_cost: stand\n"
+      "classes:\n"
+      "  stand:\n"
+      "    terms:\n"
+      "      a: {residual: pos(torsoo), norm: quadratic, weight: 1}\n";
+  for (int i = 0; i < 60; i++) yaml += "junk_" + std::to_string(i) + ": 1\n";
+  const test::CompileResult result = test::CompileSpec(yaml);
+  CHECK_FALSE(result.ok);
+  CHECK(result.diagnostics.error_count() == 60);
+  CHECK(result.diagnostics.Stopped());
+  CHECK(result.diagnostics.all().size() == compiler::Diagnostics::kShownLimit);
+  CHECK(test::HasDiagnostic(result, Severity::kError, 7, 1, "unknown key 'junk_0'"));
+  CHECK(test::HasDiagnostic(result, Severity::kError, 56, 1, "unknown key 'junk_49'"));
+  CHECK_FALSE(test::HasDiagnostic(result, Severity::kError, 57, 1, "unknown key 'junk_50'"));
+  CHECK(result.text().find("torsoo") == std::string::npos);
+  CHECK(result.text().find("error: too many errors: 60 in all, the first 50 shown") != std::string::npos);
+}
+
+TEST_CASE("the same diagnostic reported twice is kept once, at another place or with another message it is another", "[compiler][errors]") {
+  compiler::Diagnostics d;
+  d.Error({"a.yaml", 3, 4}, "bad");
+  d.Error({"a.yaml", 3, 4}, "bad");
+  d.Warning({"a.yaml", 3, 4}, "bad");
+  d.Error({"a.yaml", 3, 5}, "bad");
+  d.Error({"b.yaml", 3, 4}, "bad");
+  d.Error({"a.yaml", 3, 4}, "worse");
+  CHECK(d.error_count() == 4);
+  CHECK(d.warning_count() == 1);
+  CHECK(d.all().size() == 5);
+  CHECK_FALSE(d.Stopped());
+  for (int i = 0; i < 60; i++) d.Warning({"a.yaml", 10 + i, 1}, "unused");
+  CHECK(d.warning_count() == 61);
+  CHECK(d.FormatText().find("warning: 11 more warnings not shown") != std::string::npos);
+  CHECK_FALSE(d.Stopped());  // warnings never stop the check
 }
 
 }  // namespace hmpc

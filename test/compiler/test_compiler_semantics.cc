@@ -126,6 +126,31 @@ TEST_CASE("inheritance: overrides, removals and additions over several levels", 
   CHECK(text.find("1. to 'other' when value(time_in_cost) above 0.5") != std::string::npos);
 }
 
+TEST_CASE("explain: a transition's alterations are shown as one simultaneous set, not a sequence", "[compiler]") {
+  const test::CompileResult r = test::CompileSpec(
+      "robot: humanoid/humanoid.xml\n"
+      "default_cost: a\n"
+      "parameters:\n"
+      "  x: {value: 1}\n"
+      "  y: {value: 2}\n"
+      "classes:\n"
+      "  a:\n"
+      "    terms:\n"
+      "      t: {residual: pos(torso).z - x - y, norm: quadratic, weight: 1}\n"
+      "    transitions:\n"
+      "      - {to: b, after: 1, alter: {x: y, y: x}}\n"
+      "  b:\n"
+      "    terms:\n"
+      "      t: {residual: pos(torso).z - x, norm: quadratic, weight: 1}\n");
+  INFO(r.text());
+  REQUIRE(r.ok);
+  const std::string text = compiler::ExplainCostText(r.behavior, 0);
+  INFO(text);
+  CHECK(text.find("       sets, all from the state before the switch:\n         x = y\n         y = x\n") !=
+        std::string::npos);
+  CHECK(text.find("then") == std::string::npos);
+}
+
 TEST_CASE("planning: a class's max_substep reaches the costs below it, the nearest class's winning", "[compiler]") {
   const test::CompileResult r = test::CompileSpec(
       "robot: humanoid/humanoid.xml\n"
