@@ -58,7 +58,15 @@ class Compilation {
       std::string why;
       ResolveResidual(r.name, &t, &why);
     }
-    const std::vector<FlatCost> flat = ResolveClasses(spec_, d_);
+    const std::vector<FlatCost> flat = ResolveClasses(spec_, d_, &unresolved_);
+    // A class whose inheritance is broken is no cost, but its own terms' mistakes are its own: they show now.
+    for (const ClassSpec& c : spec_.classes) {
+      if (!unresolved_.count(c.name)) continue;
+      for (const TermSpec& t : c.terms) {
+        TypedExpression typed;
+        if (t.residual.present) Check(t.residual, "term '" + t.name + "' residual", &typed);
+      }
+    }
     std::vector<std::string> cost_names, abstract_names;
     for (const FlatCost& c : flat) cost_names.push_back(c.name);
     for (const ClassSpec& c : spec_.classes) {
@@ -246,6 +254,7 @@ class Compilation {
   bool ResolveCostName(const std::string& name, const SourceLocation& where, const std::string& what, int* index) {
     *index = CostIndex(name);
     if (*index >= 0) return true;
+    if (unresolved_.count(name)) return false;  // the class's broken inheritance is reported where it is
     for (const std::string& a : abstract_names_) {
       if (a == name) {
         d_->Error(where, what + ": class '" + name + "' is abstract; only a concrete class is a cost" +
@@ -379,6 +388,9 @@ class Compilation {
   }
 
   void Warnings(const std::vector<FlatCost>& flat) {
+    // With a class unresolved, its transitions and conditions went unchecked: what looks unused or unreached
+    // may only follow from that error.
+    if (!unresolved_.empty()) return;
     // Costs that no transition reaches and that are not the default are only reachable by the operator.
     std::vector<bool> reached(out_->costs.size(), false);
     const int default_index = CostIndex(out_->default_cost);
@@ -430,6 +442,7 @@ class Compilation {
   std::map<std::string, const ResidualSpec*> residuals_;
   std::map<std::string, ResidualState> residual_states_;
   std::vector<std::string> cost_names_, abstract_names_;
+  std::set<std::string> unresolved_;  // classes whose inheritance is broken (reported once, at the root)
   std::set<std::string> referenced_;  // residual names that some expression refers to
 };
 

@@ -114,11 +114,12 @@ class Resolver {
     return true;
   }
 
-  std::vector<FlatCost> Run() {
+  std::vector<FlatCost> Run(std::set<std::string>* unresolved) {
     std::vector<FlatCost> costs;
     for (size_t i = 0; i < spec_.classes.size(); i++) {
       std::vector<std::string> chain;
       const bool ok = Flatten(static_cast<int>(i), &chain);
+      if (!ok) unresolved->insert(spec_.classes[i].name);
       if (ok && !spec_.classes[i].abstract) {
         if (flat_[i].terms.empty()) {
           d_->Error(spec_.classes[i].location, "cost '" + spec_.classes[i].name +
@@ -142,9 +143,10 @@ class Resolver {
 
 }  // namespace
 
-std::vector<FlatCost> ResolveClasses(const BehaviorSpec& spec, Diagnostics* diagnostics) {
+std::vector<FlatCost> ResolveClasses(const BehaviorSpec& spec, Diagnostics* diagnostics,
+                                     std::set<std::string>* unresolved) {
   Resolver resolver(spec, diagnostics);
-  return resolver.Run();
+  return resolver.Run(unresolved);
 }
 
 }  // namespace compiler

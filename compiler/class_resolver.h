@@ -1,6 +1,7 @@
 // Class inheritance (section IV-B of the seed): each concrete class flattened into the cost it defines.
 #pragma once
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -32,8 +33,10 @@ struct FlatCost {
 };
 
 /// Flattens every concrete class of `spec`. Reports missing parents, cycles, overrides and removals of terms
-/// that are not inherited, and terms added twice. Returns the costs in file order.
-std::vector<FlatCost> ResolveClasses(const BehaviorSpec& spec, Diagnostics* diagnostics);
+/// that are not inherited, and terms added twice. Returns the costs in file order; `unresolved` gets the names
+/// of the classes (abstract or not) that could not be flattened, each for an error reported once at its root.
+std::vector<FlatCost> ResolveClasses(const BehaviorSpec& spec, Diagnostics* diagnostics,
+                                     std::set<std::string>* unresolved);
 
 }  // namespace compiler
 }  // namespace hmpc

@@ -222,6 +222,39 @@ TEST_CASE("all errors of a file are reported in one run", "[compiler][errors]") 
   CHECK(result.text().rfind("spec.yaml:3:1: error: behavior file: unknown key 'clases'", 0) == 0);
 }
 
+TEST_CASE("a broken extends is reported once, at its root: nothing that only follows from it", "[compiler][errors]") {
+  const test::CompileResult result = test::CompileSpec(
+      "robot: humanoid/humanoid.xml\n"                                              // 1
+      "default_cost: stand\n"                                                       // 2
+      "residuals:\n"                                                                // 3
+      "  height: pos(torso).z\n"                                                    // 4
+      "classes:\n"                                                                  // 5
+      "  standing:\n"                                                               // 6
+      "    abstract: true\n"                                                        // 7
+      "    extends: commn\n"                                                        // 8
+      "    terms:\n"                                                                // 9
+      "      h: {residual: height - 1.2, norm: quadratic, weight: 1}\n"             // 10
+      "  stand:\n"                                                                  // 11
+      "    extends: standing\n"                                                     // 12
+      "    terms:\n"                                                                // 13
+      "      x: {residual: pos(torsoo).z, norm: quadratic, weight: 1}\n"            // 14
+      "    transitions:\n"                                                          // 15
+      "      - {to: crouch, after: 1}\n"                                            // 16
+      "  crouch:\n"                                                                 // 17
+      "    terms:\n"                                                                // 18
+      "      c: {residual: pos(torso).z - 0.8, norm: quadratic, weight: 1}\n"       // 19
+      "    transitions:\n"                                                          // 20
+      "      - {to: stand, after: 1}\n");                                           // 21
+  INFO(result.text());
+  // The root cause, and the broken classes' own mistakes; not "default_cost: unknown cost 'stand'", not the
+  // transition to 'stand', not residual 'height' unused, not 'crouch' unreached.
+  CHECK(test::HasDiagnostic(result, Severity::kError, 8, 14, "class 'standing' extends unknown class 'commn'"));
+  CHECK(test::HasDiagnostic(result, Severity::kError, 14, 25, "no body or site named 'torsoo'"));
+  CHECK(result.diagnostics.error_count() == 2);
+  CHECK(result.diagnostics.warning_count() == 0);
+  CHECK(result.text().find("unknown cost") == std::string::npos);
+}
+
 TEST_CASE("warnings: unreachable costs, terms at weight zero everywhere, unused residuals", "[compiler][errors]") {
   const test::CompileResult result = test::CompileSpec(
       "robot: humanoid/humanoid.xml\n"
