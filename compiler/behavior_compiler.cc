@@ -297,6 +297,8 @@ class Compilation {
       def.dwell = t.dwell;
       def.predicted = t.predict;
       def.origin = f.origin;
+      def.name = t.name;
+      c.overridden_in = f.overridden_in;
       bool ok = !t.to.empty() && ResolveCostName(t.to, t.to_location, what, &def.to_cost);
       if (!t.enabled_by.empty()) ok = ResolveEnablingTerm(t, cost, what, &def.enabled_by_term) && ok;
       if (t.condition.present) {

@@ -50,6 +50,9 @@ struct AlterationSpec {
 
 struct TransitionSpec {
   SourceLocation location;
+  std::string name;  ///< `name:`, for a class below to remove or override it; empty when unnamed
+  SourceLocation name_location;
+  bool restart = false;  ///< `restart: true`: a transition to the cost itself is meant (it re-enters the cost)
   std::string to;
   SourceLocation to_location;
   ExpressionText condition;  ///< `when.residual`; not present for a transition on time alone
@@ -83,6 +86,9 @@ struct ClassSpec {
   std::vector<TermSpec> overrides;
   std::vector<NamedReference> removes;
   std::vector<TransitionSpec> transitions;
+  /// `override_transitions: {NAME: TRANSITION}`: an inherited named transition replaced, in its place.
+  std::vector<TransitionSpec> transition_overrides;
+  std::vector<NamedReference> transition_removes;  ///< `remove_transitions: [NAME, ...]`
 };
 
 enum class ParameterType { kScalar, kVector, kPosition };

@@ -70,15 +70,7 @@ class Resolver {
       for (const FlatTerm& t : flat.terms) names.push_back(t.term.name);
       return names;
     };
-    for (const NamedReference& r : c.removes) {
-      const int k = find(r.name);
-      if (k < 0) {
-        d_->Error(r.location, "class '" + c.name + "' removes term '" + r.name + "', which it does not inherit" +
-                                  SuggestName(r.name, inherited_names()));
-        continue;
-      }
-      flat.terms.erase(flat.terms.begin() + k);
-    }
+    RemoveNamed(c, c.removes, "term", [](const FlatTerm& t) { return t.term.name; }, &flat.terms);
     for (const TermSpec& o : c.overrides) {
       const int k = find(o.name);
       if (k < 0) {
@@ -101,10 +93,7 @@ class Resolver {
       }
       flat.terms.push_back({term, c.name, {}});
     }
-    std::vector<FlatTransition> transitions;
-    for (const TransitionSpec& t : c.transitions) transitions.push_back({t, c.name});
-    transitions.insert(transitions.end(), flat.transitions.begin(), flat.transitions.end());
-    flat.transitions = transitions;
+    InheritTransitions(c, &flat);
     if (c.max_substep > 0) {
       flat.max_substep = c.max_substep;
       flat.max_substep_origin = c.name;
@@ -112,6 +101,89 @@ class Resolver {
     flat_[i] = flat;
     state_[i] = kDone;
     return true;
+  }
+
+  // `remove` and `remove_transitions`: each name must be inherited (unnamed items, "", are never matched).
+  template <typename Item, typename NameOf>
+  void RemoveNamed(const ClassSpec& c, const std::vector<NamedReference>& removes, const char* kind, NameOf name_of,
+                   std::vector<Item>* items) {
+    for (const NamedReference& r : removes) {
+      auto found = items->end();
+      std::vector<std::string> names;
+      for (auto it = items->begin(); it != items->end(); ++it) {
+        if (name_of(*it).empty()) continue;
+        names.push_back(name_of(*it));
+        if (name_of(*it) == r.name) found = it;
+      }
+      if (found == items->end()) {
+        d_->Error(r.location, "class '" + c.name + "' removes " + kind + " '" + r.name + "', which it does not inherit" +
+                                  SuggestName(r.name, names));
+        continue;
+      }
+      items->erase(found);
+    }
+  }
+
+  // The class's own transitions first, then the inherited ones less those it removes, with those it overrides
+  // replaced in their place.
+  void InheritTransitions(const ClassSpec& c, FlatCost* flat) {
+    std::vector<FlatTransition>& inherited = flat->transitions;
+    auto find = [&inherited](const std::string& name) {
+      for (size_t k = 0; k < inherited.size(); k++) {
+        if (inherited[k].transition.name == name) return static_cast<int>(k);
+      }
+      return -1;
+    };
+    auto inherited_names = [&inherited]() {
+      std::vector<std::string> names;
+      for (const FlatTransition& t : inherited) {
+        if (!t.transition.name.empty()) names.push_back(t.transition.name);
+      }
+      return names;
+    };
+    RemoveNamed(c, c.transition_removes, "transition", [](const FlatTransition& t) { return t.transition.name; },
+                &inherited);
+    for (const TransitionSpec& o : c.transition_overrides) {
+      const int k = find(o.name);
+      if (k < 0) {
+        d_->Error(o.name_location, "class '" + c.name + "' overrides transition '" + o.name +
+                                       "', which it does not inherit" + SuggestName(o.name, inherited_names()));
+        continue;
+      }
+      inherited[k].transition = o;
+      inherited[k].overridden_in.push_back(c.name);
+    }
+    std::vector<FlatTransition> transitions;
+    for (const TransitionSpec& t : c.transitions) {
+      const int k = t.name.empty() ? -1 : find(t.name);
+      if (k >= 0) {
+        d_->Error(t.name_location, "class '" + c.name + "' adds transition '" + t.name +
+                                       "', which it already inherits from '" + inherited[k].origin +
+                                       "'; change it under 'override_transitions', or 'remove_transitions' it first");
+        continue;
+      }
+      transitions.push_back({t, c.name, {}});
+    }
+    transitions.insert(transitions.end(), inherited.begin(), inherited.end());
+    flat->transitions = transitions;
+  }
+
+  // A transition to the cost that has it re-enters the cost each time it fires (its time in the cost starts
+  // again): mostly an inherited transition to a class that is now this cost.
+  void CheckSelfTransitions(const FlatCost& cost) {
+    for (const FlatTransition& f : cost.transitions) {
+      const TransitionSpec& t = f.transition;
+      if (t.to != cost.name || t.restart) continue;
+      const std::string which = t.name.empty() ? "a transition" : "transition '" + t.name + "'";
+      const std::string fix = f.origin == cost.name
+                                  ? "mark it restart: true if re-entering is meant"
+                                  : t.name.empty() ? "name it (name: ...) and remove_transitions it in '" + cost.name +
+                                                         "', or mark it restart: true if re-entering is meant"
+                                                   : "remove_transitions it in '" + cost.name +
+                                                         "', or mark it restart: true if re-entering is meant";
+      d_->Error(t.to_location, "cost '" + cost.name + "': " + which + " of class '" + f.origin + "' goes to '" +
+                                   cost.name + "' itself, so it would re-enter the cost each time it fires; " + fix);
+    }
   }
 
   std::vector<FlatCost> Run(std::set<std::string>* unresolved) {
@@ -125,6 +197,7 @@ class Resolver {
           d_->Error(spec_.classes[i].location, "cost '" + spec_.classes[i].name +
                                                    "' has no terms (declare some, or mark the class abstract: true)");
         }
+        CheckSelfTransitions(flat_[i]);
         costs.push_back(flat_[i]);
       }
     }

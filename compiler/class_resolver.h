@@ -18,7 +18,8 @@ struct FlatTerm {
 
 struct FlatTransition {
   TransitionSpec transition;
-  std::string origin;
+  std::string origin;                      ///< the class that declared it
+  std::vector<std::string> overridden_in;  ///< classes that replaced it (override_transitions), from the root down
 };
 
 /// A concrete class with everything it inherits: terms in declaration order from the root class down, then
@@ -33,7 +34,8 @@ struct FlatCost {
 };
 
 /// Flattens every concrete class of `spec`. Reports missing parents, cycles, overrides and removals of terms
-/// that are not inherited, and terms added twice. Returns the costs in file order; `unresolved` gets the names
+/// and named transitions that are not inherited, terms and transition names added twice, and a cost with a
+/// transition to itself not marked `restart: true`. Returns the costs in file order; `unresolved` gets the names
 /// of the classes (abstract or not) that could not be flattened, each for an error reported once at its root.
 std::vector<FlatCost> ResolveClasses(const BehaviorSpec& spec, Diagnostics* diagnostics,
                                      std::set<std::string>* unresolved);

@@ -609,6 +609,7 @@ class Generator {
                 ";\n      t.dwell = " + Number(t.dwell) + ";\n      t.predicted = " + (t.predicted ? "true" : "false") +
                 ";\n      t.enabled_by_term = " + Int(t.enabled_by_term) +
                 ";\n      t.origin = " + Quote(t.origin) + ";\n";
+        if (!t.name.empty()) out_ += "      t.name = " + Quote(t.name) + ";\n";
         for (const AlterationDefinition& a : t.alterations) {
           out_ += "      t.alterations.push_back({" + Quote(a.target) + ", " + Quote(a.expression) + ", " + Int(a.dim) + "});\n";
         }

@@ -37,6 +37,7 @@ struct CompiledAlteration {
 
 struct CompiledTransition {
   TransitionDefinition definition;
+  std::vector<std::string> overridden_in;  ///< classes that replaced it (override_transitions), from the root down
   TypedExpression condition;  ///< when definition.condition_dim > 0
   std::vector<CompiledAlteration> alterations;
 };

@@ -78,8 +78,10 @@ std::string ExplainCostText(const CompiledBehavior& b, int index) {
   int number = 1;
   for (const CompiledTransition& ct : cost.transitions) {
     const TransitionDefinition& t = ct.definition;
-    out += "  " + FormatNumber(number++) + ". to '" + b.costs[t.to_cost].name + "' when " + DescribeCondition(cost, t) +
-           "  (from " + t.origin + ")\n";
+    std::string from = "from " + t.origin;
+    for (const std::string& c : ct.overridden_in) from += ", overridden in " + c;
+    out += "  " + FormatNumber(number++) + ". " + (t.name.empty() ? "" : "'" + t.name + "' ") + "to '" +
+           b.costs[t.to_cost].name + "' when " + DescribeCondition(cost, t) + "  (" + from + ")\n";
     // Alterations are simultaneous: every value is computed from the state and parameters before the switch.
     if (!t.alterations.empty()) out += "       sets, all from the state before the switch:\n";
     for (const AlterationDefinition& a : t.alterations) out += "         " + a.target + " = " + a.expression + "\n";
@@ -117,6 +119,8 @@ std::string ExplainCostJson(const CompiledBehavior& b, int index) {
       o.Add("target", a.target).Add("value", a.expression).Add("dim", a.dim);
       alterations.push_back(o.str());
     }
+    std::vector<std::string> overridden;
+    for (const std::string& c : ct.overridden_in) overridden.push_back(JsonQuote(c));
     JsonObject o;
     o.Add("to", b.costs[t.to_cost].name)
         .Add("condition", t.condition)
@@ -128,6 +132,8 @@ std::string ExplainCostJson(const CompiledBehavior& b, int index) {
         .Add("predicted", t.predicted)
         .Add("enabled_by", EnablingTermName(cost, t))
         .Add("origin", t.origin)
+        .Add("name", t.name)
+        .AddRaw("overridden_in", overridden)
         .AddRaw("alterations", alterations);
     transitions.push_back(o.str());
   }

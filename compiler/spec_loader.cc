@@ -47,6 +47,26 @@ class SpecReader {
     ReadString(source_, node, what, d_, &out->name);
   }
 
+  // A string and where it is, when the key is there.
+  void ReadPlacedString(const YAML::Node& node, const std::string& what, std::string* value, SourceLocation* where) {
+    if (!node.IsDefined()) return;
+    *where = source_.Where(node);
+    ReadString(source_, node, what, d_, value);
+  }
+
+  // A list of names (`remove`, `remove_transitions`).
+  void ReadNames(const YAML::Node& node, const std::string& what, const std::string& kind, std::vector<NamedReference>* out) {
+    if (!node.IsSequence()) {
+      d_->Error(source_.Where(node), what + ": expected a list of " + kind + " names, found " + NodeKind(node));
+      return;
+    }
+    for (const YAML::Node& item : node) {
+      NamedReference ref;
+      ReadName(item, what, &ref);
+      if (!ref.name.empty()) out->push_back(ref);
+    }
+  }
+
   // Iterates a mapping of named entries, checking each key is an identifier.
   template <typename F>
   void ForEachNamed(const YAML::Node& node, const std::string& what, F f) {
@@ -268,50 +288,76 @@ class SpecReader {
       return;
     }
     int number = 0;
+    std::set<std::string> names;
     for (const YAML::Node& item : node) {
       number++;
-      const std::string what = "class '" + class_name + "' transition " + std::to_string(number);
       TransitionSpec t;
-      t.location = source_.Where(item);
-      MappingReader r(source_, item, what, d_);
-      if (!r.ok()) continue;
-      const YAML::Node to = r.Required("to");
-      if (to.IsDefined()) {
-        t.to_location = source_.Where(to);
-        ReadString(source_, to, what + " to", d_, &t.to);
+      if (!ReadTransition(item, "class '" + class_name + "' transition " + std::to_string(number), true, &t)) continue;
+      if (!t.name.empty() && !names.insert(t.name).second) {
+        d_->Error(t.name_location, "class '" + class_name + "': two transitions are named '" + t.name + "'");
       }
-      const YAML::Node when = r.Optional("when");
-      const YAML::Node after = r.Optional("after");
-      const YAML::Node alter = r.Optional("alter");
-      const YAML::Node predict = r.Optional("predict");
-      if (predict.IsDefined()) ReadBool(source_, predict, what + " predict", d_, &t.predict);
-      const YAML::Node enabled_by = r.Optional("enabled_by");
-      if (enabled_by.IsDefined()) {
-        t.enabled_by_location = source_.Where(enabled_by);
-        ReadString(source_, enabled_by, what + " enabled_by", d_, &t.enabled_by);
-      }
-      if (after.IsDefined() && ReadNumber(source_, after, what + " after", d_, &t.dwell) && t.dwell < 0) {
-        d_->Error(source_.Where(after), what + ": 'after' is a time in seconds, it cannot be negative");
-      }
-      if (!when.IsDefined() && !after.IsDefined()) {
-        d_->Error(t.location, what + ": needs 'when' (a condition), 'after' (seconds in the cost), or both");
-      }
-      if (when.IsDefined()) ReadCondition(when, what, &t);
-      if (alter.IsDefined()) {
-        if (!alter.IsMap()) {
-          d_->Error(source_.Where(alter), what + " alter: expected a mapping of target: expression, found " + NodeKind(alter));
-        } else {
-          for (const auto& a : alter) {
-            AlterationSpec s;
-            s.target = ReadExpression(a.first, what + " alteration target");
-            s.value = ReadExpression(a.second, what + " alteration value");
-            if (s.target.present && s.value.present) t.alterations.push_back(s);
-          }
-        }
-      }
-      r.Finish();
       out->push_back(t);
     }
+  }
+
+  // `override_transitions: {NAME: TRANSITION}`: the transition is whole, its name the key.
+  void ReadTransitionOverrides(const YAML::Node& node, const std::string& class_name, std::vector<TransitionSpec>* out) {
+    const std::string what = "class '" + class_name + "' override_transitions";
+    ForEachNamed(node, what, [&](const std::string& name, const SourceLocation& where, const YAML::Node& value) {
+      TransitionSpec t;
+      if (!ReadTransition(value, what + " '" + name + "'", false, &t)) return;
+      t.name = name;
+      t.name_location = where;
+      out->push_back(t);
+    });
+  }
+
+  // One transition; `named` says whether it may carry `name:` (in a list) or takes it from its key.
+  bool ReadTransition(const YAML::Node& item, const std::string& what, bool named, TransitionSpec* t) {
+    t->location = source_.Where(item);
+    MappingReader r(source_, item, what, d_);
+    if (!r.ok()) return false;
+    if (named) {
+      const YAML::Node name = r.Optional("name");
+      if (name.IsDefined()) {
+        t->name_location = source_.Where(name);
+        if (ReadString(source_, name, what + " name", d_, &t->name) && !IsIdentifier(t->name)) {
+          d_->Error(t->name_location, what + ": '" + t->name +
+                                          "' is not a valid name (letters, digits and '_', not starting with a digit)");
+          t->name.clear();
+        }
+      }
+    }
+    const YAML::Node restart = r.Optional("restart");
+    if (restart.IsDefined()) ReadBool(source_, restart, what + " restart", d_, &t->restart);
+    ReadPlacedString(r.Required("to"), what + " to", &t->to, &t->to_location);
+    const YAML::Node when = r.Optional("when");
+    const YAML::Node after = r.Optional("after");
+    const YAML::Node alter = r.Optional("alter");
+    const YAML::Node predict = r.Optional("predict");
+    if (predict.IsDefined()) ReadBool(source_, predict, what + " predict", d_, &t->predict);
+    ReadPlacedString(r.Optional("enabled_by"), what + " enabled_by", &t->enabled_by, &t->enabled_by_location);
+    if (after.IsDefined() && ReadNumber(source_, after, what + " after", d_, &t->dwell) && t->dwell < 0) {
+      d_->Error(source_.Where(after), what + ": 'after' is a time in seconds, it cannot be negative");
+    }
+    if (!when.IsDefined() && !after.IsDefined()) {
+      d_->Error(t->location, what + ": needs 'when' (a condition), 'after' (seconds in the cost), or both");
+    }
+    if (when.IsDefined()) ReadCondition(when, what, t);
+    if (alter.IsDefined()) {
+      if (!alter.IsMap()) {
+        d_->Error(source_.Where(alter), what + " alter: expected a mapping of target: expression, found " + NodeKind(alter));
+      } else {
+        for (const auto& a : alter) {
+          AlterationSpec s;
+          s.target = ReadExpression(a.first, what + " alteration target");
+          s.value = ReadExpression(a.second, what + " alteration value");
+          if (s.target.present && s.value.present) t->alterations.push_back(s);
+        }
+      }
+    }
+    r.Finish();
+    return true;
   }
 
   void ReadCondition(const YAML::Node& node, const std::string& what, TransitionSpec* t) {
@@ -391,19 +437,15 @@ class SpecReader {
       const YAML::Node overrides = r.Optional("override");
       if (overrides.IsDefined()) ReadTerms(overrides, name, true, &c.overrides);
       const YAML::Node removes = r.Optional("remove");
-      if (removes.IsDefined()) {
-        if (!removes.IsSequence()) {
-          d_->Error(source_.Where(removes), what + " remove: expected a list of term names, found " + NodeKind(removes));
-        } else {
-          for (const YAML::Node& item : removes) {
-            NamedReference ref;
-            ReadName(item, what + " remove", &ref);
-            if (!ref.name.empty()) c.removes.push_back(ref);
-          }
-        }
-      }
+      if (removes.IsDefined()) ReadNames(removes, what + " remove", "term", &c.removes);
       const YAML::Node transitions = r.Optional("transitions");
       if (transitions.IsDefined()) ReadTransitions(transitions, name, &c.transitions);
+      const YAML::Node transition_overrides = r.Optional("override_transitions");
+      if (transition_overrides.IsDefined()) ReadTransitionOverrides(transition_overrides, name, &c.transition_overrides);
+      const YAML::Node transition_removes = r.Optional("remove_transitions");
+      if (transition_removes.IsDefined()) {
+        ReadNames(transition_removes, what + " remove_transitions", "transition", &c.transition_removes);
+      }
       const YAML::Node planning = r.Optional("planning");
       if (planning.IsDefined()) ReadPlanning(planning, what, &c);
       r.Finish();

@@ -67,6 +67,7 @@ struct TransitionDefinition {
   int enabled_by_term = -1;
   std::vector<AlterationDefinition> alterations;
   std::string origin;     ///< the class that declared the transition
+  std::string name;       ///< its `name:` in the spec; empty when unnamed
 };
 
 /// A cost (a concrete behavior): a named list of terms over the shared residual vector, and its transitions
@@ -138,7 +139,7 @@ using AlterationFunction = void (*)(const mjModel* m, mjData* d, const ResidualC
 
 /// Bumped whenever BehaviorLibrary or the function signatures change, so that a shared library compiled
 /// against another layout is refused rather than misread.
-constexpr int kBehaviorAbiVersion = 4;
+constexpr int kBehaviorAbiVersion = 5;
 
 /// A set of costs over one residual vector and one parameter vector, for one robot model.
 struct BehaviorLibrary {

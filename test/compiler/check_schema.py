@@ -53,17 +53,29 @@ valid = {
         "residuals: {r: pos(torso)}\n"
         "classes:\n  base:\n    abstract: true\n    terms:\n" + TERM +
         "  stand:\n    extends: base\n    override: {h: {weight: {value: 2, max: 10}}}\n    remove: []\n"
-        "    transitions:\n      - to: stand\n        when: {residual: r, norm: {type: smooth_abs, a: 0.1}, above: 1}\n"
+        "    transitions:\n      - to: stand\n        restart: true\n        when: {residual: r, norm: {type: smooth_abs, a: 0.1}, above: 1}\n"
         "        after: 0.5\n        alter: {g: '2', v: '[g, 2 * g]'}\n"),
     # A YAML number where an expression goes is an expression.
     "a literal number as an alteration's value": HEADER + "parameters: {g: 1}\nclasses:\n  stand:\n    terms:\n" + TERM +
-        "    transitions:\n      - {to: stand, after: 1, alter: {g: 2}}\n",
+        "    transitions:\n      - {to: stand, restart: true, after: 1, alter: {g: 2}}\n",
+    "named transitions removed and overridden below": HEADER + (
+        "classes:\n  base:\n    abstract: true\n    terms:\n" + TERM +
+        "    transitions:\n      - {name: rest, to: crouch, after: 2}\n      - {name: fall, to: crouch, after: 5}\n"
+        "  stand:\n    extends: base\n    remove_transitions: [fall]\n"
+        "    override_transitions: {rest: {to: crouch, after: 3, predict: false}}\n"
+        "  crouch:\n    extends: base\n    remove_transitions: [rest, fall]\n"
+        "    transitions:\n      - {to: stand, after: 1}\n"),
     "a literal number as a residual": HEADER + "classes:\n  stand:\n    terms:\n      h: {residual: 1, norm: quadratic, weight: 1}\n",
 }
 # Where a number goes, a quoted one is a string: a wrong type for both.
 invalid["a quoted number as a weight"] = HEADER + "classes:\n  stand:\n    terms:\n      h: {residual: ctrl, norm: quadratic, weight: '150'}\n"
 invalid["a quoted number as a norm's parameter"] = (HEADER + "classes:\n  stand:\n    terms:\n"
                                                    "      h: {residual: ctrl, norm: {type: smooth_abs, a: '0.1'}, weight: 1}\n")
+invalid["a name inside override_transitions"] = (HEADER + "classes:\n  base:\n    abstract: true\n    terms:\n" + TERM +
+                                                "    transitions:\n      - {name: rest, to: stand, restart: true, after: 2}\n"
+                                                "  stand:\n    extends: base\n"
+                                                "    override_transitions: {rest: {name: rest, to: stand, restart: true, after: 3}}\n")
+invalid["remove_transitions not a list"] = (HEADER + "classes:\n  stand:\n    remove_transitions: rest\n    terms:\n" + TERM)
 invalid["a quoted flag"] = HEADER + "classes:\n  stand:\n    abstract: 'false'\n    terms:\n" + TERM
 
 

@@ -78,7 +78,7 @@ std::vector<ErrorCase> Cases() {
        "extends unknown class 'bse' (did you mean 'base'?)"},
       {"inheritance cycle", h + "classes:\n  a: {extends: b, abstract: true}\n  b: {extends: a, abstract: true}\n  stand:\n    terms:\n" +
        ok_term, 4, "b,", "inheritance cycle a -> b -> a"},
-      {"override of a term not inherited", h + "classes:\n  base:\n    abstract: true\n    terms:\n" + ok_term.substr(0) +
+      {"override of a term not inherited", h + "classes:\n  base:\n    abstract: true\n    terms:\n" + ok_term +
        "  stand:\n    extends: base\n    override:\n      heigth: {weight: 2}\n", 11, "heigth",
        "overrides term 'heigth', which it does not inherit (did you mean 'height'?)"},
       {"removal of a term not inherited", h + "classes:\n  base:\n    abstract: true\n    terms:\n" + ok_term +
@@ -142,6 +142,33 @@ std::vector<ErrorCase> Cases() {
       {"term that is not a mapping", h + stand_class + "      height: 3\n", 6, "3", "expected a mapping, found the scalar '3'"},
       {"invalid name", h + stand_class + "      2height: {residual: ctrl, norm: quadratic, weight: 1}\n", 6, "2height",
        "'2height' is not a valid name"},
+      // Named transitions, as terms: removed, overridden, added; and the trap they fix, an inherited transition
+      // to a class that is now the cost itself.
+      {"inherited transition to the cost itself",
+       h + "classes:\n  base:\n    abstract: true\n    terms:\n" + ok_term +
+           "    transitions:\n      - {name: down, to: stand, after: 1}\n  stand:\n    extends: base\n", 9, "stand,",
+       "cost 'stand': transition 'down' of class 'base' goes to 'stand' itself, so it would re-enter the cost each "
+       "time it fires; remove_transitions it in 'stand', or mark it restart: true if re-entering is meant"},
+      {"own transition to the cost itself", h + stand_class + ok_term + "    transitions:\n      - {to: stand, after: 1}\n", 8,
+       "stand,", "a transition of class 'stand' goes to 'stand' itself"},
+      {"removing a transition not inherited",
+       h + "classes:\n  base:\n    abstract: true\n    terms:\n" + ok_term +
+           "    transitions:\n      - {name: down, to: crouch, after: 1}\n  stand:\n    extends: base\n"
+           "    remove_transitions: [dwn]\n  crouch:\n    extends: base\n    remove_transitions: [down]\n",
+       12, "dwn", "class 'stand' removes transition 'dwn', which it does not inherit (did you mean 'down'?)"},
+      {"overriding a transition not inherited",
+       h + stand_class + ok_term + "    override_transitions:\n      down: {to: stand, restart: true, after: 1}\n", 8, "down",
+       "class 'stand' overrides transition 'down', which it does not inherit"},
+      {"adding a transition inherited",
+       h + "classes:\n  base:\n    abstract: true\n    terms:\n" + ok_term +
+           "    transitions:\n      - {name: down, to: crouch, after: 1}\n  stand:\n    extends: base\n"
+           "    transitions:\n      - {name: down, to: crouch, after: 2}\n  crouch:\n    extends: base\n"
+           "    remove_transitions: [down]\n",
+       13, "down", "class 'stand' adds transition 'down', which it already inherits from 'base'; change it under "
+                   "'override_transitions', or 'remove_transitions' it first"},
+      {"two transitions of a class named alike",
+       h + stand_class + ok_term + "    transitions:\n      - {name: t, to: stand, restart: true, after: 1}\n"
+           "      - {name: t, to: stand, restart: true, after: 2}\n", 9, "t,", "two transitions are named 't'"},
       {"tab in the indentation", h + stand_class + "\theight: {residual: ctrl, norm: quadratic, weight: 1}\n", 6, "\t",
        "invalid YAML: a tab in the indentation (YAML forbids tabs there: indent with spaces)"},
       {"unquoted expression that starts with '['",

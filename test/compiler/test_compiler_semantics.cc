@@ -37,7 +37,7 @@ const char* const kHierarchy =
     "      velocity: {residual: qvel, norm: quadratic, weight: 2}\n"
     "      height: {residual: pos(torso).z - 1.2, norm: {type: smooth_abs, a: 0.1}, weight: 3}\n"
     "    transitions:\n"
-    "      - {to: leaf, after: 5, predict: false}\n"
+    "      - {to: leaf, after: 5, predict: false, restart: true}\n"  // leaf inherits it: a restart, meant
     "  middle:\n"
     "    extends: root\n"
     "    abstract: true\n"
@@ -124,6 +124,51 @@ TEST_CASE("inheritance: overrides, removals and additions over several levels", 
   CHECK(text.find("velocity") != std::string::npos);
   CHECK(text.find("root, changed in middle, changed in leaf") != std::string::npos);
   CHECK(text.find("1. to 'other' when value(time_in_cost) above 0.5") != std::string::npos);
+}
+
+TEST_CASE("named transitions: a class below removes one and overrides another in its place", "[compiler]") {
+  const test::CompileResult r = test::CompileSpec(
+      "robot: humanoid/humanoid.xml\n"
+      "default_cost: child\n"
+      "classes:\n"
+      "  base:\n"
+      "    abstract: true\n"
+      "    terms:\n"
+      "      t: {residual: pos(torso).z, norm: quadratic, weight: 1}\n"
+      "    transitions:\n"
+      "      - {name: first, to: other, after: 1}\n"
+      "      - {name: second, to: other, after: 2}\n"
+      "      - {name: third, to: other, after: 3}\n"
+      "  child:\n"
+      "    extends: base\n"
+      "    remove_transitions: [first]\n"
+      "    override_transitions:\n"
+      "      second: {to: other, when: {residual: pos(torso).z, below: 0.8}, predict: false}\n"
+      "    transitions:\n"
+      "      - {name: own, to: other, after: 4}\n"
+      "  other:\n"
+      "    extends: base\n"
+      "    remove_transitions: [first, second, third]\n");
+  INFO(r.text());
+  REQUIRE(r.ok);
+  const compiler::CompiledCost& child = Cost(r.behavior, "child");
+  REQUIRE(child.transitions.size() == 3);
+  // Its own first, then the inherited ones in their order, the overridden one in the place it had.
+  CHECK(child.transitions[0].definition.name == "own");
+  CHECK(child.transitions[0].definition.origin == "child");
+  CHECK(child.transitions[1].definition.name == "second");
+  CHECK(child.transitions[1].definition.origin == "base");
+  CHECK(child.transitions[1].overridden_in == std::vector<std::string>{"child"});
+  CHECK(child.transitions[1].definition.dwell == 0);  // replaced whole: the override has no `after`
+  CHECK(child.transitions[1].definition.threshold == 0.8);
+  CHECK_FALSE(child.transitions[1].definition.predicted);
+  CHECK(child.transitions[2].definition.name == "third");
+  CHECK(child.transitions[2].definition.dwell == 3);
+  CHECK(Cost(r.behavior, "other").transitions.empty());
+  const std::string text = compiler::ExplainCostText(r.behavior, 0);
+  INFO(text);
+  CHECK(text.find("2. 'second' to 'other' when l2(pos(torso).z) below 0.8, not predicted") != std::string::npos);
+  CHECK(text.find("(from base, overridden in child)") != std::string::npos);
 }
 
 TEST_CASE("explain: a transition's alterations are shown as one simultaneous set, not a sequence", "[compiler]") {

@@ -85,18 +85,21 @@ classes:
       constants: {residual: "[gravity, time_in_cost * 3, pi]", norm: quadratic, weight: 1}
       geom: {residual: pos(geom:upper), norm: quadratic, weight: 1}
     transitions:
-      - to: other
+      - name: reached
+        to: other
         when: {residual: tip - goal, norm: l2, below: 0.3}
         after: 0.2
         alter:
           goal: tip + [0, 0, 0.1]
           mocap_pos(target): goal
           mocap_quat(target): "[0, 0, 0, 1]"
-      - to: other
+      - name: spin
+        to: other
         when: {residual: "[qvel(elbow), 2 * qvel(elbow)]", norm: max_abs, above: 1}
   other:
     extends: main
     remove: [site_pos]
+    remove_transitions: [reached, spin]
 )";
 
 std::string Directory(const std::string& path) { return path.substr(0, path.find_last_of('/')); }
@@ -267,6 +270,9 @@ TEST_CASE("generated code computes every quantity and operation of the language"
   // Conditions: the first transition's residual is tip - goal, the second's [qvel(elbow), 2 qvel(elbow)].
   const std::vector<TransitionDefinition>& transitions = library.costs[cost].transitions;
   REQUIRE(transitions.size() == 2);
+  CHECK(transitions[0].name == "reached");
+  CHECK(transitions[1].name == "spin");
+  CHECK(library.costs[other].transitions.empty());  // removed by name below
   REQUIRE(library.max_condition_dim == 3);
   ResidualContext context;
   context.cost_index = cost;

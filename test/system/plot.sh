@@ -43,7 +43,9 @@ expect 1 "error: .*other.csv:1: not a trace of hmpc run --trace: no column torso
 expect 1 "error: .*word.csv:3: column time: expected a number, got 'oops'" -- "$plot" --out "$work/bad" "$work/word.csv"
 expect 1 "error: .*broken.json:1: not JSON" -- "$plot" --out "$work/bad" "$work/broken.json"
 expect 1 "error: .*other.json: not a report of hmpc run --json" -- "$plot" --out "$work/bad" "$work/other.json"
-expect 1 "error: .*bad.lcmlog: an LCM log without planner status messages" -- "$plot" --hmpc "$hmpc" --out "$work/bad" "$work/bad.lcmlog"
+# The sync word and then no events: hmpc spy refuses the log as corrupt, and plot.py says so.
+expect 1 "error: .*bad.lcmlog: hmpc spy could not read the log: .*not an lcm-logger log read whole" -- \
+  "$plot" --hmpc "$hmpc" --out "$work/bad" "$work/bad.lcmlog"
 expect 1 "error: .*notes.txt: not a trace \(.csv\), a run's report \(.json\) or an LCM log" -- "$plot" --out "$work/bad" "$work/notes.txt"
 expect 1 "error: .*missing.csv: No such file or directory" -- "$plot" --out "$work/bad" "$work/missing.csv"
 expect 1 "error: --out .*nowhere: no such folder" -- "$plot" --out "$work/nowhere" "$work/stand.csv"
