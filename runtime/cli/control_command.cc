@@ -20,6 +20,7 @@
 #include "runtime/model/robot_models.h"
 #include "runtime/system/lcm_process.h"
 #include "runtime/system/lcm_transport.h"
+#include "runtime/util/keep_up_report.h"
 #include "runtime/util/statistics.h"
 
 namespace hmpc {
@@ -69,12 +70,27 @@ class ControlProcess {
     ticks_++;
     fallback_ticks_ += tick.mode == ControlMode::kFallback;
     if (tick.mode != last_mode_ || (tick.mode == ControlMode::kFallback && tick.reason != last_reason_)) {
-      std::printf("hmpc control: t=%.3f s  %s%s%s\n", state_.time,
-                  tick.mode == ControlMode::kPolicy ? "following the policy" : "FALLBACK",
-                  tick.mode == ControlMode::kPolicy ? "" : " -- ", tick.mode == ControlMode::kPolicy ? "" : tick.reason);
-      std::fflush(stdout);
+      // A planner that cannot keep up flips between the modes many times a second: the first few flips of a
+      // window are printed, the rest summed up by the keep-up report below.
+      if (state_.time >= mode_window_ + kKeepUpWindow) {
+        mode_window_ = state_.time;
+        mode_lines_ = 0;
+      }
+      if (mode_lines_++ < kModeLinesPerWindow) {
+        std::printf("hmpc control: t=%.3f s  %s%s%s\n", state_.time,
+                    tick.mode == ControlMode::kPolicy ? "following the policy" : "FALLBACK",
+                    tick.mode == ControlMode::kPolicy ? "" : " -- ", tick.mode == ControlMode::kPolicy ? "" : tick.reason);
+        std::fflush(stdout);
+      }
       last_mode_ = tick.mode;
       last_reason_ = tick.reason;
+    }
+    // Before the first policy the fallback is the plan (the robot waits for the planner's warm-up).
+    std::string behind;
+    if (controller_.accepted() > 0 &&
+        keep_up_.Sample(state_.time, tick.mode == ControlMode::kFallback, tick.policy_age * 1000, &behind)) {
+      std::printf("hmpc control: t=%.3f s  %s\n", state_.time, behind.c_str());
+      std::fflush(stdout);
     }
     if (state_.time >= next_heartbeat_) {
       next_heartbeat_ = state_.time + 1;
@@ -124,6 +140,12 @@ class ControlProcess {
   long ticks_ = 0, fallback_ticks_ = 0, malformed_ = 0, refused_states_ = 0;
   double next_heartbeat_ = 0, report_window_ = -1e9;
   int reports_in_window_ = 0;
+  static constexpr double kKeepUpWindow = 3;     // seconds of robot time
+  static constexpr int kModeLinesPerWindow = 4;
+  double mode_window_ = -1e9;
+  int mode_lines_ = 0;
+  // Behind: more than a quarter of a window's ticks on the fallback law.
+  KeepUpReport keep_up_{kKeepUpWindow, 0.25, "of the control ticks in fallback", "ms of policy age"};
 };
 
 }  // namespace

@@ -27,6 +27,7 @@
 #include "runtime/view/video.h"
 #include "runtime/view/video_encoder.h"
 #include "runtime/util/json_writer.h"
+#include "runtime/util/keep_up_report.h"
 #include "runtime/util/statistics.h"
 
 namespace hmpc {
@@ -331,8 +332,19 @@ int RunCommand(const std::vector<std::string>& given) {
       switches.push_back(c);
     }
   };
+  // On the wall clock, a policy lag well past the iteration the scenario is tuned for (its lockstep figure)
+  // means the robot acts on older plans than the behavior was made for: said once per window, with the hint.
+  const double lag_bound_ms = 1.5 * loop.lockstep_plan_time * 1000;
+  char lag_what[96];
+  std::snprintf(lag_what, sizeof(lag_what), "of the progress reports with a policy lag over %.0f ms", lag_bound_ms);
+  KeepUpReport keep_up(5, 0.5, lag_what, "ms");
   const std::function<void(const ClosedLoopProgress&)> progress = [&](const ClosedLoopProgress& p) {
     print_events();
+    std::string behind;
+    if (loop.mode == ClosedLoopOptions::Mode::kRealtime &&
+        keep_up.Sample(p.sim_time, p.policy_lag_ms > lag_bound_ms, p.policy_lag_ms, &behind)) {
+      std::fprintf(out, "hmpc run %s: %s\n", scenario.c_str(), behind.c_str());
+    }
     std::string events;
     while (next_push < run_pushes.size() && run_pushes[next_push].time <= p.sim_time + 5e-4) {  // half a physics step
       char buffer[96];
@@ -450,6 +462,7 @@ int RunCommand(const std::vector<std::string>& given) {
         .Add("sim_seconds", result.sim_seconds)
         .Add("wall_seconds", result.wall_seconds)
         .Add("realtime_factor", result.wall_seconds > 0 ? result.sim_seconds / result.wall_seconds : 0.0)
+        .Add("keep_up_windows_behind", static_cast<int>(keep_up.windows_behind()))
         .Add("iterations", result.iterations)
         .Add("iteration_ms", Summary(result.iteration_ms))
         .Add("policy_lag_ms", Summary(result.policy_lag_ms))
