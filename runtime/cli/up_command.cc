@@ -128,6 +128,43 @@ std::string SelfPath() {
 
 }  // namespace
 
+// True when this process's network namespace has the loopback interface alone (as scripts/netns-run.sh makes
+// it): then nothing outside the namespace hears its multicast. /proc/self/net/dev lists this namespace's.
+bool OnlyLoopback() {
+  std::FILE* f = std::fopen("/proc/self/net/dev", "r");
+  if (!f) return false;
+  char line[512];
+  int interfaces = 0;
+  bool other = false;
+  while (std::fgets(line, sizeof(line), f)) {
+    const char* colon = std::strchr(line, ':');
+    if (!colon) continue;  // the two header lines
+    const char* name = line;
+    while (*name == ' ') name++;
+    interfaces++;
+    other = other || std::string(name, colon) != "lo";
+  }
+  std::fclose(f);
+  return interfaces > 0 && !other;
+}
+
+// How to watch the running system from another terminal: the same URL, and, where hmpc up runs in a network
+// namespace of its own (scripts/netns-run.sh), from inside that namespace.
+void PrintHowToWatch(const std::string& url) {
+  const bool separate = OnlyLoopback();
+  const std::string url_flag = url == ResolveLcmUrl("") ? "" : " --url '" + url + "'";
+  if (separate) {
+    const std::string enter = "nsenter --target " + std::to_string(getpid()) + " --net" +
+                              (getuid() == 0 && geteuid() == 0 ? "" : " --user --preserve-credentials");
+    std::printf("hmpc up: on %s in network namespace of pid %d; watch it from another terminal with\n"
+                "hmpc up:   %s %s spy%s      (or view, op status)\n",
+                url.c_str(), static_cast<int>(getpid()), enter.c_str(), SelfPath().c_str(), url_flag.c_str());
+  } else {
+    std::printf("hmpc up: on %s; watch it from another terminal with %s spy%s (or view, op status)\n", url.c_str(),
+                SelfPath().c_str(), url_flag.c_str());
+  }
+}
+
 int UpCommand(const std::vector<std::string>& args) {
   ArgumentCursor cursor(args, "up");
   std::string scenario_name = "stand", url, seed = "0";
@@ -200,14 +237,17 @@ int UpCommand(const std::vector<std::string>& args) {
     throw UsageError("up: memq:// reaches one process only: give --in-process, or a udpm URL");
   }
   if (in_process) {
-    if (!url.empty() || !log_path.empty()) throw UsageError("up: --in-process runs on memq:// (no --url, no --log)");
-    // The same three components, as threads on one memq:// instance: no network at all. One thread handles the
-    // messages for all of them.
-    lcm::LCM shared("memq://");
-    if (!shared.good()) {
-      std::fprintf(stderr, "hmpc up: error: LCM cannot start on memq://\n");
+    if (!log_path.empty()) throw UsageError("up: --in-process does not record (no --log); run the processes for that");
+    // The same three components, as threads on one LCM instance: memq:// by default, no network at all; with
+    // --url (a udpm URL, inside a network namespace) what they say goes out too, so a spy can watch. One
+    // thread handles the messages for all of them.
+    std::unique_ptr<lcm::LCM> opened = url.empty() ? std::make_unique<lcm::LCM>("memq://") : OpenLcm(url, &error);
+    if (!opened || !opened->good()) {
+      std::fprintf(stderr, "hmpc up: error: %s\n", url.empty() ? "LCM cannot start on memq://" : error.c_str());
       return 1;
     }
+    lcm::LCM& shared = *opened;
+    if (!url.empty()) PrintHowToWatch(ResolveLcmUrl(url));
     InstallStopSignals();
     std::vector<std::string> sim_args = {"--scenario", scenario_name, "--seconds", std::to_string(seconds), "--seed", seed};
     sim_args.insert(sim_args.end(), sim_extra.begin(), sim_extra.end());
@@ -276,6 +316,7 @@ int UpCommand(const std::vector<std::string>& args) {
     // The planner warms up on the first state; the controller falls back until its first policy.
     if (c.name == "plan") std::this_thread::sleep_for(std::chrono::milliseconds(300));
   }
+  PrintHowToWatch(ResolveLcmUrl(url));
   std::fflush(stdout);
 
   auto next_line = std::chrono::steady_clock::now() + std::chrono::seconds(1);

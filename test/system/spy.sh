@@ -61,5 +61,18 @@ if grep -q '"undecodable":[1-9]' <<<"$out" || ! grep -q '"HMPC_POLICY"' <<<"$out
 else
   echo "ok: lcm-logger's log of the live system decodes whole ($(grep -o '"messages":[0-9]*' <<<"$out"))"
 fi
+# hmpc up says how to attach: in this namespace (loopback alone), from inside it with nsenter.
+if grep -qE "^hmpc up:   nsenter --target [0-9]+ --net .*hmpc spy" "$work/up.log"; then
+  echo "ok: hmpc up says how to watch it: $(grep -E '^hmpc up:   nsenter' "$work/up.log")"
+else
+  echo "FAIL: hmpc up did not say how to attach:"; head -5 "$work/up.log"; failures=$((failures + 1))
+fi
+# The in-process system on a udpm URL: its threads talk on the bus, so a spy hears them, and it says so.
+"$hmpc" up --in-process --url 'udpm://239.255.76.67:7667?ttl=0' --seconds 3 --lockstep > "$work/in_process.log" 2>&1 &
+in_process=$!
+expect 0 "HMPC_POLICY" -- "$hmpc" spy echo HMPC_POLICY --count 1 --timeout 30
+wait "$in_process" || { echo "FAIL: hmpc up --in-process --url exited $?"; failures=$((failures + 1)); }
+grep -qE "^hmpc up: on udpm://239.255.76.67:7667\?ttl=0" "$work/in_process.log" ||
+  { echo "FAIL: hmpc up --in-process --url did not say where it runs"; failures=$((failures + 1)); }
 echo "$failures failures"
 exit $((failures > 0))
