@@ -6,6 +6,7 @@
 #include <set>
 
 #include "compiler/class_resolver.h"
+#include "compiler/import_resolver.h"
 #include "compiler/expression_checker.h"
 #include "compiler/model_catalog.h"
 #include "compiler/spec_loader.h"
@@ -404,8 +405,11 @@ class Compilation {
       const int index = c.entry ? CostIndex(c.name) : -1;
       if (index >= 0) reached[index] = true;
     }
+    // Warnings are about this file: an imported file's costs, terms and residuals are that file's business
+    // (imported for some of its classes, its own costs go unreached here by design).
+    auto own = [this](const SourceLocation& where) { return where.file == spec_.file; };
     for (size_t i = 0; i < out_->costs.size() && i < flat.size(); i++) {
-      if (!reached[i]) {
+      if (!reached[i] && own(flat[i].location)) {
         d_->Warning(flat[i].location, "cost '" + flat[i].name +
                                           "' is not the default cost, no transition reaches it, and it is not marked entry: true");
       }
@@ -423,14 +427,14 @@ class Compilation {
     for (const ClassSpec& c : spec_.classes) {
       for (const TermSpec& t : c.terms) {
         const std::string key = c.name + "." + t.name;
-        if (nonzero.count(key) && !nonzero[key] && !dormant[key]) {
+        if (nonzero.count(key) && !nonzero[key] && !dormant[key] && own(t.location)) {
           d_->Warning(t.location, "term '" + t.name + "' has weight 0 in every cost (if the operator raises it, say dormant: true)");
         }
       }
     }
     for (const ResidualSpec& r : spec_.residuals) {
       const bool used = referenced_.count(r.name) > 0;
-      if (!used) d_->Warning(r.location, "residual '" + r.name + "' is not used by any term, condition or alteration");
+      if (!used && own(r.location)) d_->Warning(r.location, "residual '" + r.name + "' is not used by any term, condition or alteration");
     }
   }
 
@@ -460,6 +464,8 @@ bool CompileSource(const std::string& path, const YamlSource& source, Diagnostic
   spec.name = Stem(path);
   if (spec.robot.name.empty()) return false;  // reported by the reader; nothing can be checked without a model
   if (diagnostics->Stopped()) return false;  // past the limit, most of what would follow follows from these
+  std::string imported_text;
+  if (!ResolveImports(&spec, diagnostics, &imported_text)) return false;
   ModelCatalog model;
   std::string error;
   if (!LoadModelCatalog(spec.robot.name, Directory(path), &model, &error)) {
@@ -471,7 +477,9 @@ bool CompileSource(const std::string& path, const YamlSource& source, Diagnostic
   behavior->source = path;
   behavior->robot = spec.robot.name;
   behavior->model_path = model.path;
-  behavior->content_hash = ContentHash(std::string(kCompilerVersion) + '\0' + source.text + '\0' + model.text);
+  // The imported files are part of the behavior: a change in one is a new library.
+  behavior->content_hash =
+      ContentHash(std::string(kCompilerVersion) + '\0' + source.text + '\0' + imported_text + model.text);
   Compilation compilation(spec, model, diagnostics, behavior);
   compilation.Run();
   return diagnostics->error_count() == errors_before;

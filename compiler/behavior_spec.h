@@ -114,6 +114,7 @@ struct BehaviorSpec {
   std::string name;  ///< the file's stem: the library's name
   NamedReference robot;
   NamedReference default_cost;
+  std::vector<NamedReference> imports;  ///< `imports:`, the paths as written (relative to the file's folder)
   std::vector<ParameterSpec> parameters;
   std::vector<ResidualSpec> residuals;
   std::vector<ClassSpec> classes;

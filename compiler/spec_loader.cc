@@ -31,6 +31,8 @@ class SpecReader {
     std::string description;
     const YAML::Node description_node = top.Optional("description");
     if (description_node.IsDefined()) ReadString(source_, description_node, "description", d_, &description);
+    const YAML::Node imports = top.Optional("imports");
+    if (imports.IsDefined()) ReadNames(imports, "imports", "file", &spec->imports);
     const YAML::Node parameters = top.Optional("parameters");
     if (parameters.IsDefined()) ReadParameters(parameters, spec);
     const YAML::Node residuals = top.Optional("residuals");

@@ -65,6 +65,9 @@ valid = {
         "    override_transitions: {rest: {to: crouch, after: 3, predict: false}}\n"
         "  crouch:\n    extends: base\n    remove_transitions: [rest, fall]\n"
         "    transitions:\n      - {to: stand, after: 1}\n"),
+    "a class extending one of an imported file": HEADER.replace("default_cost: stand", "default_cost: low") + (
+        f"imports: [{os.path.abspath(os.path.join(root, 'behaviors', 'stand.yaml'))}]\n"
+        "classes:\n  low:\n    extends: standing\n    override: {stand_height: {weight: 300}}\n"),
     "a literal number as a residual": HEADER + "classes:\n  stand:\n    terms:\n      h: {residual: 1, norm: quadratic, weight: 1}\n",
 }
 # Where a number goes, a quoted one is a string: a wrong type for both.
@@ -76,6 +79,7 @@ invalid["a name inside override_transitions"] = (HEADER + "classes:\n  base:\n  
                                                 "  stand:\n    extends: base\n"
                                                 "    override_transitions: {rest: {name: rest, to: stand, restart: true, after: 3}}\n")
 invalid["remove_transitions not a list"] = (HEADER + "classes:\n  stand:\n    remove_transitions: rest\n    terms:\n" + TERM)
+invalid["imports not a list"] = HEADER + "imports: stand.yaml\nclasses:\n  stand:\n    terms:\n" + TERM
 invalid["a quoted flag"] = HEADER + "classes:\n  stand:\n    abstract: 'false'\n    terms:\n" + TERM
 
 
