@@ -282,6 +282,14 @@ classes:
     transitions:
       - {to: l_stance, after: 0.8}
 
+  # Both feet down, still and level: what the walk's double-support costs (the stances, the halt) share.
+  feet_planted:
+    abstract: true
+    terms:
+      feet_down: {residual: feet_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
+      feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
+      feet_flat: {residual: "[axis_z(right_foot).xy, axis_z(left_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
+
   walking:
     extends: upright
     abstract: true
@@ -335,13 +343,11 @@ classes:
   # walk: a step handed to `stand` has a foot in the air, and the robot staggers on.
   right_stance:
     extends: walking
+    mixins: [feet_planted]
     description: Both feet down; the centre of mass moves onto the right foot.
     terms:
       transfer: {residual: (capture_point - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
       landed: {residual: (right_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
-      feet_down: {residual: feet_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
-      feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
-      feet_flat: {residual: "[axis_z(right_foot).xy, axis_z(left_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
       - to: halt
         when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
@@ -374,13 +380,11 @@ classes:
 
   left_stance:
     extends: walking
+    mixins: [feet_planted]
     description: The mirror of right_stance.
     terms:
       transfer: {residual: (capture_point - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
       landed: {residual: (left_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
-      feet_down: {residual: feet_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
-      feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
-      feet_flat: {residual: "[axis_z(right_foot).xy, axis_z(left_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
       - to: halt
         when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
@@ -401,13 +405,11 @@ classes:
   # turns fast as the robot passes it.
   halt:
     extends: walking
+    mixins: [feet_planted]
     description: Stop the walk on both feet, then hand over to standing.
     remove: [heading_to_goal]
     terms:
       settle: {residual: (capture_point - feet_midpoint).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
-      feet_down: {residual: feet_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
-      feet_still: {residual: "[linvel(right_foot), linvel(left_foot)]", norm: {type: smooth_abs, a: 0.05}, weight: 50}
-      feet_flat: {residual: "[axis_z(right_foot).xy, axis_z(left_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
     transitions:
       - to: stand
         when: {residual: (capture_point - feet_midpoint).xy, norm: l2, below: 0.03}

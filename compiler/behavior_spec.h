@@ -77,6 +77,8 @@ struct ClassSpec {
   std::string name;
   SourceLocation location;
   NamedReference extends;  ///< empty name: no parent
+  /// `mixins: [NAME, ...]`: abstract classes whose terms (their own and inherited) this class adds after its own.
+  std::vector<NamedReference> mixins;
   bool abstract = false;
   bool entry = false;  ///< a cost runs start in (operator, scenario): no warning when no transition reaches it
   /// `planning: {max_substep: SECONDS}`: the longest dynamics substep the planner's rollouts take in an

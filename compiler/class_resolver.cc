@@ -29,7 +29,8 @@ class Resolver {
         in_cycle = in_cycle || n == c.name;
         if (in_cycle) cycle += n + " -> ";
       }
-      d_->Error(c.extends.location, "class '" + c.name + "': inheritance cycle " + cycle + c.name);
+      d_->Error(c.extends.name.empty() ? c.location : c.extends.location,
+                "class '" + c.name + "': inheritance cycle " + cycle + c.name);
       state_[i] = kFailed;
       return false;
     }
@@ -92,6 +93,40 @@ class Resolver {
         continue;
       }
       flat.terms.push_back({term, c.name, {}});
+    }
+    // Mixins: shared groups of terms, after the class's own, each term as its mixin has it.
+    for (const NamedReference& m : c.mixins) {
+      const auto mixin = index_.find(m.name);
+      if (mixin == index_.end()) {
+        d_->Error(m.location, "class '" + c.name + "' mixes in unknown class '" + m.name + "'" + SuggestName(m.name, names_));
+        ok = false;
+        continue;
+      }
+      if (!spec_.classes[mixin->second].abstract) {
+        d_->Error(m.location, "class '" + c.name + "' mixes in '" + m.name + "', a cost: a mixin is an abstract class (abstract: true)");
+        ok = false;
+        continue;
+      }
+      chain->push_back(c.name);  // still kVisiting: a mixin that leads back here is a cycle
+      const bool mixed = Flatten(mixin->second, chain);
+      chain->pop_back();
+      if (!mixed) {
+        ok = false;
+        continue;
+      }
+      for (const FlatTerm& t : flat_[mixin->second].terms) {
+        const int k = find(t.term.name);
+        if (k >= 0) {
+          d_->Error(m.location, "class '" + c.name + "' mixes in '" + m.name + "', whose term '" + t.term.name +
+                                    "' it already has from '" + flat.terms[k].origin + "'");
+          continue;
+        }
+        flat.terms.push_back(t);
+      }
+    }
+    if (!ok) {
+      state_[i] = kFailed;
+      return false;
     }
     InheritTransitions(c, &flat);
     if (c.max_substep > 0) {

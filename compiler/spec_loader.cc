@@ -427,6 +427,8 @@ class SpecReader {
       if (!r.ok()) return;
       const YAML::Node extends = r.Optional("extends");
       if (extends.IsDefined()) ReadName(extends, what + " extends", &c.extends);
+      const YAML::Node mixins = r.Optional("mixins");
+      if (mixins.IsDefined()) ReadNames(mixins, what + " mixins", "class", &c.mixins);
       const YAML::Node abstract = r.Optional("abstract");
       if (abstract.IsDefined()) ReadBool(source_, abstract, what + " abstract", d_, &c.abstract);
       const YAML::Node entry = r.Optional("entry");

@@ -126,6 +126,81 @@ TEST_CASE("inheritance: overrides, removals and additions over several levels", 
   CHECK(text.find("1. to 'other' when value(time_in_cost) above 0.5") != std::string::npos);
 }
 
+TEST_CASE("mixins: an abstract class's terms added after the class's own, overridable below", "[compiler]") {
+  const test::CompileResult r = test::CompileSpec(
+      "robot: humanoid/humanoid.xml\n"
+      "default_cost: a\n"
+      "classes:\n"
+      "  base:\n"
+      "    abstract: true\n"
+      "    terms:\n"
+      "      effort: {residual: ctrl, norm: quadratic, weight: 1}\n"
+      "  planted_root:\n"
+      "    abstract: true\n"
+      "    terms:\n"
+      "      down: {residual: pos(right_foot).z, norm: quadratic, weight: 5}\n"
+      "  planted:\n"
+      "    extends: planted_root\n"
+      "    abstract: true\n"
+      "    terms:\n"
+      "      still: {residual: linvel(right_foot), norm: quadratic, weight: 6}\n"
+      "  a:\n"
+      "    extends: base\n"
+      "    mixins: [planted]\n"
+      "    terms:\n"
+      "      own: {residual: pos(torso).z, norm: quadratic, weight: 2}\n"
+      "  b:\n"
+      "    extends: a\n"
+      "    override: {still: {weight: 60}}\n"
+      "    transitions:\n"
+      "      - {to: a, after: 1}\n");
+  INFO(r.text());
+  REQUIRE(r.ok);
+  const compiler::CompiledCost& a = Cost(r.behavior, "a");
+  REQUIRE(a.terms.size() == 4);
+  // The parent's, the class's own, then the mixin's (its parent's first), each with the class that declared it.
+  CHECK(a.terms[0].definition.name == "effort");
+  CHECK(a.terms[1].definition.name == "own");
+  CHECK(a.terms[2].definition.name == "down");
+  CHECK(a.terms[2].definition.origin == "planted_root");
+  CHECK(a.terms[3].definition.name == "still");
+  CHECK(a.terms[3].definition.origin == "planted");
+  const compiler::CompiledCost& b = Cost(r.behavior, "b");
+  REQUIRE(b.terms.size() == 4);
+  CHECK(b.terms[3].definition.weight == 60);
+  CHECK(b.terms[3].overridden_in == std::vector<std::string>{"b"});
+  CHECK(r.behavior.costs.size() == 2);  // mixins are abstract: no costs of their own
+}
+
+TEST_CASE("mixins: unknown, a cost, a term twice and a cycle are errors", "[compiler]") {
+  const std::string head = "robot: humanoid/humanoid.xml\ndefault_cost: a\nclasses:\n";
+  const std::string term = "    terms:\n      t: {residual: ctrl, norm: quadratic, weight: 1}\n";
+  struct Case {
+    std::string yaml;
+    const char* message;
+  };
+  const Case cases[] = {
+      {head + "  a:\n    mixins: [plantd]\n" + term + "  planted:\n    abstract: true\n" + term.substr(0, 11) +
+           "      u: {residual: qvel, norm: quadratic, weight: 1}\n",
+       "class 'a' mixes in unknown class 'plantd' (did you mean 'planted'?)"},
+      {head + "  a:\n    mixins: [b]\n" + term + "  b:\n" +
+           "    terms:\n      u: {residual: qvel, norm: quadratic, weight: 1}\n    transitions:\n      - {to: a, after: 1}\n",
+       "class 'a' mixes in 'b', a cost: a mixin is an abstract class"},
+      {head + "  a:\n    mixins: [m]\n" + term + "  m:\n    abstract: true\n" + term,
+       "class 'a' mixes in 'm', whose term 't' it already has from 'a'"},
+      {head + "  a:\n    mixins: [m]\n" + term + "  m:\n    abstract: true\n    mixins: [n]\n" +
+           "    terms:\n      u: {residual: qvel, norm: quadratic, weight: 1}\n" + "  n:\n    abstract: true\n    mixins: [m]\n" +
+           "    terms:\n      v: {residual: pos(torso), norm: quadratic, weight: 1}\n",
+       "class 'm': inheritance cycle m -> n -> m"},
+  };
+  for (const Case& c : cases) {
+    const test::CompileResult r = test::CompileSpec(c.yaml);
+    INFO(c.yaml << "\n" << r.text());
+    CHECK_FALSE(r.ok);
+    CHECK(r.text().find(c.message) != std::string::npos);
+  }
+}
+
 TEST_CASE("named transitions: a class below removes one and overrides another in its place", "[compiler]") {
   const test::CompileResult r = test::CompileSpec(
       "robot: humanoid/humanoid.xml\n"
