@@ -18,6 +18,8 @@
 # clearance, the 800 ms shuffle) and scaled by about 1.05 where they are heights.
 robot: humanoid/humanoid.xml
 default_cost: stand
+# The one-sided costs are written once: their mirror images swap left and right and flip the lateral direction.
+mirror: {swap: [[left_, right_], [l_, r_]], negate: [lateral]}
 description: Stand, shuffle, walk, turn, reach and get up.
 
 parameters:
@@ -261,26 +263,8 @@ classes:
       - {to: r_stance, after: 0.8}
 
   r_stance:
-    extends: single_support
+    mirror_of: l_stance
     description: The mirror of l_stance.
-    terms:
-      single_leg_stability: {residual: (capture_point - right_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
-      stance_down: {residual: right_foot_centre.z - sole_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
-      # The centre of mass goes over the stance foot, not the foot under the centre of mass.
-      stance_still: {residual: linvel(right_foot), norm: {type: smooth_abs, a: 0.05}, weight: 50}
-      # The lift profile of l_stance.
-      swing_height:
-        residual: left_foot_centre.z - right_foot_centre.z - swing_lift * shuffle_clearance
-        norm: {type: smooth_abs, a: 0.05}
-        weight: 30
-      # The placement of l_stance, mirrored.
-      swing_beside:
-        residual: "(left_foot_centre - right_foot_centre - shuffle_width * lateral
-                    - shuffle_placement_gain * dot(capture_point - right_foot_centre, heading(torso)) * heading(torso)).xy"
-        norm: {type: smooth_abs, a: 0.05}
-        weight: 20
-    transitions:
-      - {to: l_stance, after: 0.8}
 
   # Both feet down, still and level: what the walk's double-support costs (the stances, the halt) share.
   feet_planted:
@@ -362,41 +346,12 @@ classes:
           foot_target: right_foot_centre + step_length * heading(torso) + step_width * lateral
 
   left_step:
-    extends: walking
+    mirror_of: right_step
     description: The mirror of right_step.
-    terms:
-      stance_stability: {residual: "(capture_point - right_foot_centre - step_lead * (foot_target - right_foot_centre)).xy", norm: {type: smooth_abs, a: 0.03}, weight: 150}
-      stance_down: {residual: right_foot_centre.z - sole_height, norm: {type: smooth_abs, a: 0.02}, weight: 50}
-      stance_still: {residual: linvel(right_foot), norm: {type: smooth_abs, a: 0.05}, weight: 50}
-      swing_height:
-        residual: left_foot_centre.z - right_foot_centre.z - step_lift * step_clearance
-        norm: {type: smooth_abs, a: 0.05}
-        weight: 50
-      swing_to_target: {residual: (left_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
-      touchdown: {residual: "landing_phase * (left_foot_centre - foot_target).xy", norm: {type: smooth_abs, a: 0.03}, weight: 100}
-      feet_flat: {residual: "[axis_z(right_foot).xy, landing_phase * axis_z(left_foot).xy]", norm: {type: smooth_abs, a: 0.05}, weight: 30}
-    transitions:
-      - {to: left_stance, after: 0.4}
 
   left_stance:
-    extends: walking
-    mixins: [feet_planted]
+    mirror_of: right_stance
     description: The mirror of right_stance.
-    terms:
-      transfer: {residual: (capture_point - left_foot_centre).xy, norm: {type: smooth_abs, a: 0.03}, weight: 150}
-      landed: {residual: (left_foot_centre - foot_target).xy, norm: {type: smooth_abs, a: 0.05}, weight: 60}
-    transitions:
-      - to: halt
-        when: {residual: (subtree_com(torso) - goal).xy, norm: l2, below: 0.3}
-      - to: right_step
-        when: {residual: (capture_point - left_foot_centre).xy, norm: l2, below: 0.04}
-        after: 0.02
-        alter:
-          foot_target: left_foot_centre + step_length * heading(torso) - step_width * lateral
-      - to: right_step
-        after: 0.4
-        alter:
-          foot_target: left_foot_centre + step_length * heading(torso) - step_width * lateral
 
   # The walk ends on both feet: the capture point comes over their midpoint while both stay down and still, and
   # only then does `stand` take over. `stand` holds no foot still, and handed a robot still moving at walking

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "compiler/class_mirror.h"
 #include "compiler/class_resolver.h"
 #include "compiler/import_resolver.h"
 #include "compiler/expression_checker.h"
@@ -466,6 +467,7 @@ bool CompileSource(const std::string& path, const YamlSource& source, Diagnostic
   if (diagnostics->Stopped()) return false;  // past the limit, most of what would follow follows from these
   std::string imported_text;
   if (!ResolveImports(&spec, diagnostics, &imported_text)) return false;
+  ExpandMirrors(&spec, diagnostics);
   ModelCatalog model;
   std::string error;
   if (!LoadModelCatalog(spec.robot.name, Directory(path), &model, &error)) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "compiler/diagnostics.h"
@@ -79,6 +80,8 @@ struct ClassSpec {
   NamedReference extends;  ///< empty name: no parent
   /// `mixins: [NAME, ...]`: abstract classes whose terms (their own and inherited) this class adds after its own.
   std::vector<NamedReference> mixins;
+  /// `mirror_of: NAME`: this class is NAME's declaration with every name mirrored (BehaviorSpec::mirror).
+  NamedReference mirror_of;
   bool abstract = false;
   bool entry = false;  ///< a cost runs start in (operator, scenario): no warning when no transition reaches it
   /// `planning: {max_substep: SECONDS}`: the longest dynamics substep the planner's rollouts take in an
@@ -111,12 +114,22 @@ struct ResidualSpec {
   ExpressionText expression;
 };
 
+/// `mirror:` how a class's mirror image is written: names that start with one prefix of a pair start with the
+/// other in the mirror (`left_foot` <-> `right_foot`, `l_stance` <-> `r_stance`), and the named quantities
+/// that change sign (a lateral direction).
+struct MirrorSpec {
+  SourceLocation location;
+  std::vector<std::pair<std::string, std::string>> swaps;
+  std::vector<std::string> negate;
+};
+
 struct BehaviorSpec {
   std::string file;
   std::string name;  ///< the file's stem: the library's name
   NamedReference robot;
   NamedReference default_cost;
   std::vector<NamedReference> imports;  ///< `imports:`, the paths as written (relative to the file's folder)
+  MirrorSpec mirror;
   std::vector<ParameterSpec> parameters;
   std::vector<ResidualSpec> residuals;
   std::vector<ClassSpec> classes;

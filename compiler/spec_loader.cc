@@ -31,6 +31,8 @@ class SpecReader {
     std::string description;
     const YAML::Node description_node = top.Optional("description");
     if (description_node.IsDefined()) ReadString(source_, description_node, "description", d_, &description);
+    const YAML::Node mirror = top.Optional("mirror");
+    if (mirror.IsDefined()) ReadMirror(mirror, &spec->mirror);
     const YAML::Node imports = top.Optional("imports");
     if (imports.IsDefined()) ReadNames(imports, "imports", "file", &spec->imports);
     const YAML::Node parameters = top.Optional("parameters");
@@ -54,6 +56,34 @@ class SpecReader {
     if (!node.IsDefined()) return;
     *where = source_.Where(node);
     ReadString(source_, node, what, d_, value);
+  }
+
+  // `mirror: {swap: [[left_, right_], ...], negate: [NAME, ...]}`.
+  void ReadMirror(const YAML::Node& node, MirrorSpec* out) {
+    out->location = source_.Where(node);
+    MappingReader r(source_, node, "mirror", d_);
+    if (!r.ok()) return;
+    const YAML::Node swap = r.Required("swap");
+    if (swap.IsDefined() && !swap.IsSequence()) {
+      d_->Error(source_.Where(swap), "mirror swap: expected a list of [PREFIX, PREFIX] pairs, found " + NodeKind(swap));
+    } else if (swap.IsDefined()) {
+      for (const YAML::Node& pair : swap) {
+        std::string a, b;
+        if (!pair.IsSequence() || pair.size() != 2 || !ReadString(source_, pair[0], "mirror swap", d_, &a) ||
+            !ReadString(source_, pair[1], "mirror swap", d_, &b) || !IsIdentifier(a) || !IsIdentifier(b) || a == b) {
+          d_->Error(source_.Where(pair), "mirror swap: expected a pair of two different name prefixes, e.g. [left_, right_]");
+          continue;
+        }
+        out->swaps.emplace_back(a, b);
+      }
+    }
+    const YAML::Node negate = r.Optional("negate");
+    if (negate.IsDefined()) {
+      std::vector<NamedReference> names;
+      ReadNames(negate, "mirror negate", "residual or parameter", &names);
+      for (const NamedReference& n : names) out->negate.push_back(n.name);
+    }
+    r.Finish();
   }
 
   // A list of names (`remove`, `remove_transitions`).
@@ -427,6 +457,8 @@ class SpecReader {
       if (!r.ok()) return;
       const YAML::Node extends = r.Optional("extends");
       if (extends.IsDefined()) ReadName(extends, what + " extends", &c.extends);
+      const YAML::Node mirror_of = r.Optional("mirror_of");
+      if (mirror_of.IsDefined()) ReadName(mirror_of, what + " mirror_of", &c.mirror_of);
       const YAML::Node mixins = r.Optional("mixins");
       if (mixins.IsDefined()) ReadNames(mixins, what + " mixins", "class", &c.mixins);
       const YAML::Node abstract = r.Optional("abstract");

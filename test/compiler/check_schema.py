@@ -68,6 +68,10 @@ valid = {
     "a class extending one of an imported file": HEADER.replace("default_cost: stand", "default_cost: low") + (
         f"imports: [{os.path.abspath(os.path.join(root, 'behaviors', 'stand.yaml'))}]\n"
         "classes:\n  low:\n    extends: standing\n    override: {stand_height: {weight: 300}}\n"),
+    "a class as another's mirror": HEADER.replace("default_cost: stand", "default_cost: l_up") + (
+        "mirror: {swap: [[left_, right_], [l_, r_]], negate: [g]}\nparameters: {g: 1}\n"
+        "classes:\n  l_up:\n    terms:\n      h: {residual: pos(left_foot).z - g, norm: quadratic, weight: 1}\n"
+        "    transitions:\n      - {to: r_up, after: 1}\n  r_up:\n    mirror_of: l_up\n    description: the mirror\n"),
     "a literal number as a residual": HEADER + "classes:\n  stand:\n    terms:\n      h: {residual: 1, norm: quadratic, weight: 1}\n",
 }
 # Where a number goes, a quoted one is a string: a wrong type for both.
@@ -79,6 +83,7 @@ invalid["a name inside override_transitions"] = (HEADER + "classes:\n  base:\n  
                                                 "  stand:\n    extends: base\n"
                                                 "    override_transitions: {rest: {name: rest, to: stand, restart: true, after: 3}}\n")
 invalid["remove_transitions not a list"] = (HEADER + "classes:\n  stand:\n    remove_transitions: rest\n    terms:\n" + TERM)
+invalid["mirror without swap"] = HEADER + "mirror: {negate: [g]}\nclasses:\n  stand:\n    terms:\n" + TERM
 invalid["imports not a list"] = HEADER + "imports: stand.yaml\nclasses:\n  stand:\n    terms:\n" + TERM
 invalid["a quoted flag"] = HEADER + "classes:\n  stand:\n    abstract: 'false'\n    terms:\n" + TERM
 

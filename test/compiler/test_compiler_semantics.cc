@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "compiler/class_mirror.h"
 #include "compiler/code_generator.h"
 #include "compiler/explain.h"
 #include "test/fixtures/compiler_fixtures.h"
@@ -60,6 +61,21 @@ const char* const kHierarchy =
     "        when: {residual: time_in_cost, norm: value, above: 0.5}\n"
     "  other:\n"
     "    extends: root\n";
+
+// A spec the compiler must refuse, and what its error says.
+struct RefusedSpec {
+  std::string yaml;
+  const char* message;
+};
+
+void CheckRefused(const std::vector<RefusedSpec>& cases) {
+  for (const RefusedSpec& c : cases) {
+    const test::CompileResult r = test::CompileSpec(c.yaml);
+    INFO(c.yaml << "\n" << r.text());
+    CHECK_FALSE(r.ok);
+    CHECK(r.text().find(c.message) != std::string::npos);
+  }
+}
 
 }  // namespace
 
@@ -126,6 +142,78 @@ TEST_CASE("inheritance: overrides, removals and additions over several levels", 
   CHECK(text.find("1. to 'other' when value(time_in_cost) above 0.5") != std::string::npos);
 }
 
+TEST_CASE("mirror_of: a class is another's mirror image, names swapped and lateral signs flipped", "[compiler]") {
+  compiler::MirrorSpec m;
+  m.swaps = {{"left_", "right_"}, {"l_", "r_"}};
+  m.negate = {"lateral"};
+  CHECK(compiler::MirrorName(m, "left_foot") == "right_foot");
+  CHECK(compiler::MirrorName(m, "right_hand_target") == "left_hand_target");
+  CHECK(compiler::MirrorName(m, "l_stance") == "r_stance");
+  CHECK(compiler::MirrorName(m, "lateral") == "lateral");
+  // Components and function names stay; numbers are not names; a negated name is bracketed.
+  CHECK(compiler::MirrorExpression(m, "(pos(left_foot) - right_foot_centre + 1e-3 * lateral).xy") ==
+        "(pos(right_foot) - left_foot_centre + 1e-3 * (-lateral)).xy");
+  CHECK(compiler::MirrorExpression(m, "mocap_pos(left_target) + geom:right_foot") ==
+        "mocap_pos(right_target) + geom:left_foot");
+
+  const std::string head =
+      "robot: humanoid/humanoid.xml\n"
+      "default_cost: l_stand\n"
+      "mirror: {swap: [[left_, right_], [l_, r_]], negate: [lateral]}\n"
+      "residuals:\n"
+      "  lateral: cross([0, 0, 1], heading(torso))\n"
+      "classes:\n";
+  const std::string l_stand =
+      "  l_stand:\n"
+      "    terms:\n"
+      "      over_foot: {residual: (subtree_com(torso) - pos(left_foot) + 0.1 * lateral).xy, norm: quadratic, weight: 5}\n"
+      "      left_arm: {residual: pos(left_hand), norm: quadratic, weight: 1}\n"
+      "    transitions:\n"
+      "      - {name: left_done, to: r_stand, after: 1}\n";
+  const test::CompileResult mirrored = test::CompileSpec(head + l_stand + "  r_stand:\n    mirror_of: l_stand\n");
+  const test::CompileResult written = test::CompileSpec(
+      head + l_stand +
+      "  r_stand:\n"
+      "    terms:\n"
+      "      over_foot: {residual: (subtree_com(torso) - pos(right_foot) - 0.1 * lateral).xy, norm: quadratic, weight: 5}\n"
+      "      right_arm: {residual: pos(right_hand), norm: quadratic, weight: 1}\n"
+      "    transitions:\n"
+      "      - {name: right_done, to: l_stand, after: 1}\n");
+  INFO(mirrored.text() << written.text());
+  REQUIRE(mirrored.ok);
+  REQUIRE(written.ok);
+  const compiler::CompiledCost& a = Cost(mirrored.behavior, "r_stand");
+  const compiler::CompiledCost& b = Cost(written.behavior, "r_stand");
+  REQUIRE(a.terms.size() == b.terms.size());
+  for (size_t i = 0; i < a.terms.size(); i++) {
+    CHECK(a.terms[i].definition.name == b.terms[i].definition.name);
+    CHECK(a.terms[i].definition.dim == b.terms[i].definition.dim);
+  }
+  CHECK(mirrored.behavior.slots[a.terms[0].slot].text ==
+        "(subtree_com(torso) - pos(right_foot) + 0.1 * (-lateral)).xy");
+  REQUIRE(a.transitions.size() == 1);
+  CHECK(a.transitions[0].definition.name == "right_done");
+  CHECK(mirrored.behavior.costs[a.transitions[0].definition.to_cost].name == "l_stand");
+}
+
+TEST_CASE("mirror_of: unknown, a mirror of a mirror, no mirror: and a mirror that declares more are errors",
+          "[compiler]") {
+  const std::string head = "robot: humanoid/humanoid.xml\ndefault_cost: a\n";
+  const std::string a = "  a:\n    terms:\n      t: {residual: pos(left_foot), norm: quadratic, weight: 1}\n";
+  const std::string mirror = "mirror: {swap: [[left_, right_]]}\n";
+  const std::vector<RefusedSpec> cases = {
+      {head + mirror + "classes:\n" + a + "  b:\n    entry: true\n    mirror_of: aa\n",
+       "class 'b' mirror_of: unknown class 'aa' (did you mean 'a'?)"},
+      {head + mirror + "classes:\n" + a + "  b:\n    entry: true\n    mirror_of: a\n  c:\n    entry: true\n    mirror_of: b\n",
+       "class 'c' mirror_of: 'b' is itself a mirror (of 'a')"},
+      {head + "classes:\n" + a + "  b:\n    entry: true\n    mirror_of: a\n", "the file has no `mirror:`"},
+      {head + mirror + "classes:\n" + a + "  b:\n    entry: true\n    mirror_of: a\n    remove: [t]\n",
+       "class 'b': a mirrored class is all mirror"},
+      {head + "mirror: {swap: [[left_, left_]]}\nclasses:\n" + a, "mirror swap: expected a pair of two different name prefixes"},
+  };
+  CheckRefused(cases);
+}
+
 TEST_CASE("mixins: an abstract class's terms added after the class's own, overridable below", "[compiler]") {
   const test::CompileResult r = test::CompileSpec(
       "robot: humanoid/humanoid.xml\n"
@@ -175,11 +263,7 @@ TEST_CASE("mixins: an abstract class's terms added after the class's own, overri
 TEST_CASE("mixins: unknown, a cost, a term twice and a cycle are errors", "[compiler]") {
   const std::string head = "robot: humanoid/humanoid.xml\ndefault_cost: a\nclasses:\n";
   const std::string term = "    terms:\n      t: {residual: ctrl, norm: quadratic, weight: 1}\n";
-  struct Case {
-    std::string yaml;
-    const char* message;
-  };
-  const Case cases[] = {
+  const std::vector<RefusedSpec> cases = {
       {head + "  a:\n    mixins: [plantd]\n" + term + "  planted:\n    abstract: true\n" + term.substr(0, 11) +
            "      u: {residual: qvel, norm: quadratic, weight: 1}\n",
        "class 'a' mixes in unknown class 'plantd' (did you mean 'planted'?)"},
@@ -193,12 +277,7 @@ TEST_CASE("mixins: unknown, a cost, a term twice and a cycle are errors", "[comp
            "    terms:\n      v: {residual: pos(torso), norm: quadratic, weight: 1}\n",
        "class 'm': inheritance cycle m -> n -> m"},
   };
-  for (const Case& c : cases) {
-    const test::CompileResult r = test::CompileSpec(c.yaml);
-    INFO(c.yaml << "\n" << r.text());
-    CHECK_FALSE(r.ok);
-    CHECK(r.text().find(c.message) != std::string::npos);
-  }
+  CheckRefused(cases);
 }
 
 TEST_CASE("named transitions: a class below removes one and overrides another in its place", "[compiler]") {
