@@ -39,6 +39,8 @@ class DescriptionReader {
     }
     const YAML::Node smooth = top.Optional("smooth_contacts");
     if (smooth.IsDefined()) ReadSmooth(smooth, &r->smooth);
+    const YAML::Node sensors = top.Optional("sensors");
+    if (sensors.IsDefined()) ReadSensors(sensors, &r->sensors);
     top.Finish();
     if (r->contacts == PlanningContacts::kSmooth && !smooth.IsDefined()) {
       d_->Error(source_.Where(source_.root), "planning_contacts: smooth needs a smooth_contacts section");
@@ -60,6 +62,62 @@ class DescriptionReader {
     *value = v;
   }
 
+  // The name of an object of the model (a string it has, else an error with the closest): false when not.
+  bool ObjectName(const YAML::Node& node, const std::string& key, mjtObj type, const char* kind, std::string* name) {
+    if (!ReadString(source_, node, key, d_, name)) return false;
+    if (have_catalog_ && catalog_.Find(type, *name) < 0) {
+      d_->Error(source_.Where(node), key + ": the model has no " + kind + " '" + *name + "'" +
+                                         SuggestName(*name, catalog_.Names(type)));
+      return false;
+    }
+    return true;
+  }
+
+  // A body of the model, when the key is there.
+  void Body(MappingReader& reader, const std::string& key, std::string* value) {
+    const YAML::Node node = reader.Optional(key);
+    if (node.IsDefined()) ObjectName(node, key, mjOBJ_BODY, "body", value);
+  }
+
+  // An optional number in [0, max].
+  void Spread(MappingReader& reader, const std::string& key, double max, double* value) {
+    const YAML::Node node = reader.Optional(key);
+    if (!node.IsDefined()) return;
+    double v = 0;
+    if (!ReadNumber(source_, node, key, d_, &v)) return;
+    if (!(v >= 0 && v <= max)) {
+      d_->Error(source_.Where(node), key + ": expected a number in [0, " + FormatNumber(max) + "], found " + node.Scalar());
+      return;
+    }
+    *value = v;
+  }
+
+  // `sensors:` the simulated robot's sensors and their errors; every key optional (SensorSpec's defaults).
+  void ReadSensors(const YAML::Node& node, SensorSpec* s) {
+    MappingReader reader(source_, node, "sensors", d_);
+    if (!reader.ok()) return;
+    Body(reader, "imu_body", &s->imu_body);
+    Spread(reader, "accel_noise", 100, &s->accel_noise);
+    Spread(reader, "accel_bias", 100, &s->accel_bias);
+    Spread(reader, "gyro_noise", 10, &s->gyro_noise);
+    Spread(reader, "encoder_position_noise", 1, &s->encoder_position_noise);
+    Spread(reader, "encoder_velocity_noise", 10, &s->encoder_velocity_noise);
+    Spread(reader, "outlier_probability", 1, &s->outlier_probability);
+    Spread(reader, "outlier_magnitude", 1000, &s->outlier_magnitude);
+    if (const YAML::Node feet = reader.Optional("feet"); feet.IsDefined()) {
+      if (!feet.IsSequence()) {
+        d_->Error(source_.Where(feet), "feet: expected a list of body names, found " + NodeKind(feet));
+      } else {
+        s->feet.clear();
+        for (const YAML::Node& f : feet) {
+          std::string name;
+          if (ObjectName(f, "feet", mjOBJ_BODY, "body", &name)) s->feet.push_back(name);
+        }
+      }
+    }
+    reader.Finish();
+  }
+
   void ReadSmooth(const YAML::Node& node, SmoothContactModel* smooth) {
     MappingReader reader(source_, node, "smooth_contacts", d_);
     if (!reader.ok()) return;
@@ -70,12 +128,7 @@ class DescriptionReader {
       } else {
         for (const YAML::Node& g : geoms) {
           std::string name;
-          if (!ReadString(source_, g, "geom", d_, &name)) continue;
-          if (have_catalog_ && catalog_.Find(mjOBJ_GEOM, name) < 0) {
-            d_->Error(source_.Where(g), "geoms: the model has no geom '" + name + "'" +
-                                            SuggestName(name, catalog_.Names(mjOBJ_GEOM)));
-            continue;
-          }
+          if (!ObjectName(g, "geoms", mjOBJ_GEOM, "geom", &name)) continue;
           for (const std::string& seen : smooth->geoms) {
             if (seen == name) d_->Error(source_.Where(g), "geoms: '" + name + "' is listed twice");
           }

@@ -25,3 +25,11 @@ smooth_contacts:
   # plan's torso sags (hmpc bench fidelity: torso after 0.5 s 8 cm off the robot's at 100 N m/rad, 4.5 cm at
   # 1000; MuJoCo's contacts 3 cm).
   joint_limits: {stiffness: 1000, dissipation: 1, smoothing: 0.02}
+# The simulated robot's sensors (spec/robot.md): the seed's set, an IMU on the pelvis with drift-free
+# orientation and angular velocity and a noisy, biased accelerometer; noise-free joint encoders; the normal
+# contact force under each foot.
+sensors:
+  imu_body: pelvis
+  accel_noise: 0.05
+  accel_bias: 0.1
+  feet: [right_foot, left_foot]
