@@ -351,9 +351,9 @@ class Checker {
                     " or " + ObjectTypeWord(found[1].type) + ":" + arg.name);
     }
     if (found.empty()) {
+      const std::string other_kind = OtherKindHint(arg.name, bare);
       Fail(arg, "the model has no " + allowed_words + " named '" + arg.name + "'" +
-                    (OtherKindHint(arg.name, bare).empty() ? SuggestName(arg.name, candidates)
-                                                              : OtherKindHint(arg.name, bare)));
+                    (other_kind.empty() ? SuggestName(arg.name, candidates) : other_kind));
     }
     return found[0];
   }
