@@ -70,18 +70,10 @@ class ControlProcess {
     ticks_++;
     fallback_ticks_ += tick.mode == ControlMode::kFallback;
     if (tick.mode != last_mode_ || (tick.mode == ControlMode::kFallback && tick.reason != last_reason_)) {
-      // A planner that cannot keep up flips between the modes many times a second: the first few flips of a
-      // window are printed, the rest summed up by the keep-up report below.
-      if (state_.time >= mode_window_ + kKeepUpWindow) {
-        mode_window_ = state_.time;
-        mode_lines_ = 0;
-      }
-      if (mode_lines_++ < kModeLinesPerWindow) {
-        std::printf("hmpc control: t=%.3f s  %s%s%s\n", state_.time,
-                    tick.mode == ControlMode::kPolicy ? "following the policy" : "FALLBACK",
-                    tick.mode == ControlMode::kPolicy ? "" : " -- ", tick.mode == ControlMode::kPolicy ? "" : tick.reason);
-        std::fflush(stdout);
-      }
+      std::printf("hmpc control: t=%.3f s  %s%s%s\n", state_.time,
+                  tick.mode == ControlMode::kPolicy ? "following the policy" : "FALLBACK",
+                  tick.mode == ControlMode::kPolicy ? "" : " -- ", tick.mode == ControlMode::kPolicy ? "" : tick.reason);
+      std::fflush(stdout);
       last_mode_ = tick.mode;
       last_reason_ = tick.reason;
     }
@@ -140,12 +132,8 @@ class ControlProcess {
   long ticks_ = 0, fallback_ticks_ = 0, malformed_ = 0, refused_states_ = 0;
   double next_heartbeat_ = 0, report_window_ = -1e9;
   int reports_in_window_ = 0;
-  static constexpr double kKeepUpWindow = 3;     // seconds of robot time
-  static constexpr int kModeLinesPerWindow = 4;
-  double mode_window_ = -1e9;
-  int mode_lines_ = 0;
-  // Behind: more than a quarter of a window's ticks on the fallback law.
-  KeepUpReport keep_up_{kKeepUpWindow, 0.25, "of the control ticks in fallback", "ms of policy age"};
+  // Behind: more than a quarter of a 3 s window's ticks (robot time) on the fallback law.
+  KeepUpReport keep_up_{3, 0.25, "of the control ticks in fallback", "ms of policy age"};
 };
 
 }  // namespace
