@@ -1,5 +1,6 @@
 // `hmpc control`: the 1 kHz controller. Answers every robot state with a control: the newest good policy
 // evaluated on it, or, without a fresh good policy, the fallback that holds the posture with damping.
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -16,6 +17,7 @@
 #include "runtime/cli/usage_error.h"
 #include "runtime/control/policy_controller.h"
 #include "runtime/lcm/state_message.h"
+#include "runtime/control/mode_change_log.h"
 #include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/system/lcm_process.h"
@@ -29,7 +31,7 @@ namespace {
 class ControlProcess {
  public:
   ControlProcess(const mjModel* m, lcm::LCM* lcm, const ControllerOptions& options)
-      : model_(m), lcm_(lcm), controller_(m, options), ctrl_(m->nu, 0.0) {
+      : model_(m), lcm_(lcm), controller_(m, options), ctrl_(m->nu, 0.0), mode_log_(options.max_policy_age, 3) {
     state_.Allocate(m);
     control_.nu = m->nu;
     control_.ctrl.assign(m->nu, 0.0);
@@ -69,14 +71,10 @@ class ControlProcess {
     lcm_->publish(kControlChannel, &control_);
     ticks_++;
     fallback_ticks_ += tick.mode == ControlMode::kFallback;
-    if (tick.mode != last_mode_ || (tick.mode == ControlMode::kFallback && tick.reason != last_reason_)) {
-      std::printf("hmpc control: t=%.3f s  %s%s%s\n", state_.time,
-                  tick.mode == ControlMode::kPolicy ? "following the policy" : "FALLBACK",
-                  tick.mode == ControlMode::kPolicy ? "" : " -- ", tick.mode == ControlMode::kPolicy ? "" : tick.reason);
-      std::fflush(stdout);
-      last_mode_ = tick.mode;
-      last_reason_ = tick.reason;
-    }
+    const int said = mode_log_.Tick(state_.time, tick.mode, tick.reason, &mode_lines_);
+    for (int i = 0; i < said; i++) std::printf("hmpc control: %s\n", mode_lines_[i].c_str());
+    if (said > 0) std::fflush(stdout);
+    last_mode_ = tick.mode;
     // Before the first policy the fallback is the plan (the robot waits for the planner's warm-up).
     std::string behind;
     if (controller_.accepted() > 0 &&
@@ -98,7 +96,9 @@ class ControlProcess {
     }
   }
 
-  void Summary() const {
+  void Summary() {
+    std::string folded;
+    if (mode_log_.Flush(&folded)) std::printf("hmpc control: %s\n", folded.c_str());
     std::printf("hmpc control: %ld controls, %ld in fallback; policies %lu accepted, %lu refused; %ld malformed "
                 "messages, %ld refused states\n",
                 ticks_, fallback_ticks_, static_cast<unsigned long>(controller_.accepted()),
@@ -128,7 +128,9 @@ class ControlProcess {
   lcmt_heartbeat heartbeat_{};  // generated LCM types leave members unset
   std::vector<double> ctrl_;
   ControlMode last_mode_ = ControlMode::kPolicy;
-  const char* last_reason_ = "";
+  // A fallback shorter than the stale bound is a late policy, not news: folded, as ModeChangeLog says.
+  ModeChangeLog mode_log_;
+  std::array<std::string, 2> mode_lines_;
   long ticks_ = 0, fallback_ticks_ = 0, malformed_ = 0, refused_states_ = 0;
   double next_heartbeat_ = 0, report_window_ = -1e9;
   int reports_in_window_ = 0;

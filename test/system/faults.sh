@@ -38,10 +38,11 @@ delayed=1
 # A planner's policy that reaches the controller before its next state supersedes the delayed one (it is
 # newer), so no control tick finds it stale; that is right, and a controller descheduled under CI's load takes
 # both from its queue at once (one CI run had no stale fallback before the planner's death). The delayed
-# policy is then sent again, every 0.5 s until a tick has found one stale.
+# policy is then sent again, every 0.5 s until a tick has found one stale. The controller says a stale fallback
+# that ended within the stale bound as a "short fallback" line, a longer one as FALLBACK and then "following".
 sleep 0.7
 for i in $(seq 33); do
-  awk '/policy stale/{f=1} f && /following the policy/{found=1} END{exit !found}' "$work/control.log" &&
+  awk '/policy stale/{f=1} f && /following the policy|short fallback/{found=1} END{exit !found}' "$work/control.log" &&
     grep -qE "[1-9][0-9]* malformed" "$work/plan1.log" && break
   if [ $((i % 5)) -eq 0 ] && ! grep -q "policy stale" "$work/control.log"; then
     "$inject" delayed-policy
@@ -74,8 +75,9 @@ check "$work/control.log" "refused policy: policy .* has a value that is not fin
 check "$work/control.log" "refused state: robot state has a value that is not finite" "controller refuses a NaN state"
 check "$work/control.log" "FALLBACK -- policy stale: holding the last policy's final knot" "controller falls back when the planner dies, and says why"
 # The delayed policy (planned at time 0, newest sequence) is taken and found stale; the planner's next policy
-# is newer, so the controller follows it again; later the planner's death gives the second fallback.
-stale=$(grep -c "FALLBACK -- policy stale" "$work/control.log")
+# is newer, so the controller follows it again (a short fallback, or a long one on a slow planner iteration);
+# later the planner's death gives the second fallback. Each line that names the reason counts.
+stale=$(grep -c "policy stale" "$work/control.log")
 [ "$stale" -ge 2 ] && echo "ok: a delayed policy and the planner's death each give a fallback ($stale)" || { echo "FAIL: $stale stale fallbacks (want 2)"; failures=$((failures + 1)); }
 awk '/policy stale/{f=1} f && /following the policy/{print; exit}' "$work/control.log" > "$work/recovered"
 check "$work/recovered" "following the policy" "the restarted planner's policies take over"
@@ -87,6 +89,6 @@ check "$work/plan1.log" "[1-9][0-9]* malformed" "planner counts malformed messag
 check "$work/sim.log" "did not fall|FELL" "the sim reports its outcome"
 check "$work/sim.log" "\([1-9][0-9]* malformed" "the sim counts malformed controls"
 grep -E "torso|FELL" "$work/sim.log"
-grep -E "FALLBACK|following|refused policy" "$work/control.log"
+grep -E "FALLBACK|following|short fallback|refused policy" "$work/control.log"
 echo "$failures failures"
 exit $((failures > 0))
