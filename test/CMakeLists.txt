@@ -72,6 +72,9 @@ hmpc_system_test("LCM system: sim, plan and control as separate processes keep t
 hmpc_system_test("LCM system faults: malformed and NaN messages, unknown commands, a delayed policy, the planner killed and restarted"
                  ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/faults.sh
                  $<TARGET_FILE:hmpc> $<TARGET_FILE:hmpc_lcm_inject>)
+hmpc_system_test("LCM system on the estimate: the robot's sensors, the estimator calibrated in the harness, bad sensor messages refused"
+                 ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/estimate.sh
+                 $<TARGET_FILE:hmpc> $<TARGET_FILE:hmpc_lcm_inject>)
 hmpc_system_test("LCM system: the operator console's commands are acknowledged or refused with the reason"
                  ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/operator.sh $<TARGET_FILE:hmpc>)
 hmpc_system_test("LCM monitor: logs field for field, undecodable counted, live channels, exit statuses"

@@ -27,6 +27,8 @@ int CompileCommand(const std::vector<std::string>& args);
 int SimCommand(const std::vector<std::string>& args);
 int PlanCommand(const std::vector<std::string>& args);
 int ControlCommand(const std::vector<std::string>& args);
+/// `hmpc estimate`: the state from the robot's sensors.
+int EstimateCommand(const std::vector<std::string>& args);
 int UpCommand(const std::vector<std::string>& args);
 }  // namespace hmpc
 
@@ -42,6 +44,7 @@ class StopToken;
 int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopToken& stop);
 int RunPlan(const std::vector<std::string>& args, lcm::LCM* shared, const StopToken& stop);
 int RunControl(const std::vector<std::string>& args, lcm::LCM* shared, const StopToken& stop);
+int RunEstimate(const std::vector<std::string>& args, lcm::LCM* shared, const StopToken& stop);
 /// `hmpc op ...`: the operator console.
 int OpCommand(const std::vector<std::string>& args);
 /// `hmpc view ...`: the operator's window on a running system.

@@ -14,6 +14,7 @@
 #include "hmpc/lcmt_policy.hpp"
 #include "hmpc/lcmt_robot_state.hpp"
 #include "runtime/cli/commands.h"
+#include "runtime/cli/process_model.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/control/policy_controller.h"
 #include "runtime/lcm/state_message.h"
@@ -157,15 +158,8 @@ int RunControl(const std::vector<std::string>& args, lcm::LCM* shared, const Sto
     }
   }
   std::string path, error;
-  if (!ResolveModelPath(model_file, &path, &error)) {
-    std::fprintf(stderr, "hmpc control: error: %s\n", error.c_str());
-    return 1;
-  }
-  UniqueModel model = LoadSimulationModel(path, SimulationModelOptions(), &error);
-  if (!model) {
-    std::fprintf(stderr, "hmpc control: error: %s\n", error.c_str());
-    return 1;
-  }
+  UniqueModel model = LoadProcessModel("control", model_file, &path);
+  if (!model) return 1;
   std::unique_ptr<LcmEndpoint> endpoint = LcmEndpoint::Open(shared, url, &error);
   if (!endpoint) {
     std::fprintf(stderr, "hmpc control: error: %s\n", error.c_str());

@@ -21,7 +21,7 @@ const char* kUsage =
     "            [--behaviors LIB] [--cost NAME] [--weight [COST.]TERM=W]... [--param NAME=V[,V...]]...\n"
     "            [--knots K] [--horizon H] [--fd-stride N] [--substep S] [--sweeps N] [--ls-batch N] [--no-predict]\n"
     "            [--no-plan-ahead] [--planning-contacts mujoco|smooth] [--robot-description FILE.yaml]\n"
-    "            [--video FILE.mp4 [--video-size WxH] [--video-camera track|NAME]]\n"
+    "            [--estimate|--true-state] [--video FILE.mp4 [--video-size WxH] [--video-camera track|NAME]]\n"
     "            [--view [--view-size WxH] [--view-fps N] [--view-scale S] [--view-priority idle|low|normal]]\n"
     "      closed-loop MPC of the humanoid in simulation, SCENARIO one of those listed at the end or a scenario\n"
     "      file (spec/scenario.md); progress once a second, every cost switch as it happens\n"
@@ -37,8 +37,9 @@ const char* kUsage =
     "      compile a behavior into a shared library for run --behaviors\n"
     "  up [--in-process] [--scenario NAME] [--seconds S] [--seed N] [--lockstep] [--log FILE] [--url URL] [--pushes]\n"
     "     [--mass-scale X] [--friction-scale X] [--contact-timeconst T] [--behaviors LIB.so] [--cost NAME]\n"
-    "     [--knots K] [--threads N]\n"
-    "      the system as separate processes over LCM (sim, plan, control); run it in scripts/netns-run.sh;\n"
+    "     [--knots K] [--threads N] [--estimate|--true-state]\n"
+    "      the system as separate processes over LCM (sim, plan, control; estimate with --estimate); run it in\n"
+    "      scripts/netns-run.sh;\n"
     "      it prints how to watch it (spy, view, op) from another terminal\n"
     "  op [--url URL] status | switch COST | weight [COST.]TERM W | set PARAM V... | pause | resume\n"
     "      the operator console: each command acknowledged or refused with the reason\n"
@@ -53,8 +54,9 @@ const char* kUsage =
     "         [--video-camera track|NAME] [--video-only]]\n"
     "      re-run the planner on a log of hmpc up --log (its scenario unless --scenario names one); report where\n"
     "      its policies differ from the logged ones; --video renders the logged robot states\n"
-    "  sim | plan | control [--url URL] ...\n"
-    "      one process of the system: the robot (1 kHz physics), the MPC planner, the 1 kHz controller\n"
+    "  sim | plan | control | estimate [--url URL] ...\n"
+    "      one process of the system: the robot (1 kHz physics; --sensors: its sensor readings and, apart, its\n"
+    "      true state), the MPC planner, the 1 kHz controller, the state estimator\n"
     "  bench plan [--threads N] [--knots K] [--horizon H] [--fd-stride N] [--substep S] [--sweeps N]\n"
     "             [--ls-batch N] [--no-predict] [--no-plan-ahead] [--planning-contacts mujoco|smooth]\n"
     "             [--passes N] [--json] [--model FILE] [--scenario NAME [--seconds S]]\n"
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
     if (command == "sim") return hmpc::SimCommand(rest);
     if (command == "plan") return hmpc::PlanCommand(rest);
     if (command == "control") return hmpc::ControlCommand(rest);
+    if (command == "estimate") return hmpc::EstimateCommand(rest);
     if (command == "up") return hmpc::UpCommand(rest);
     if (command == "op") return hmpc::OpCommand(rest);
     if (command == "view") return hmpc::ViewCommand(rest);

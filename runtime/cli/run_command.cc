@@ -94,6 +94,7 @@ int RunCommand(const std::vector<std::string>& given) {
   std::string behaviors_file, trace_file;
   VideoOptions video;
   bool with_view = false;
+  bool estimate = false;  // the planner and controller see the simulator's truth unless --estimate
   bool view_flag_given = false;
   ViewFlagValues view;
   std::vector<Push> pushes;
@@ -124,6 +125,10 @@ int RunCommand(const std::vector<std::string>& given) {
       pushes.push_back(p);
     } else if (a == "--no-push") {
       no_pushes = true;
+    } else if (a == "--estimate") {
+      estimate = true;
+    } else if (a == "--true-state") {
+      estimate = false;
     } else if (a == "--json") {
       json = true;
     } else if (a == "--trace") {
@@ -187,7 +192,7 @@ int RunCommand(const std::vector<std::string>& given) {
       std::vector<std::string> valid = PlannerFlags();
       valid.insert(valid.end(), {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
                                  "--plan-ms", "--progress", "--model", "--behaviors", "--cost", "--weight", "--param",
-                                 "--trace"});
+                                 "--trace", "--estimate", "--true-state"});
       const std::vector<std::string> video_flags = VideoFlags(), view_flags = ViewFlags("view-");
       valid.insert(valid.end(), video_flags.begin(), video_flags.end());
       valid.push_back("--view");
@@ -222,6 +227,12 @@ int RunCommand(const std::vector<std::string>& given) {
   if (!FindLibraryRobot(library, planner_flags.robot_description(), &request.robot_description, &error)) {
     std::fprintf(stderr, "hmpc run: error: %s\n", error.c_str());
     return 1;
+  }
+  if (estimate) {
+    EstimationSetup estimation;
+    if (request.robot_description) estimation.sensors = request.robot_description->sensors;
+    estimation.seed = request.seed;
+    request.estimation = estimation;
   }
   std::unique_ptr<Run> run = BuildRun(*setup, library, request, &error);
   if (!run) {
@@ -298,6 +309,15 @@ int RunCommand(const std::vector<std::string>& given) {
                loop.seconds, seed, agent.planner().threads(), run->planner.schedule.knots,
                run->planner.schedule.horizon, run->system->robot_path.c_str(),
                PlanningContactsName(run->planning_model.contacts));
+  if (request.estimation) {
+    const SensorSpec& sensors = request.estimation->sensors;
+    std::fprintf(out, "hmpc run %s: state estimated from the robot's sensors (IMU on %s, accelerometer noise %g m/s^2 and "
+                 "bias spread %g m/s^2, spikes %g a reading; drawn by seed %u), calibrated in the harness for %g s first\n",
+                 scenario.c_str(), sensors.imu_body.c_str(), sensors.accel_noise, sensors.accel_bias,
+                 sensors.outlier_probability, request.estimation->seed, request.estimation->estimator.calibration_seconds);
+  } else {
+    std::fprintf(out, "hmpc run %s: state: the simulator's truth (--estimate: from the robot's sensors)\n", scenario.c_str());
+  }
   std::fprintf(out, "hmpc run %s: planner %s", scenario.c_str(), DescribeTuning(run->planner).c_str());
   if (loop.mode == ClosedLoopOptions::Mode::kLockstep) {
     if (loop.measured_plan_time) {
@@ -421,6 +441,15 @@ int RunCommand(const std::vector<std::string>& given) {
                result.wall_seconds > 0 ? result.sim_seconds / result.wall_seconds : 0.0, result.iterations,
                Median(result.iteration_ms), Median(result.policy_lag_ms), result.min_torso_height,
                library.costs[agent.active_cost()].name.c_str(), measure.empty() ? "" : "; ", measure.c_str());
+  if (outcome.estimation) {
+    const EstimationReport& e = *outcome.estimation;
+    std::fprintf(out, "estimate against the truth: root velocity error %.3f m/s RMS (max %.3f), drift %.1f cm (%.1f cm per "
+                 "10 s, max %.1f cm), height error %.1f mm RMS, orientation error %.2g rad max; %ld spikes removed, %ld "
+                 "slips refused, %ld readings refused, %ld of %ld estimates not confident%s%s\n",
+                 e.velocity_rms, e.velocity_max, 100 * e.horizontal_final, 100 * e.drift_per_10s, 100 * e.horizontal_max,
+                 1000 * e.height_rms, e.orientation_max, e.status.outliers, e.status.slips, e.status.refused_readings,
+                 e.not_confident, e.samples, e.calibrated ? "" : "; NOT CALIBRATED", "");
+  }
   if (result.non_finite_iterations > 0) {
     std::fprintf(out, "DIVERGED: %ld planning iterations met a value that is not finite and made no policy (the "
                  "robot kept its last good policy, if it had one); the first: %s\n", result.non_finite_iterations,
@@ -468,7 +497,27 @@ int RunCommand(const std::vector<std::string>& given) {
         .Add("policy_lag_ms", Summary(result.policy_lag_ms))
         .Add("min_torso_height", result.min_torso_height)
         .Add("final_cost", library.costs[agent.active_cost()].name)
-        .AddRaw("pushes", push_list);
+        .AddRaw("pushes", push_list)
+        .Add("state", outcome.estimation ? "estimate" : "true");
+    if (outcome.estimation) {
+      const EstimationReport& e = *outcome.estimation;
+      JsonObject est;
+      est.Add("calibrated", e.calibrated)
+          .Add("velocity_rms_m_s", e.velocity_rms)
+          .Add("velocity_max_m_s", e.velocity_max)
+          .Add("angular_velocity_rms_rad_s", e.angular_velocity_rms)
+          .Add("height_rms_m", e.height_rms)
+          .Add("drift_m", e.horizontal_final)
+          .Add("drift_per_10s_m", e.drift_per_10s)
+          .Add("horizontal_max_m", e.horizontal_max)
+          .Add("orientation_max_rad", e.orientation_max)
+          .Add("spikes_removed", static_cast<int>(e.status.outliers))
+          .Add("slips", static_cast<int>(e.status.slips))
+          .Add("refused_readings", static_cast<int>(e.status.refused_readings))
+          .Add("not_confident", static_cast<int>(e.not_confident))
+          .Add("samples", static_cast<int>(e.samples));
+      o.Add("estimation", est);
+    }
     std::vector<std::string> switch_list;
     for (const CostSwitch& c : switches) {
       JsonObject sw;

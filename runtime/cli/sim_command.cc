@@ -1,6 +1,7 @@
-// `hmpc sim`: the robot. MuJoCo physics at 1 kHz on the wall clock; publishes the robot state every step and
-// applies the newest control it receives. Its model may differ from the planner's (--mass-scale,
-// --friction-scale, --contact-timeconst) and it can be pushed.
+// `hmpc sim`: the robot. MuJoCo physics at 1 kHz on the wall clock; publishes the robot state (or, with
+// --sensors, its sensor readings and apart its true state) every step and applies the newest control it
+// receives. Its model may differ from the planner's (--mass-scale, --friction-scale, --contact-timeconst) and it
+// can be pushed.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,11 +16,15 @@
 #include "hmpc/lcmt_heartbeat.hpp"
 #include "hmpc/lcmt_planner_status.hpp"
 #include "hmpc/lcmt_robot_state.hpp"
+#include "hmpc/lcmt_sensors.hpp"
 #include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
 #include "runtime/cli/scenario_catalog.h"
 #include "runtime/cli/usage_error.h"
+#include "runtime/cli/robot_catalog.h"
+#include "runtime/lcm/sensor_message.h"
 #include "runtime/lcm/state_message.h"
+#include "runtime/sim/robot_sensors.h"
 #include "runtime/sim/push.h"
 #include "runtime/sim/run_builder.h"
 #include "runtime/sim/run_constants.h"
@@ -144,6 +149,7 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
   bool default_pushes = false;
   double harness = 10;
   double lockstep = 0;  // seconds; 0: the wall clock
+  bool with_sensors = false;  // publish sensor readings and, apart, the truth, instead of the state
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (a == "--seconds") {
@@ -173,9 +179,11 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
       harness = cursor.Number(a, 0, 600);
     } else if (a == "--lockstep-plan-ms") {
       lockstep = cursor.Number(a, 1, 1000) / 1000;
+    } else if (a == "--sensors") {
+      with_sensors = true;
     } else {
       cursor.Unknown(a, {"--seconds", "--seed", "--url", "--model", "--scenario", "--mass-scale", "--friction-scale",
-                         "--contact-timeconst", "--push", "--pushes", "--harness", "--lockstep-plan-ms"});
+                         "--contact-timeconst", "--push", "--pushes", "--harness", "--lockstep-plan-ms", "--sensors"});
     }
   }
   std::string error;
@@ -209,7 +217,16 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
   SimulatedRobot& robot = *run->system->robot;
   const std::string& path = run->system->robot_path;
   const mjModel* m = robot.model();
-  mjData* d = const_cast<mjData*>(robot.data());
+  mjData* d = robot.mutable_data();
+  // The robot's sensors, as its description declares them (the seed's set by default), drawn by the seed.
+  const RobotDescription* description =
+      FindRobotDescription(model_file.empty() ? behaviors.library->robot_model : model_file);
+  const SensorSpec sensor_spec = description != nullptr ? description->sensors : SensorSpec();
+  RobotSensors sensors(m, sensor_spec, seed);
+  if (with_sensors && !sensors.ok()) {
+    std::fprintf(stderr, "hmpc sim: error: %s\n", sensors.why().c_str());
+    return 1;
+  }
 
   std::unique_ptr<LcmEndpoint> endpoint = LcmEndpoint::Open(shared, url, &error);
   if (!endpoint) {
@@ -223,23 +240,51 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
   endpoint->Subscribe(kStatusChannel, &ControlInbox::OnStatus, &inbox);
   endpoint->StartHandling();
 
-  std::printf("hmpc sim: %s, 1 kHz %s, %s, seed %u, mass x%g, friction x%g%s\n", path.c_str(),
+  std::printf("hmpc sim: %s, 1 kHz %s, %s, seed %u, mass x%g, friction x%g%s; publishes %s\n", path.c_str(),
               lockstep > 0 ? ("in lockstep (" + std::to_string(lockstep * 1000).substr(0, 4) + " ms planning time)").c_str()
                            : "on the wall clock",
               scenario->start == Scenario::Start::kStanding ? "standing" : "lying", seed, model_options.mass_scale,
-              model_options.friction_scale, seconds > 0 ? "" : ", until stopped");
+              model_options.friction_scale, seconds > 0 ? "" : ", until stopped",
+              with_sensors ? "its sensor readings (HMPC_SENSORS) and, for evaluation, its true state (HMPC_TRUTH)"
+                           : "its true state (HMPC_STATE)");
   std::fflush(stdout);
   lcmt_robot_state state_msg{};  // generated LCM types leave members unset
-  // The harness: like a real robot hung on its crane until the controller is ready, the physics waits (the state is
-  // published, time stands still) until a control computed from a policy arrives, for at most --harness seconds.
+  lcmt_sensors sensor_msg{};     // generated LCM types leave members unset
+  SensorReading reading;
+  // The harness: like a real robot hung on its crane until the controller is ready, the physics waits until a
+  // control computed from a policy arrives, for at most --harness seconds. The state is published and time
+  // stands still; with --sensors the robot's clock runs (an estimator calibrates on the readings of the held,
+  // still robot: no velocity, no acceleration) and the pushes are put off by the time it hung.
   {
     int64_t waiting_sequence = 0;
+    UniqueData held(mj_makeData(m));
     const auto give_up = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(harness));
+    auto next_reading = Clock::now();
     while (!stop.stop_requested() && !inbox.policy_seen() && Clock::now() < give_up) {
+      if (with_sensors) {
+        mj_copyData(held.get(), m, d);
+        std::fill(held->qvel, held->qvel + m->nv, 0.0);
+        mj_forward(m, held.get());
+        std::fill(held->qacc, held->qacc + m->nv, 0.0);
+        sensors.Read(m, held.get(), &reading);
+        FillSensorMessage(reading, true, ++waiting_sequence, NowMicros(), &sensor_msg);
+        lcm->publish(kSensorsChannel, &sensor_msg);
+        FillStateMessage(m, held.get(), waiting_sequence, NowMicros(), &state_msg);
+        lcm->publish(kTruthChannel, &state_msg);
+        d->time += m->opt.timestep;
+        next_reading += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(m->opt.timestep));
+        std::this_thread::sleep_until(next_reading);
+        continue;
+      }
       mj_forward(m, d);
       FillStateMessage(m, d, ++waiting_sequence, NowMicros(), &state_msg);
       lcm->publish(kStateChannel, &state_msg);
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (with_sensors && d->time > 0) {
+      std::vector<Push> later = run->pushes;
+      for (Push& p : later) p.time += d->time;
+      robot.SetPushes(later);
     }
     std::printf("hmpc sim: %s after %.2f s in the harness\n",
                 inbox.policy_seen() ? "released: the controller follows a policy" : "released without a policy",
@@ -279,9 +324,18 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
     }
     inbox.Current(ctrl.data(), std::chrono::milliseconds(50));
     robot.Step(ctrl.data());
-    FillStateMessage(m, d, ++sequence, NowMicros(), &state_msg);
-    inbox.Sent(sequence);
-    lcm->publish(kStateChannel, &state_msg);
+    if (with_sensors) {
+      sensors.Read(m, d, &reading);
+      FillSensorMessage(reading, false, ++sequence, NowMicros(), &sensor_msg);
+      inbox.Sent(sequence);
+      lcm->publish(kSensorsChannel, &sensor_msg);
+      FillStateMessage(m, d, sequence, NowMicros(), &state_msg);
+      lcm->publish(kTruthChannel, &state_msg);
+    } else {
+      FillStateMessage(m, d, ++sequence, NowMicros(), &state_msg);
+      inbox.Sent(sequence);
+      lcm->publish(kStateChannel, &state_msg);
+    }
     const double h = robot.TorsoHeight();
     lowest = std::min(lowest, h);
     up = up || h >= kFallHeight;

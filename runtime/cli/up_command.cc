@@ -1,5 +1,6 @@
-// `hmpc up`: the whole system as separate processes on this machine: sim, plan and control, each this program
-// with its subcommand. Prints a combined status line every second, stops every child cleanly at the end or on
+// `hmpc up`: the whole system as separate processes on this machine: sim, plan and control (and, with
+// --estimate, the state estimator between the robot's sensors and the rest), each this program with its
+// subcommand. Prints a combined status line every second, stops every child cleanly at the end or on
 // Ctrl-C, and exits non-zero if any child failed (3 when the robot fell).
 #include <signal.h>
 #include <sys/resource.h>
@@ -110,7 +111,9 @@ class Monitor {
                     status_.plan_time, status_.active_cost.c_str(), status_.cost, status_.iteration_ms,
                     status_.policy_lag_ms, status_.switch_count);
     }
-    return std::string(plan) + " | sim: " + heartbeats_["sim"] + " | control: " + heartbeats_["control"];
+    std::string line = std::string(plan) + " | sim: " + heartbeats_["sim"] + " | control: " + heartbeats_["control"];
+    if (heartbeats_.count("estimate") != 0) line += " | estimate: " + heartbeats_["estimate"];
+    return line;
   }
 
  private:
@@ -172,6 +175,7 @@ int UpCommand(const std::vector<std::string>& args) {
   std::vector<std::string> sim_extra, plan_extra;
   PlannerFlagValues planner_flags;
   bool lockstep = false, in_process = false;
+  bool estimate = false;  // the estimator between the robot's sensors and the planner and controller
   std::string log_path, behaviors_file, start_cost;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
@@ -198,13 +202,17 @@ int UpCommand(const std::vector<std::string>& args) {
       in_process = true;
     } else if (a == "--lockstep") {
       lockstep = true;
+    } else if (a == "--estimate") {
+      estimate = true;
+    } else if (a == "--true-state") {
+      estimate = false;
     } else if (planner_flags.Parse(a, cursor)) {
       continue;
     } else {
       std::vector<std::string> valid = PlannerFlags();
       valid.insert(valid.end(), {"--scenario", "--seconds", "--seed", "--url", "--pushes", "--mass-scale",
                                  "--friction-scale", "--contact-timeconst", "--lockstep", "--log", "--in-process",
-                                 "--behaviors", "--cost"});
+                                 "--behaviors", "--cost", "--estimate", "--true-state"});
       cursor.Unknown(a, valid);
     }
   }
@@ -233,6 +241,7 @@ int UpCommand(const std::vector<std::string>& args) {
     sim_extra.push_back("--lockstep-plan-ms");
     sim_extra.push_back(std::to_string(scenario->planning.lockstep_iteration.value_or(kDefaultLockstepIteration) * 1000));
   }
+  if (estimate) sim_extra.push_back("--sensors");
   if (url.rfind("memq", 0) == 0 && !in_process) {
     throw UsageError("up: memq:// reaches one process only: give --in-process, or a udpm URL");
   }
@@ -257,9 +266,11 @@ int UpCommand(const std::vector<std::string>& args) {
     std::thread handler([&] {
       while (handling.load()) shared.handleTimeout(10);
     });
-    int control_status = 0, plan_status = 0;
+    int control_status = 0, plan_status = 0, estimate_status = 0;
     std::atomic<bool> robot_done{false};  // the planner and the controller stop once the robot's run ends
     const StopToken after_robot(&robot_done);
+    std::thread estimator;
+    if (estimate) estimator = std::thread([&] { estimate_status = RunEstimate({}, &shared, after_robot); });
     std::thread control([&] { control_status = RunControl({}, &shared, after_robot); });
     std::thread plan([&] { plan_status = RunPlan(plan_args, &shared, after_robot); });
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -267,9 +278,13 @@ int UpCommand(const std::vector<std::string>& args) {
     robot_done.store(true);
     plan.join();
     control.join();
+    if (estimator.joinable()) estimator.join();
     handling.store(false);
     handler.join();
-    const int result = control_status != 0 || plan_status != 0 || (sim_status != 0 && sim_status != 3) ? 1 : sim_status;
+    const int result =
+        control_status != 0 || plan_status != 0 || estimate_status != 0 || (sim_status != 0 && sim_status != 3)
+            ? 1
+            : sim_status;
     std::printf("hmpc up: %s\n", result == 0 ? "all components finished cleanly; the robot did not fall"
                                              : result == 3 ? "the robot fell" : "a component failed");
     return result;
@@ -305,6 +320,7 @@ int UpCommand(const std::vector<std::string>& args) {
       {"sim", {"sim", "--scenario", scenario_name, "--seconds", std::to_string(seconds), "--seed", seed}, -1, 0, false},
   };
   for (const std::string& a : sim_extra) children[2].args.push_back(a);
+  if (estimate) children.insert(children.begin(), Child{"estimate", {"estimate"}, -1, 0, false});
   for (const std::string& a : plan_extra) children[1].args.push_back(a);
   const std::string self = SelfPath();
   const auto started = std::chrono::steady_clock::now();

@@ -1,4 +1,5 @@
-// The robot state message: filled from the simulated robot's data, read back into a State with checks.
+// The robot state message: filled from the simulated robot's data or an estimate, read back into a State with
+// checks.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -11,11 +12,12 @@
 
 namespace hmpc {
 
-/// Fills `msg` from `d` (after mj_step or mj_forward): time, qpos, qvel, act, and the raw sensors a real robot
-/// has: encoders of the joints the actuators drive, and an IMU on the root body (orientation, angular velocity
-/// and the linear acceleration an accelerometer reads, gravity included). Calls mj_rnePostConstraint on `d`.
-/// Reuses the message's storage: after the first call it does not allocate.
-void FillStateMessage(const mjModel* m, mjData* d, int64_t sequence, int64_t utime, lcmt_robot_state* msg);
+/// Fills `msg` from `d`: time, qpos, qvel, act. Reuses the message's storage: after the first call it does not
+/// allocate.
+void FillStateMessage(const mjModel* m, const mjData* d, int64_t sequence, int64_t utime, lcmt_robot_state* msg);
+
+/// The same from a State (an estimate): time, qpos, qvel, act.
+void FillStateMessage(const State& state, int64_t sequence, int64_t utime, lcmt_robot_state* msg);
 
 /// Reads `msg` into `state` (allocated for `m`; its mocap arrays are left alone). False, and why, when the
 /// sizes do not match the model or a value is not finite.

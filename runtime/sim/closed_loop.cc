@@ -24,7 +24,7 @@ class Ticker {
   }
 
   void Tick() {
-    robot_.ReadState(&state_);
+    ReadState();
     agent_.PublishState(state_);
     agent_.ComputeControl(state_, ctrl_.data());
     robot_.Step(ctrl_.data());
@@ -37,11 +37,19 @@ class Ticker {
   }
 
   void PublishOnly() {
-    robot_.ReadState(&state_);
+    ReadState();
     agent_.PublishState(state_);
   }
 
  private:
+  void ReadState() {
+    if (options_.estimated_state != nullptr) {
+      options_.estimated_state->Read(robot_, &state_);
+    } else {
+      robot_.ReadState(&state_);
+    }
+  }
+
   MpcAgent& agent_;
   SimulatedRobot& robot_;
   const ClosedLoopOptions& options_;
@@ -80,6 +88,7 @@ ClosedLoopResult RunClosedLoop(MpcAgent& agent, SimulatedRobot& robot, const Clo
   CommandSchedule commands(options.commands, robot.time());
   commands.SubmitDue(robot.time(), agent);
 
+  if (options.estimated_state != nullptr) options.estimated_state->Calibrate(robot);
   // Warm-up: plan from the initial state while the robot waits, so the first policy is a good one and every
   // buffer of the hot path has been touched.
   ticker.PublishOnly();

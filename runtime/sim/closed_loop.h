@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "runtime/agent/mpc_agent.h"
+#include "runtime/sim/estimated_state.h"
 #include "runtime/sim/run_constants.h"
 #include "runtime/sim/simulated_robot.h"
 
@@ -33,6 +34,10 @@ struct ClosedLoopOptions {
   /// When set, the loop ends early once it reads true (the operator closed `hmpc run --view`'s window); checked
   /// every physics step without a lock.
   const std::atomic<bool>* stop = nullptr;
+  /// When set (owned by the caller), the planner and the controller get the state estimated from the robot's
+  /// sensors instead of the simulator's truth; the loop first holds the robot in the harness while the
+  /// estimator calibrates. Its report() then says how far the estimate was from the truth.
+  EstimatedState* estimated_state = nullptr;
 };
 
 /// One line of progress.

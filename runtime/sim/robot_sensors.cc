@@ -26,11 +26,18 @@ RobotSensors::RobotSensors(const mjModel* m, const SensorSpec& spec, unsigned se
 
 void RobotSensors::Read(const mjModel* m, mjData* d, SensorReading* out) {
   out->time = d->time;
-  mj_rnePostConstraint(m, d);  // cacc, for the proper acceleration
+  // After mj_step, qpos and qvel are the new state but the poses and velocities mj_forward derived are the
+  // step's start: bring those to the new state. The acceleration (cacc, from qacc) stays the step's own, the
+  // acceleration that took the velocity to this one, as an accelerometer averages over its sample.
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  mj_comVel(m, d);
+  mj_rnePostConstraint(m, d);
   for (int i = 0; i < 4; i++) out->imu_quat[i] = d->xquat[4 * imu_body_ + i];
+  // The body frame (XBODY), where xquat is, not the inertial frame (mjOBJ_BODY), which turns with the mass.
   double velocity[6], acceleration[6];  // [angular; linear], in the body's frame
-  mj_objectVelocity(m, d, mjOBJ_BODY, imu_body_, velocity, 1);
-  mj_objectAcceleration(m, d, mjOBJ_BODY, imu_body_, acceleration, 1);
+  mj_objectVelocity(m, d, mjOBJ_XBODY, imu_body_, velocity, 1);
+  mj_objectAcceleration(m, d, mjOBJ_XBODY, imu_body_, acceleration, 1);
   for (int i = 0; i < 3; i++) {
     out->imu_gyro[i] = velocity[i] + Noise(spec_.gyro_noise);
     out->imu_accel[i] = acceleration[3 + i] + bias_[i] + Noise(spec_.accel_noise);

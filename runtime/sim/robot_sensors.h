@@ -35,8 +35,10 @@ class RobotSensors {
   /// The drawn constant bias of the accelerometer, per axis.
   const double* accel_bias() const { return bias_; }
 
-  /// Fills `out` (its vectors sized here once, then reused: no allocation after the first call). Runs
-  /// mj_rnePostConstraint on `d` for the accelerations, so call it after mj_step (or mj_forward).
+  /// Fills `out` (its vectors sized here once, then reused: no allocation after the first call). Call it after
+  /// mj_step (or mj_forward): it brings `d`'s poses and velocities to its qpos and qvel (mj_kinematics,
+  /// mj_comPos, mj_comVel) and runs mj_rnePostConstraint for the accelerations, the last step's. The next
+  /// mj_step computes all of these anew, so the simulation is unchanged.
   void Read(const mjModel* m, mjData* d, SensorReading* out);
 
  private:

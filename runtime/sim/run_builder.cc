@@ -58,6 +58,14 @@ std::unique_ptr<Run> BuildRun(const Scenario& scenario, const BehaviorLibrary& l
       robot->ResetLying(request.seed, scenario.start == Scenario::Start::kLyingOnBack);
     }
     robot->SetPushes(run->pushes);
+    if (request.estimation) {
+      run->estimated_state = std::make_unique<EstimatedState>(*robot, *request.estimation);
+      if (!run->estimated_state->ok()) {
+        *error = run->estimated_state->why();
+        return nullptr;
+      }
+      loop.estimated_state = run->estimated_state.get();
+    }
   }
   return run;
 }
@@ -76,6 +84,7 @@ RunOutcome RunScenario(Run& run, const std::function<void(const mjData*)>& obser
   outcome.measure = measure.Measure();
   outcome.measure.fell = outcome.result.fell;
   outcome.missed = MissedBounds(outcome.measure, run.scenario.pass);
+  if (run.estimated_state) outcome.estimation = run.estimated_state->report();
   return outcome;
 }
 

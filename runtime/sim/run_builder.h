@@ -39,6 +39,9 @@ struct RunRequest {
   bool with_robot = true;
   /// False: the simulated robot alone, without a planning model or an agent (`hmpc sim`).
   bool with_agent = true;
+  /// Set: the planner and the controller get the state estimated from the robot's sensors (calibrated in the
+  /// harness first); unset: the simulator's true state.
+  std::optional<EstimationSetup> estimation;
 };
 
 /// A run, ready to start: the models, the agent (null without one), the robot placed and pushed as the
@@ -51,10 +54,13 @@ struct Run {
   ClosedLoopOptions loop;      ///< seconds, mode, lockstep iteration, commands (the start cost's switch first)
   std::vector<Push> pushes;    ///< what the robot is pushed with (set on it)
   std::string start_cost;      ///< the cost the run starts in
+  /// The sensors and the estimator when the request asked for them (loop.estimated_state points at it).
+  std::unique_ptr<EstimatedState> estimated_state;
 };
 
 /// Builds the run; null, and why in `error`, when a model does not load, the start cost is not the library's
-/// (the valid ones listed), or smooth planning contacts are asked of a robot that declares none.
+/// (the valid ones listed), smooth planning contacts are asked of a robot that declares none, or the sensors
+/// the estimation asks for do not fit the robot.
 std::unique_ptr<Run> BuildRun(const Scenario& scenario, const BehaviorLibrary& library, const RunRequest& request,
                               std::string* error);
 
@@ -63,6 +69,7 @@ struct RunOutcome {
   ClosedLoopResult result;
   ScenarioMeasure measure;
   std::vector<std::string> missed;  ///< MissedBounds of the scenario's pass bounds; empty: passed
+  std::optional<EstimationReport> estimation;  ///< how far the estimate was from the truth, when estimated
 };
 
 /// Runs `run` to its end (it needs a robot). `observer` (may be empty) sees every physics step after the

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <random>
 
+#include "runtime/model/ground_height.h"
+
 namespace hmpc {
 
 SimulatedRobot::SimulatedRobot(UniqueModel model, const std::string& push_body)
@@ -57,19 +59,7 @@ void SimulatedRobot::LowerToGround() {
   // Lower a free-floating root until the lowest geom just touches z = 0.
   if (m->njnt > 0 && m->jnt_type[0] == mjJNT_FREE) {
     mj_kinematics(m, d);
-    double lowest = INFINITY;
-    for (int g = 0; g < m->ngeom; g++) {
-      if (m->geom_bodyid[g] == 0) continue;  // the floor
-      const double* p = d->geom_xpos + 3 * g;
-      const double* R = d->geom_xmat + 9 * g;
-      double bottom = p[2] - m->geom_rbound[g];
-      if (m->geom_type[g] == mjGEOM_CAPSULE) {
-        bottom = p[2] - std::fabs(R[8]) * m->geom_size[3 * g + 1] - m->geom_size[3 * g];
-      } else if (m->geom_type[g] == mjGEOM_SPHERE) {
-        bottom = p[2] - m->geom_size[3 * g];
-      }
-      lowest = std::min(lowest, bottom);
-    }
+    const double lowest = LowestGeomHeight(m, d);
     if (std::isfinite(lowest)) d->qpos[m->jnt_qposadr[0] + 2] -= lowest + 0.0005;  // in light contact
   }
   mj_forward(m, d);

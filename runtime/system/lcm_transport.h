@@ -17,6 +17,9 @@ constexpr const char* kPolicyChannel = "HMPC_POLICY";
 constexpr const char* kStatusChannel = "HMPC_STATUS";
 constexpr const char* kCommandChannel = "HMPC_COMMAND";
 constexpr const char* kHeartbeatChannel = "HMPC_HEARTBEAT";
+constexpr const char* kSensorsChannel = "HMPC_SENSORS";
+constexpr const char* kTruthChannel = "HMPC_TRUTH";
+constexpr const char* kEstimatorChannel = "HMPC_ESTIMATOR";
 
 /// The project's default: multicast that never leaves the machine (ttl=0). $LCM_DEFAULT_URL overrides it.
 constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";

@@ -2,6 +2,7 @@
 //   hmpc_lcm_inject garbage       random bytes on every hmpc channel (seeded)
 //   hmpc_lcm_inject bad-policy    a policy with a NaN gain and the newest sequence
 //   hmpc_lcm_inject bad-state     a robot state with a NaN velocity
+//   hmpc_lcm_inject bad-sensors   a humanoid's sensor reading with a NaN acceleration, then one of another robot
 //   hmpc_lcm_inject delayed-policy  a good policy that arrives late: planned at time 0, with the newest sequence
 //   hmpc_lcm_inject commands      operator commands: unknown cost, unknown term, weight out of range, a good one
 //   hmpc_lcm_inject write-log F   an lcm-logger log: 3 states, 1 heartbeat, 1 undecodable control, 1 self-test
@@ -15,6 +16,7 @@
 #include "hmpc/lcmt_operator_command.hpp"
 #include "hmpc/lcmt_policy.hpp"
 #include "hmpc/lcmt_robot_state.hpp"
+#include "hmpc/lcmt_sensors.hpp"
 #include "runtime/system/lcm_transport.h"
 
 int main(int argc, char** argv) {
@@ -39,11 +41,6 @@ int main(int argc, char** argv) {
       s.qpos = {0.5, 1.5 + i};
       s.nv = 1;
       s.qvel = {-1};
-      s.quat_size = 4;
-      s.imu_orientation = {1, 0, 0, 0};
-      s.vector_size = 3;
-      s.imu_angular_velocity = {0, 0, 0};
-      s.imu_linear_acceleration = {0, 0, 9.81};
       std::vector<uint8_t> bytes(s.getEncodedSize());
       s.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
       write(kStateChannel, bytes);
@@ -59,7 +56,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc != 2) {
-    std::fprintf(stderr, "usage: hmpc_lcm_inject garbage|bad-policy|bad-state|commands | write-log FILE\n");
+    std::fprintf(stderr, "usage: hmpc_lcm_inject garbage|bad-policy|bad-state|bad-sensors|commands | write-log FILE\n");
     return 2;
   }
   std::string error;
@@ -72,7 +69,7 @@ int main(int argc, char** argv) {
   if (what == "garbage") {
     std::mt19937 random(5);
     for (const char* channel : {kStateChannel, kControlChannel, kPolicyChannel, kStatusChannel, kCommandChannel,
-                                kHeartbeatChannel}) {
+                                kHeartbeatChannel, kSensorsChannel}) {
       for (int i = 0; i < 5; i++) {
         std::vector<uint8_t> bytes(1 + random() % 300);
         for (uint8_t& b : bytes) b = static_cast<uint8_t>(random());
@@ -120,12 +117,27 @@ int main(int argc, char** argv) {
     s.qpos.assign(28, 0.0);
     s.qvel.assign(27, 0.0);
     s.qvel[4] = INFINITY;
+    lcm->publish(kStateChannel, &s);
+  } else if (what == "bad-sensors") {
+    // Newer than any reading of a run of under 1000 s; the humanoid's sizes (21 joints, 2 feet).
+    lcmt_sensors s{};
+    s.sequence = 1;
+    s.time = 1000;
     s.quat_size = 4;
     s.imu_orientation = {1, 0, 0, 0};
     s.vector_size = 3;
-    s.imu_angular_velocity.assign(3, 0.0);
-    s.imu_linear_acceleration.assign(3, 0.0);
-    lcm->publish(kStateChannel, &s);
+    s.imu_angular_velocity = {0, 0, 0};
+    s.imu_linear_acceleration = {0, NAN, 9.81};
+    s.njoint_position = s.njoint_velocity = 21;
+    s.joint_position.assign(21, 0.0);
+    s.joint_velocity.assign(21, 0.0);
+    s.nfoot = 2;
+    s.foot_force = {300, 300};
+    lcm->publish(kSensorsChannel, &s);
+    s.imu_linear_acceleration = {0, 0, 9.81};
+    s.nfoot = 1;
+    s.foot_force = {300};
+    lcm->publish(kSensorsChannel, &s);
   } else if (what == "commands") {
     auto send = [&](int64_t id, int8_t kind, const std::string& cost, const std::string& term, std::vector<double> v) {
       lcmt_operator_command c;

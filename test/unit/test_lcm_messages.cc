@@ -17,8 +17,10 @@
 #include "runtime/lcm/planner_settings_message.h"
 #include "hmpc/lcmt_policy.hpp"
 #include "hmpc/lcmt_robot_state.hpp"
+#include "hmpc/lcmt_sensors.hpp"
 #include "runtime/control/policy_controller.h"
 #include "runtime/lcm/policy_message.h"
+#include "runtime/lcm/sensor_message.h"
 #include "runtime/lcm/state_message.h"
 #include "runtime/model/model_search_path.h"
 #include "runtime/model/robot_models.h"
@@ -181,7 +183,7 @@ TEST_CASE("every LCM type survives encode and decode", "[lcm]") {
   FillStateMessage(m.get(), d.get(), 8, 99, &r);
   const lcmt_robot_state r2 = RoundTrip(r);
   CHECK(r2.qpos == r.qpos);
-  CHECK(r2.imu_linear_acceleration == r.imu_linear_acceleration);
+  CHECK(r2.qvel == r.qvel);
 
   const lcmt_policy p = PolicyMessage(m.get(), 4, 7);
   const lcmt_policy p2 = RoundTrip(p);
@@ -189,7 +191,7 @@ TEST_CASE("every LCM type survives encode and decode", "[lcm]") {
   CHECK(p2.spec_hash == "0123456789abcdef");
 }
 
-TEST_CASE("robot state message: raw sensors, exact round trip, refusals", "[lcm]") {
+TEST_CASE("robot state message: exact round trip, refusals", "[lcm]") {
   UniqueModel m = Humanoid();
   UniqueData d(mj_makeData(m.get()));
   d->qpos[2] = 1.3;
@@ -198,16 +200,8 @@ TEST_CASE("robot state message: raw sensors, exact round trip, refusals", "[lcm]
   mj_forward(m.get(), d.get());
   lcmt_robot_state msg;
   FillStateMessage(m.get(), d.get(), 8, 99, &msg);
-  CHECK(msg.njoint == 21);
-  CHECK(msg.quat_size == 4);
-  CHECK(msg.vector_size == 3);
-  // In free fall (3 m up, nothing touching, nothing moving) an accelerometer reads nothing.
-  UniqueData still(mj_makeData(m.get()));
-  still->qpos[2] = 3;
-  mj_forward(m.get(), still.get());
-  lcmt_robot_state falling;
-  FillStateMessage(m.get(), still.get(), 9, 100, &falling);
-  for (double a : falling.imu_linear_acceleration) CHECK(std::fabs(a) < 1e-6);
+  CHECK(msg.nq == m->nq);
+  CHECK(msg.nv == m->nv);
   State state;
   state.Allocate(m.get());
   std::string why;
@@ -224,6 +218,33 @@ TEST_CASE("robot state message: raw sensors, exact round trip, refusals", "[lcm]
   bad.qpos.resize(7);
   CHECK_FALSE(StateFromMessage(bad, m.get(), &state, &why));
   CHECK(why.find("nq=7") != std::string::npos);
+}
+
+TEST_CASE("sensor message: exact round trip, another robot's sizes refused", "[lcm]") {
+  UniqueModel m = Humanoid();
+  UniqueData d(mj_makeData(m.get()));
+  d->qvel[7] = 0.3;
+  mj_forward(m.get(), d.get());
+  RobotSensors sensors(m.get(), SensorSpec(), 4);
+  REQUIRE(sensors.ok());
+  SensorReading r;
+  sensors.Read(m.get(), d.get(), &r);
+  lcmt_sensors msg;
+  FillSensorMessage(r, true, 12, 34, &msg);
+  const lcmt_sensors back = RoundTrip(msg);
+  CHECK(back.held);
+  CHECK(back.sequence == 12);
+  SensorReading r2;
+  std::string why;
+  REQUIRE(SensorReadingFromMessage(back, m->nq - 7, m->nv - 6, 2, &r2, &why));
+  CHECK(r2.time == r.time);
+  CHECK(std::vector<double>(r2.imu_quat, r2.imu_quat + 4) == std::vector<double>(r.imu_quat, r.imu_quat + 4));
+  CHECK(std::vector<double>(r2.imu_accel, r2.imu_accel + 3) == std::vector<double>(r.imu_accel, r.imu_accel + 3));
+  CHECK(r2.joint_qvel == r.joint_qvel);
+  CHECK(r2.foot_force == r.foot_force);
+  CHECK_FALSE(SensorReadingFromMessage(back, m->nq - 7, m->nv - 6, 3, &r2, &why));
+  CHECK(why == "sensor message for another robot: 21 joint positions, 21 velocities, 2 feet (this robot: 21, 21, 3; "
+               "an IMU of 4 and 3 values)");
 }
 
 TEST_CASE("policy message: exact round trip and refusals", "[lcm]") {

@@ -177,6 +177,41 @@ TEST_CASE("sensors: the humanoid's description declares the seed's set, and it r
   CHECK(static_cast<int>(r.joint_qvel.size()) == m->nv - 6);
 }
 
+TEST_CASE("sensors: on the humanoid, whose pelvis's inertial frame is turned, the IMU reads the body's frame at "
+          "the state after a step", "[sensors]") {
+  const std::string path = test::RobotModelPath(test::CompiledLibrary("stand"));
+  char error[1000] = "";
+  UniqueModel m(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
+  REQUIRE(m);
+  UniqueData d(mj_makeData(m.get()));
+  SensorSpec spec;
+  spec.accel_noise = spec.accel_bias = 0;
+  RobotSensors sensors(m.get(), spec, 1);
+  REQUIRE(sensors.ok());
+  // Turning and moving: every joint and the root.
+  for (int i = 0; i < m->nv; i++) d->qvel[i] = 0.3 * std::sin(1.0 + i);
+  mj_forward(m.get(), d.get());
+  mj_step(m.get(), d.get());
+  SensorReading r;
+  sensors.Read(m.get(), d.get(), &r);
+  // The truth from the state after the step, computed on a copy.
+  UniqueData fresh(mj_makeData(m.get()));
+  mj_copyData(fresh.get(), m.get(), d.get());
+  mj_forward(m.get(), fresh.get());
+  const int pelvis = mj_name2id(m.get(), mjOBJ_BODY, "pelvis");
+  std::vector<double> jacr(3 * m->nv);
+  mj_jacBody(m.get(), fresh.get(), nullptr, jacr.data(), pelvis);
+  double omega_world[3] = {0, 0, 0}, omega_body[3];
+  for (int k = 0; k < 3; k++) {
+    for (int j = 0; j < m->nv; j++) omega_world[k] += jacr[k * m->nv + j] * fresh->qvel[j];
+  }
+  mju_mulMatTVec(omega_body, fresh->xmat + 9 * pelvis, omega_world, 3, 3);
+  for (int k = 0; k < 3; k++) {
+    CHECK(r.imu_gyro[k] == Approx(omega_body[k]).margin(1e-9));
+  }
+  for (int k = 0; k < 4; k++) CHECK(r.imu_quat[k] == Approx(fresh->xquat[4 * pelvis + k]).margin(1e-12));
+}
+
 TEST_CASE("sensors: the description's section is checked as strictly as the rest", "[sensors]") {
   auto check = [](const std::string& sensors, RobotDescription* r) {
     compiler::Diagnostics diagnostics;

@@ -9,11 +9,13 @@
 #include <catch2/catch.hpp>
 
 #include "hmpc/lcmt_control.hpp"
+#include "hmpc/lcmt_estimator_status.hpp"
 #include "hmpc/lcmt_heartbeat.hpp"
 #include "hmpc/lcmt_operator_command.hpp"
 #include "hmpc/lcmt_planner_status.hpp"
 #include "hmpc/lcmt_policy.hpp"
 #include "hmpc/lcmt_robot_state.hpp"
+#include "hmpc/lcmt_sensors.hpp"
 #include "runtime/spy/channel_stats.h"
 #include "runtime/spy/generic_decoder.h"
 #include "runtime/spy/lcm_schema.h"
@@ -81,13 +83,15 @@ TEST_CASE("spy: rate, jitter and bandwidth are over the recent window, totals ov
 
 TEST_CASE("spy: fingerprints from the .lcm files equal lcm-gen's getHash for every type", "[spy]") {
   const LcmSchema schema = OurTypes();
-  CHECK(schema.structs().size() == 6);
+  CHECK(schema.structs().size() == 8);
   CHECK(schema.Fingerprint("hmpc.lcmt_robot_state") == lcmt_robot_state::getHash());
   CHECK(schema.Fingerprint("hmpc.lcmt_control") == lcmt_control::getHash());
   CHECK(schema.Fingerprint("hmpc.lcmt_policy") == lcmt_policy::getHash());
   CHECK(schema.Fingerprint("hmpc.lcmt_planner_status") == lcmt_planner_status::getHash());
   CHECK(schema.Fingerprint("hmpc.lcmt_operator_command") == lcmt_operator_command::getHash());
   CHECK(schema.Fingerprint("hmpc.lcmt_heartbeat") == lcmt_heartbeat::getHash());
+  CHECK(schema.Fingerprint("hmpc.lcmt_sensors") == lcmt_sensors::getHash());
+  CHECK(schema.Fingerprint("hmpc.lcmt_estimator_status") == lcmt_estimator_status::getHash());
 
   // Nested types: a struct's fingerprint depends on its members' types (lcm-gen's _computeHash).
   LcmSchema nested;
@@ -139,20 +143,13 @@ TEST_CASE("spy: the generic decoder reads every field as the generated code wrot
   r.qpos = {0.1, -0.2, 3};
   r.nv = 2;
   r.qvel = {NAN, 1};
-  r.na = 0;
-  r.njoint = 1;
-  r.joint_position = {0.5};
-  r.joint_velocity = {-0.5};
-  r.quat_size = 4;
-  r.imu_orientation = {1, 0, 0, 0};
-  r.vector_size = 3;
-  r.imu_angular_velocity = {1, 2, 3};
-  r.imu_linear_acceleration = {0, 0, 9.81};
+  r.na = 1;
+  r.act = {9.81};
   const std::vector<uint8_t> state = Encode(r);
   REQUIRE(DecodeMessage(schema, state.data(), state.size(), &m, &why));
   CHECK(Field(m, "qpos").values == std::vector<std::string>{"0.1", "-0.2", "3"});
   CHECK(Field(m, "qvel").values[0] == "nan");
-  CHECK(Field(m, "imu_linear_acceleration").values[2] == "9.81");
+  CHECK(Field(m, "act").values[0] == "9.81");
   CHECK(FormatMessageJson(m).find("\"qvel\":[null,1]") != std::string::npos);
 }
 

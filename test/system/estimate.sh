@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The state estimator in the LCM system, inside a network namespace holding only lo (scripts/netns-run.sh):
+# hmpc up --estimate --lockstep. The robot publishes its sensor readings and, apart, its true state; the
+# estimator calibrates while the robot hangs in the harness, then the planner and the controller run on its
+# states and keep the humanoid standing. Bad sensor messages are refused and counted, never passed on.
+# Usage: estimate.sh HMPC INJECT
+set -uo pipefail
+hmpc=$1
+inject=$2
+work=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
+failures=0
+check() {  # check FILE PATTERN WHAT
+  if grep -qE -- "$2" "$1"; then echo "ok: $3"; else echo "FAIL: $3 (no /$2/ in $(basename "$1")):"; tail -15 "$1"; failures=$((failures + 1)); fi
+}
+
+"$hmpc" up --estimate --lockstep --seconds 4 --log "$work/run.lcmlog" > "$work/up.log" 2>&1 &
+up=$!
+# Once the robot is released (the estimator calibrated, the controller follows a policy): bad sensor input.
+for _ in $(seq 600); do grep -q "hmpc sim: released" "$work/up.log" && break; sleep 0.1; done
+"$inject" bad-sensors
+"$inject" garbage
+wait "$up"
+status=$?
+echo "hmpc up exited $status"
+[ "$status" -eq 0 ] && echo "ok: the system ran to its end and the robot did not fall" || { echo "FAIL: hmpc up exited $status"; failures=$((failures + 1)); }
+check "$work/up.log" "hmpc sim: .*publishes its sensor readings \(HMPC_SENSORS\)" "the robot publishes its sensors, not its state"
+check "$work/up.log" "hmpc estimate: t=[0-9.]+ s  calibrated: accelerometer bias \(.*\) m/s\^2 over 0.50 s still in the harness" "the estimator calibrates in the harness"
+check "$work/up.log" "hmpc sim: released: the controller follows a policy" "the controller follows a policy planned on the estimate"
+check "$work/up.log" "hmpc estimate: t=[0-9.]+ s  refused a reading: not finite" "a reading that is not finite is refused, with the reason"
+check "$work/up.log" "hmpc estimate: t=[0-9.]+ s  refused: sensor message for another robot" "another robot's reading is refused"
+check "$work/up.log" "hmpc estimate: t=[0-9.]+ s  refused a malformed sensor message" "undecodable bytes are refused"
+check "$work/up.log" "hmpc estimate: [0-9]+ readings, [0-9]+ states published \([0-9]+ not confident\); 1 readings refused, [1-9][0-9]* malformed" "the estimator counts what it refused"
+check "$work/up.log" "hmpc sim: did not fall" "the robot stands on the estimate"
+check "$work/up.log" "\| estimate: confident" "hmpc up's status line shows the estimator"
+# Every channel of the estimated system, with its type, is in the log.
+"$hmpc" spy --log "$work/run.lcmlog" --json > "$work/spy.json" 2>&1
+for pair in HMPC_SENSORS:lcmt_sensors HMPC_TRUTH:lcmt_robot_state HMPC_STATE:lcmt_robot_state HMPC_ESTIMATOR:lcmt_estimator_status; do
+  check "$work/spy.json" "\"channel\":\"${pair%%:*}\",\"type\":\"hmpc.${pair##*:}\",\"count\":[1-9]" "${pair%%:*} carries ${pair##*:}"
+done
+grep -E "hmpc estimate|released|did not fall|FELL" "$work/up.log"
+echo "$failures failures"
+exit $((failures > 0))
