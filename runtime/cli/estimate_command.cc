@@ -2,6 +2,7 @@
 // readings (HMPC_SENSORS) into the state the planner and the controller use (HMPC_STATE), once the
 // accelerometer's bias is calibrated, and says how the estimate stands (HMPC_ESTIMATOR).
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -47,6 +48,12 @@ class EstimateProcess {
   const std::string& why() const { return estimator_.why(); }
 
   void OnSensors(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    const int64_t now = NowMicros();
+    const int64_t silent_us = now - last_arrival_us_.exchange(now);
+    if (silent_reported_.exchange(false)) {
+      std::printf("hmpc estimate: sensor readings again after %.0f ms of silence\n", silent_us / 1000.0);
+      std::fflush(stdout);
+    }
     if (!Decode(rbuf, &msg_)) {
       malformed_++;
       Report("refused a malformed sensor message (it does not decode)");
@@ -86,6 +93,16 @@ class EstimateProcess {
     published_++;
     not_confident_ += !status.confident;
     MaybeStatus();
+  }
+
+  // From the process's main loop: sensors silent for `bound_us` after the first reading are said once (the
+  // estimator then publishes no state: the controller gets none, and the robot's own timeout takes over).
+  void CheckSilence(int64_t bound_us) {
+    const int64_t last = last_arrival_us_.load();
+    if (last == 0 || NowMicros() - last < bound_us || silent_reported_.exchange(true)) return;
+    std::printf("hmpc estimate: no sensor reading for %.0f ms: the robot's sensors are silent, no state is published\n",
+                bound_us / 1000.0);
+    std::fflush(stdout);
   }
 
   void Summary() const {
@@ -171,6 +188,8 @@ class EstimateProcess {
   double last_fault_time_ = -1, next_status_ = -1e300, next_heartbeat_ = -1e300, report_window_ = -1e300;
   int reports_in_window_ = 0;
   bool announced_calibration_ = false;
+  std::atomic<int64_t> last_arrival_us_{0};  // wall clock, written by the LCM thread, read by the main loop
+  std::atomic<bool> silent_reported_{false};
   long malformed_ = 0, published_ = 0, not_confident_ = 0;
 };
 
@@ -215,7 +234,10 @@ int RunEstimate(const std::vector<std::string>& args, lcm::LCM* shared, const St
                 "%.2f s still, then publishes the state\n", path.c_str(), sensors.imu_body.c_str(),
                 sensors.feet.size(), options.calibration_seconds);
     std::fflush(stdout);
-    while (!stop.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (!stop.stop_requested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      process.CheckSilence(100000);
+    }
     endpoint.reset();  // no handler runs after this
     process.Summary();
   }

@@ -322,7 +322,9 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
         break;
       }
     }
-    inbox.Current(ctrl.data(), std::chrono::milliseconds(50));
+    // On the wall clock a control older than 50 ms is no control (zeros); in lockstep the answer to this very
+    // state has come (the wait above), however long the planner took.
+    inbox.Current(ctrl.data(), lockstep > 0 ? std::chrono::duration<double>(3600) : std::chrono::duration<double>(0.05));
     robot.Step(ctrl.data());
     if (with_sensors) {
       sensors.Read(m, d, &reading);

@@ -17,6 +17,7 @@
 #include "runtime/cli/commands.h"
 #include "runtime/cli/usage_error.h"
 #include "runtime/spy/channel_stats.h"
+#include "runtime/spy/estimate_comparison.h"
 #include "runtime/spy/generic_decoder.h"
 #include "runtime/spy/lcm_schema.h"
 #include "runtime/system/lcm_process.h"
@@ -29,7 +30,7 @@ namespace {
 class Spy {
  public:
   Spy(const LcmSchema& schema, std::string echo, bool json, double window)
-      : schema_(schema), echo_(std::move(echo)), json_(json), window_(window) {}
+      : schema_(schema), echo_(std::move(echo)), json_(json), window_(window), comparison_(window) {}
 
   void OnMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     Handle(channel, static_cast<const uint8_t*>(rbuf->data), rbuf->data_size, rbuf->recv_utime);
@@ -46,6 +47,13 @@ class Spy {
     if (it == stats_.end()) it = stats_.emplace(channel, ChannelStats(window_)).first;
     it->second.Add(utime, size, decoded, decoded ? message.type->full_name() : "", why);
     total_++;
+    if (decoded && (channel == kStateChannel || channel == kTruthChannel) &&
+        message.type->full_name() == "hmpc.lcmt_robot_state") {
+      lcmt_robot_state state;
+      if (state.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) {
+        comparison_.Add(state, channel == kTruthChannel, utime);
+      }
+    }
     if (!echo_.empty() && channel == echo_) {
       echoed_++;
       if (json_) {
@@ -101,6 +109,16 @@ class Spy {
       for (const auto& [channel, s] : stats_) rows.push_back(Row(channel, s, now_us).str());
       JsonObject o;
       o.AddRaw("channels", rows).Add("messages", static_cast<double>(total_));
+      const EstimateComparison::Figures f = comparison_.Over(now_us);
+      if (f.pairs > 0) {
+        JsonObject c;
+        c.Add("pairs", static_cast<double>(f.pairs))
+            .Add("velocity_rms_m_s", f.velocity_rms)
+            .Add("position_max_m", f.position_max)
+            .Add("height_rms_m", f.height_rms)
+            .Add("orientation_max_rad", f.orientation_max);
+        o.Add("estimate_vs_truth", c);
+      }
       return o.str() + "\n";
     }
     char line[300];
@@ -116,7 +134,7 @@ class Spy {
                     (now_us - s.last_us()) / 1e6);
       out += line;
     }
-    return out;
+    return out + comparison_.Line(now_us);
   }
 
  private:
@@ -143,6 +161,7 @@ class Spy {
   std::mutex mutex_;
   std::map<std::string, ChannelStats> stats_;
   long total_ = 0, echoed_ = 0;
+  EstimateComparison comparison_;  // when both the estimate and the truth are on the bus
 };
 
 }  // namespace

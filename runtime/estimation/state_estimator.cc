@@ -109,6 +109,8 @@ void StateEstimator::SetStartMark(double x, double y) {
 }
 
 void StateEstimator::Fault(const char* what, double time) {
+  if (fault_update_ == update_calls_) return;  // a reading's first fault is its news
+  fault_update_ = update_calls_;
   status_.fault = what;
   status_.fault_time = time;
 }
@@ -134,6 +136,7 @@ bool StateEstimator::Valid(const SensorReading& r) const {
 
 bool StateEstimator::Update(const SensorReading& r) {
   if (!ok_) return false;
+  update_calls_++;
   if (!Valid(r)) {
     status_.refused_readings++;
     Fault("refused a reading: not finite, out of range, or sized for another robot", started_ ? last_time_ : 0);

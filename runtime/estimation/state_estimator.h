@@ -28,7 +28,7 @@ struct EstimatorOptions {
   double contact_vertical_velocity_noise = 0.1;  ///< m/s: its spread along the ground's normal (contacts sink)
   double contact_settle = 0.01;       ///< s: a body's contacts count once it has touched the ground this long
   double height_noise = 0.003;        ///< m: a touching contact's distance to the ground as a height measurement
-  double slip_velocity = 0.25;        ///< m/s: a contact this far from the others' (or the prediction's) slips
+  double slip_velocity = 0.1;        ///< m/s: a contact this far from the others' (or the prediction's) slips
   double max_disagreement = 0.05;     ///< s: after this long the one body's contacts win over the prediction
   double outlier_acceleration = 1.5;  ///< m/s^2 beyond 6 sigma of the noise: a reading this far from its median is a spike
   double max_reading_gap = 0.005;     ///< s: readings further apart than this mean a stale IMU
@@ -47,7 +47,8 @@ struct EstimateStatus {
   double accel_bias[3] = {0, 0, 0};    ///< the calibrated bias, IMU frame
   int contacts = 0;             ///< contacts whose no-slip prior the last update used
   long readings = 0, refused_readings = 0, outliers = 0, slips = 0, stale_gaps = 0, calibration_restarts = 0;
-  /// The last fault (a static string), empty while none; `fault_time` when it happened.
+  /// The last fault (a static string; of several in one reading, the first), empty while none; `fault_time`
+  /// when it happened. Every fault is counted in its own figure above.
   const char* fault = "";
   double fault_time = -1;
 };
@@ -110,6 +111,7 @@ class StateEstimator {
   std::array<AxisFilter, 3> axis_;
   EstimateStatus status_;
   double last_time_ = 0, disagreeing_since_ = -1;
+  long update_calls_ = 0, fault_update_ = -1;  // which call to Update raised the last fault
   bool started_ = false;
   double start_x_ = 0, start_y_ = 0;
   // Calibration: running sums of the bias and of the readings, over a still period.

@@ -1,7 +1,10 @@
 #include "runtime/sim/estimated_state.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+
+#include "runtime/util/statistics.h"
 
 namespace hmpc {
 
@@ -10,6 +13,7 @@ EstimatedState::EstimatedState(const SimulatedRobot& robot, const EstimationSetu
       estimator_(robot.model(), setup.sensors, setup.estimator),
       held_(mj_makeData(robot.model())),
       calibration_seconds_(setup.estimator.calibration_seconds) {
+  update_us_.reserve(kTimedUpdates);
   // The robot starts on its start mark: the estimator is told where that is, as a real robot's would be.
   start_x_ = robot.data()->qpos[0];
   start_y_ = robot.data()->qpos[1];
@@ -35,6 +39,14 @@ void EstimatedState::Calibrate(const SimulatedRobot& robot) {
   report_.calibration_seconds = steps * dt;
 }
 
+EstimationReport EstimatedState::report() const {
+  EstimationReport r = report_;
+  r.update_median_us = Median(update_us_);
+  r.update_p99_us = Quantile(update_us_, 0.99);
+  r.update_max_us = update_us_.empty() ? 0 : *std::max_element(update_us_.begin(), update_us_.end());
+  return r;
+}
+
 void EstimatedState::Read(SimulatedRobot& robot, State* state) {
   robot.ReadState(state);
   const mjModel* m = robot.model();
@@ -45,7 +57,10 @@ void EstimatedState::Read(SimulatedRobot& robot, State* state) {
   }
   read_once_ = true;
   sensors_.Read(m, robot.mutable_data(), &reading_);
+  const auto start = std::chrono::steady_clock::now();
   estimator_.Update(reading_);
+  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  if (update_us_.size() < update_us_.capacity()) update_us_.push_back(us);
   estimator_.Estimate(state);
 
   report_.status = estimator_.status();

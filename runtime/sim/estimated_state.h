@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "runtime/estimation/state_estimator.h"
 #include "runtime/model/state.h"
@@ -32,6 +33,8 @@ struct EstimationReport {
   double drift_per_10s = 0;         ///< horizontal_final per 10 s of the run
   double orientation_max = 0;       ///< root orientation error, rad
   long not_confident = 0;           ///< readings after the calibration whose estimate was not confident
+  /// One StateEstimator::Update on the wall clock, over the run's first kTimedUpdates readings, us.
+  double update_median_us = 0, update_p99_us = 0, update_max_us = 0;
   EstimateStatus status;            ///< the estimator's own counts at the end
 };
 
@@ -53,7 +56,7 @@ class EstimatedState {
   /// mocap from the robot: they are not the robot's to sense). No allocation after the first call.
   void Read(SimulatedRobot& robot, State* state);
 
-  const EstimationReport& report() const { return report_; }
+  EstimationReport report() const;
   const EstimateStatus& status() const { return estimator_.status(); }
   /// The bias the sensors drew (the truth the calibration is measured against).
   const double* true_accel_bias() const { return sensors_.accel_bias(); }
@@ -68,6 +71,8 @@ class EstimatedState {
   double start_x_ = 0, start_y_ = 0, start_time_ = 0;
   double velocity_sq_ = 0, angular_sq_ = 0, height_sq_ = 0;
   EstimationReport report_;
+  static constexpr size_t kTimedUpdates = 600000;  // ten minutes of readings
+  std::vector<double> update_us_;
 };
 
 }  // namespace hmpc

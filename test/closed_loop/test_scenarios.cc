@@ -7,6 +7,8 @@
 // run of ctest, which knows no timings yet, starts them first.
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -27,13 +29,14 @@ struct ScenarioOutcome {
   std::vector<CostSwitch> switches;
   std::vector<CommandResult> commands;
   std::string last_switch_to;  // the cost the last switch entered
+  std::optional<EstimationReport> estimation;  // on the estimate: how far it was from the truth
 };
 
 const Scenario& Builtin(const std::string& name) { return test::BuiltinScenario(name); }
 
 ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds,
                          std::optional<PlanningContacts> contacts = std::nullopt,
-                         std::optional<double> lockstep_iteration = std::nullopt) {
+                         std::optional<double> lockstep_iteration = std::nullopt, bool estimate = false) {
   const Scenario& scenario = Builtin(name);
   const BehaviorLibrary& library = test::CompiledLibrary(scenario.behavior);
   RunRequest request;
@@ -46,6 +49,13 @@ ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds,
   std::string error;
   if (contacts) request.planner.planning_contacts = contacts;
   REQUIRE(FindLibraryRobot(library, "", &request.robot_description, &error));
+  if (estimate) {
+    // The robot's own sensors (its description's), drawn by the seed, and the estimator's defaults.
+    EstimationSetup setup;
+    setup.sensors = request.robot_description ? request.robot_description->sensors : SensorSpec();
+    setup.seed = seed;
+    request.estimation = setup;
+  }
   std::unique_ptr<Run> run = BuildRun(scenario, library, request, &error);
   INFO(error);
   REQUIRE(run);
@@ -57,6 +67,7 @@ ScenarioOutcome RunNamed(const std::string& name, unsigned seed, double seconds,
   outcome.switches = run->system->agent->TakeSwitches();
   if (!outcome.switches.empty()) outcome.last_switch_to = library.costs[outcome.switches.back().to].name;
   outcome.commands = run->system->agent->TakeCommandResults();
+  outcome.estimation = o.estimation;
   return outcome;
 }
 
@@ -111,6 +122,21 @@ void CheckStands(const ScenarioOutcome& o) {
   CHECK(o.missed.empty());
 }
 
+// On the estimate: the state the planner and the controller get is the estimator's, from the robot's sensors
+// (its description's, drawn by the seed), after the harness's calibration. The bounds are the true state's; the
+// estimate's own error is bounded by issue 40's walking target, 0.05 m/s RMS and 2 cm of drift per 10 s.
+void CheckEstimate(const ScenarioOutcome& o) {
+  REQUIRE(o.estimation);
+  const EstimationReport& e = *o.estimation;
+  INFO("estimate: root velocity error " << e.velocity_rms << " m/s RMS, drift " << e.drift_per_10s
+                                        << " m per 10 s, height " << e.height_rms << " m RMS");
+  CHECK(e.calibrated);
+  CHECK(e.velocity_rms < 0.05);
+  CHECK(e.drift_per_10s < 0.02);
+  CHECK(e.height_rms < 0.005);
+  CHECK(e.status.refused_readings == 0);
+}
+
 }  // namespace
 
 TEST_CASE("get-up: the humanoid stands up from the back through a roll-over, prone, a push-up, a bear stance and a fold",
@@ -154,6 +180,20 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
     REQUIRE(o.switches.size() >= 20);
     CHECK(o.last_switch_to == "stand");
     CHECK(o.switches.back().from == test::CompiledLibrary("humanoid").CostIndex("halt"));
+  }
+}
+
+TEST_CASE("on the estimate: the walk reaches its goal as on the true state", "[closed_loop][scenario][walk][estimate]") {
+  // Issue 40's walking target for the estimate itself: 0.05 m/s RMS, 2 cm of drift per 10 s (CheckEstimate).
+  // Measured: 0.016 and 0.011 m/s, 1.6 and 1.4 cm per 10 s; the goal at 6.5 and 6.9 s. 8 s: the goal's bound
+  // is 7.5 s.
+  for (unsigned seed : {1u, 2u}) {
+    const ScenarioOutcome o = RunNamed("walk", seed, 8, std::nullopt, std::nullopt, true);
+    INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
+    CHECK_FALSE(o.result.fell);
+    CHECK(o.measure.reached_goal == true);
+    CHECK(o.missed.empty());
+    CheckEstimate(o);
   }
 }
 
@@ -219,6 +259,40 @@ TEST_CASE("shuffle-turn: the shuffle with face look-at turns gradually toward a 
   }
   INFO(runs);
   CHECK(turned >= 2);
+}
+
+TEST_CASE("on the estimate: the shuffle, as on the true state", "[closed_loop][scenario][estimate]") {
+  // As the true state's shuffle test: seeds 1-4, none may fall, at least two reach shuffle.yaml's 6 phases. On
+  // the estimate's first measure seeds 2 and 3 did (8 and 6), 1 and 4 did not (3 and 5); on the true state 1
+  // and 2 (7 and 8). The shuffle's velocity error has been up to 0.064 m/s RMS (seed 2): its own bound.
+  int at_bound = 0;
+  std::string runs;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const ScenarioOutcome o = RunNamed("shuffle", seed, 6, std::nullopt, std::nullopt, true);
+    INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
+    CHECK_FALSE(o.result.fell);
+    REQUIRE(o.estimation);
+    CHECK(o.estimation->velocity_rms < 0.1);
+    CHECK(o.estimation->height_rms < 0.005);
+    if (o.missed.empty()) ++at_bound;
+    runs += "seed " + std::to_string(seed) + ": " + Describe(o) + "\n";
+  }
+  INFO(runs);
+  CHECK(at_bound >= 2);
+}
+
+TEST_CASE("on the estimate: stand with pushes, turn and reach meet the true state's bounds",
+          "[closed_loop][scenario][estimate]") {
+  for (unsigned seed : {1u, 2u}) {
+    const std::vector<std::pair<std::string, double>> scenarios = {{"stand", 10}, {"turn", 8}, {"reach", 5}};
+    for (const auto& [name, seconds] : scenarios) {
+      const ScenarioOutcome o = RunNamed(name, seed, seconds, std::nullopt, std::nullopt, true);
+      INFO(name << ", seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
+      CHECK_FALSE(o.result.fell);
+      CHECK(o.missed.empty());
+      CheckEstimate(o);
+    }
+  }
 }
 
 TEST_CASE("shuffle: the humanoid shuffles 6 s on alternating feet without falling", "[closed_loop][scenario]") {

@@ -20,6 +20,11 @@ up=$!
 for _ in $(seq 600); do grep -q "hmpc sim: released" "$work/up.log" && break; sleep 0.1; done
 "$inject" bad-sensors
 "$inject" garbage
+# The robot's sensors fall silent for half a second (its process stopped): said, and said again when they return.
+sim=$(grep -oE "started sim \(pid [0-9]+" "$work/up.log" | grep -oE "[0-9]+$")
+kill -STOP "$sim"
+sleep 0.5
+kill -CONT "$sim"
 wait "$up"
 status=$?
 echo "hmpc up exited $status"
@@ -32,12 +37,24 @@ check "$work/up.log" "hmpc estimate: t=[0-9.]+ s  refused: sensor message for an
 check "$work/up.log" "hmpc estimate: t=[0-9.]+ s  refused a malformed sensor message" "undecodable bytes are refused"
 check "$work/up.log" "hmpc estimate: [0-9]+ readings, [0-9]+ states published \([0-9]+ not confident\); 1 readings refused, [1-9][0-9]* malformed" "the estimator counts what it refused"
 check "$work/up.log" "hmpc sim: did not fall" "the robot stands on the estimate"
+check "$work/up.log" "hmpc estimate: no sensor reading for 100 ms: the robot's sensors are silent" "silent sensors are said"
+check "$work/up.log" "hmpc estimate: sensor readings again after [0-9]+ ms of silence" "and their return"
 check "$work/up.log" "\| estimate: confident" "hmpc up's status line shows the estimator"
 # Every channel of the estimated system, with its type, is in the log.
 "$hmpc" spy --log "$work/run.lcmlog" --json > "$work/spy.json" 2>&1
 for pair in HMPC_SENSORS:lcmt_sensors HMPC_TRUTH:lcmt_robot_state HMPC_STATE:lcmt_robot_state HMPC_ESTIMATOR:lcmt_estimator_status; do
   check "$work/spy.json" "\"channel\":\"${pair%%:*}\",\"type\":\"hmpc.${pair##*:}\",\"count\":[1-9]" "${pair%%:*} carries ${pair##*:}"
 done
+# The monitor pairs the estimate with the truth by sequence over the last 2 s of the log (in lockstep, a few
+# hundred steps).
+pairs=$(grep -oE '"estimate_vs_truth":\{"pairs":[0-9]+' "$work/spy.json" | grep -oE '[0-9]+$')
+velocity=$(grep -oE '"velocity_rms_m_s":[0-9.e-]+' "$work/spy.json" | grep -oE '[0-9.e-]+$')
+echo "spy: ${pairs:-no} pairs of estimate and truth, root velocity error ${velocity:-?} m/s RMS"
+if [ "${pairs:-0}" -ge 100 ] && awk -v v="${velocity:-1}" 'BEGIN { exit !(v < 0.05) }'; then
+  echo "ok: hmpc spy sets the estimate beside the truth"
+else
+  echo "FAIL: hmpc spy's estimate_vs_truth: ${pairs:-none} pairs, velocity error ${velocity:-none}"; failures=$((failures + 1))
+fi
 grep -E "hmpc estimate|released|did not fall|FELL" "$work/up.log"
 echo "$failures failures"
 exit $((failures > 0))

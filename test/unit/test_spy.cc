@@ -17,6 +17,7 @@
 #include "hmpc/lcmt_robot_state.hpp"
 #include "hmpc/lcmt_sensors.hpp"
 #include "runtime/spy/channel_stats.h"
+#include "runtime/spy/estimate_comparison.h"
 #include "runtime/spy/generic_decoder.h"
 #include "runtime/spy/lcm_schema.h"
 
@@ -210,6 +211,45 @@ TEST_CASE("spy: malformed bytes are undecodable with a reason, never a crash", "
     refused += !DecodeMessage(schema, bytes.data(), bytes.size(), &m, &why);
   }
   CHECK(refused > 0);
+}
+
+}  // namespace hmpc
+
+namespace hmpc {
+namespace {
+
+lcmt_robot_state RootState(int64_t sequence, double x, double vx) {
+  lcmt_robot_state s{};
+  s.sequence = sequence;
+  s.nq = 7;
+  s.nv = 6;
+  s.na = 0;
+  s.qpos = {x, 0, 1.3, 1, 0, 0, 0};
+  s.qvel = {vx, 0, 0, 0, 0, 0};
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("spy: the estimate beside the truth, paired by sequence, over the window", "[spy]") {
+  EstimateComparison comparison(2);
+  CHECK(comparison.Line(0).empty());
+  // Three truths and two estimates of them (0.1 m/s and 0.3 m/s off, 2 cm and 1 cm off); one estimate alone.
+  comparison.Add(RootState(1, 0.00, 1.0), true, 1000000);
+  comparison.Add(RootState(1, 0.02, 1.1), false, 1000100);
+  comparison.Add(RootState(2, 0.00, 1.0), true, 1001000);
+  comparison.Add(RootState(3, 0.00, 1.0), true, 1002000);
+  comparison.Add(RootState(3, 0.01, 0.7), false, 1002100);
+  comparison.Add(RootState(9, 0.50, 9.0), false, 1003000);
+  const EstimateComparison::Figures f = comparison.Over(1003000);
+  CHECK(f.pairs == 2);
+  CHECK(f.velocity_rms == Approx(std::sqrt((0.01 + 0.09) / 2)));
+  CHECK(f.position_max == Approx(0.02));
+  CHECK(f.height_rms == 0);
+  CHECK(comparison.Line(1003000).find("estimate vs truth (HMPC_STATE against HMPC_TRUTH, last 2 s, 2 pairs): root "
+                                      "velocity error 0.224 m/s RMS, position error 2.0 cm max") == 0);
+  // 3 s later the pairs have left the window.
+  CHECK(comparison.Over(4003000).pairs == 0);
 }
 
 }  // namespace hmpc
