@@ -95,6 +95,7 @@ int RunCommand(const std::vector<std::string>& given) {
   VideoOptions video;
   bool with_view = false;
   bool estimate = false;  // the planner and controller see the simulator's truth unless --estimate
+  bool shadow_estimate = false;  // --shadow-estimate: the estimator beside the truth, measured, not used
   bool view_flag_given = false;
   ViewFlagValues view;
   std::vector<Push> pushes;
@@ -129,6 +130,8 @@ int RunCommand(const std::vector<std::string>& given) {
       estimate = true;
     } else if (a == "--true-state") {
       estimate = false;
+    } else if (a == "--shadow-estimate") {
+      estimate = shadow_estimate = true;
     } else if (a == "--json") {
       json = true;
     } else if (a == "--trace") {
@@ -192,7 +195,7 @@ int RunCommand(const std::vector<std::string>& given) {
       std::vector<std::string> valid = PlannerFlags();
       valid.insert(valid.end(), {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
                                  "--plan-ms", "--progress", "--model", "--behaviors", "--cost", "--weight", "--param",
-                                 "--trace", "--estimate", "--true-state"});
+                                 "--trace", "--estimate", "--true-state", "--shadow-estimate"});
       const std::vector<std::string> video_flags = VideoFlags(), view_flags = ViewFlags("view-");
       valid.insert(valid.end(), video_flags.begin(), video_flags.end());
       valid.push_back("--view");
@@ -232,6 +235,7 @@ int RunCommand(const std::vector<std::string>& given) {
     EstimationSetup estimation;
     if (request.robot_description) estimation.sensors = request.robot_description->sensors;
     estimation.seed = request.seed;
+    estimation.shadow = shadow_estimate;
     request.estimation = estimation;
   }
   std::unique_ptr<Run> run = BuildRun(*setup, library, request, &error);
@@ -311,9 +315,12 @@ int RunCommand(const std::vector<std::string>& given) {
                PlanningContactsName(run->planning_model.contacts));
   if (request.estimation) {
     const SensorSpec& sensors = request.estimation->sensors;
-    std::fprintf(out, "hmpc run %s: state estimated from the robot's sensors (IMU on %s, accelerometer noise %g m/s^2 and "
+    std::fprintf(out, "hmpc run %s: %s from the robot's sensors (IMU on %s, accelerometer noise %g m/s^2 and "
                  "bias spread %g m/s^2, spikes %g a reading; drawn by seed %u), calibrated in the harness for %g s first\n",
-                 scenario.c_str(), sensors.imu_body.c_str(), sensors.accel_noise, sensors.accel_bias,
+                 scenario.c_str(),
+                 request.estimation->shadow ? "the simulator's truth; beside it (measured, not used) the state estimated"
+                                            : "state estimated",
+                 sensors.imu_body.c_str(), sensors.accel_noise, sensors.accel_bias,
                  sensors.outlier_probability, request.estimation->seed, request.estimation->estimator.calibration_seconds);
   } else {
     std::fprintf(out, "hmpc run %s: state: the simulator's truth (--estimate: from the robot's sensors)\n", scenario.c_str());
@@ -499,7 +506,7 @@ int RunCommand(const std::vector<std::string>& given) {
         .Add("min_torso_height", result.min_torso_height)
         .Add("final_cost", library.costs[agent.active_cost()].name)
         .AddRaw("pushes", push_list)
-        .Add("state", outcome.estimation ? "estimate" : "true");
+        .Add("state", outcome.estimation && !request.estimation->shadow ? "estimate" : "true");
     if (outcome.estimation) {
       const EstimationReport& e = *outcome.estimation;
       JsonObject est;

@@ -43,10 +43,15 @@ class Ticker {
 
  private:
   void ReadState() {
-    if (options_.estimated_state != nullptr) {
-      options_.estimated_state->Read(robot_, &state_);
-    } else {
-      robot_.ReadState(&state_);
+    EstimatedState* estimated = options_.estimated_state;
+    if (estimated != nullptr && !estimated->shadow()) {
+      estimated->Read(robot_, &state_);
+      return;
+    }
+    robot_.ReadState(&state_);
+    if (estimated != nullptr) {
+      if (shadow_state_.qpos.empty()) shadow_state_.Allocate(robot_.model());
+      estimated->Read(robot_, &shadow_state_);
     }
   }
 
@@ -55,6 +60,7 @@ class Ticker {
   const ClosedLoopOptions& options_;
   ClosedLoopResult* result_;
   State state_;
+  State shadow_state_;  // the estimate beside the truth (EstimationSetup::shadow)
   std::vector<double> ctrl_;
   bool up_ = false;
 };

@@ -12,7 +12,8 @@ EstimatedState::EstimatedState(const SimulatedRobot& robot, const EstimationSetu
     : sensors_(robot.model(), setup.sensors, setup.seed),
       estimator_(robot.model(), setup.sensors, setup.estimator),
       held_(mj_makeData(robot.model())),
-      calibration_seconds_(setup.estimator.calibration_seconds) {
+      calibration_seconds_(setup.estimator.calibration_seconds),
+      shadow_(setup.shadow) {
   update_us_.reserve(kTimedUpdates);
   // The robot starts on its start mark: the estimator is told where that is, as a real robot's would be.
   start_x_ = robot.data()->qpos[0];
@@ -47,7 +48,7 @@ EstimationReport EstimatedState::report() const {
   return r;
 }
 
-void EstimatedState::Read(SimulatedRobot& robot, State* state) {
+void EstimatedState::Read(const SimulatedRobot& robot, State* state) {
   robot.ReadState(state);
   const mjModel* m = robot.model();
   const mjData* truth = robot.data();
@@ -56,7 +57,7 @@ void EstimatedState::Read(SimulatedRobot& robot, State* state) {
     return;
   }
   read_once_ = true;
-  sensors_.Read(m, robot.mutable_data(), &reading_);
+  sensors_.Read(m, truth, &reading_);
   const auto start = std::chrono::steady_clock::now();
   estimator_.Update(reading_);
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();

@@ -17,6 +17,10 @@ struct EstimationSetup {
   SensorSpec sensors;          ///< the robot description's `sensors:`
   EstimatorOptions estimator;
   unsigned seed = 1;           ///< draws the sensors' bias, noise and spikes
+  /// The planner and the controller keep the true state; the estimator runs beside it on the same readings and
+  /// is measured against it. The robot's path then does not depend on the estimator, so estimators can be
+  /// compared on one stream of readings.
+  bool shadow = false;
 };
 
 /// How far the estimate was from the truth over a run (after the calibration), and what the estimator met.
@@ -46,6 +50,7 @@ class EstimatedState {
   EstimatedState(const SimulatedRobot& robot, const EstimationSetup& setup);
 
   bool ok() const { return sensors_.ok() && estimator_.ok(); }
+  bool shadow() const { return shadow_; }
   std::string why() const { return !sensors_.ok() ? sensors_.why() : estimator_.why(); }
 
   /// The harness: holds the robot still where it starts (no velocity, no acceleration) for the estimator's
@@ -54,7 +59,7 @@ class EstimatedState {
 
   /// One reading of the sensors after the robot's last step, and the estimate from it into `state` (act and
   /// mocap from the robot: they are not the robot's to sense). No allocation after the first call.
-  void Read(SimulatedRobot& robot, State* state);
+  void Read(const SimulatedRobot& robot, State* state);
 
   EstimationReport report() const;
   const EstimateStatus& status() const { return estimator_.status(); }
@@ -67,6 +72,7 @@ class EstimatedState {
   SensorReading reading_;
   UniqueData held_;  // the harness's copy of the robot's data
   const double calibration_seconds_;
+  const bool shadow_;
   bool read_once_ = false;
   double start_x_ = 0, start_y_ = 0, start_time_ = 0;
   double velocity_sq_ = 0, angular_sq_ = 0, height_sq_ = 0;

@@ -2,7 +2,8 @@
 
 namespace hmpc {
 
-RobotSensors::RobotSensors(const mjModel* m, const SensorSpec& spec, unsigned seed) : spec_(spec), rng_(seed) {
+RobotSensors::RobotSensors(const mjModel* m, const SensorSpec& spec, unsigned seed)
+    : spec_(spec), scratch_(mj_makeData(m)), rng_(seed) {
   imu_body_ = mj_name2id(m, mjOBJ_BODY, spec.imu_body.c_str());
   if (imu_body_ < 0) {
     why_ = "sensors: the model has no body '" + spec.imu_body + "' for the IMU";
@@ -24,20 +25,28 @@ RobotSensors::RobotSensors(const mjModel* m, const SensorSpec& spec, unsigned se
   ok_ = true;
 }
 
-void RobotSensors::Read(const mjModel* m, mjData* d, SensorReading* out) {
+void RobotSensors::Read(const mjModel* m, const mjData* d, SensorReading* out) {
   out->time = d->time;
-  // After mj_step, qpos and qvel are the new state but the poses and velocities mj_forward derived are the
-  // step's start: bring those to the new state. The acceleration (cacc, from qacc) stays the step's own, the
-  // acceleration that took the velocity to this one, as an accelerometer averages over its sample.
-  mj_kinematics(m, d);
-  mj_comPos(m, d);
-  mj_comVel(m, d);
-  mj_rnePostConstraint(m, d);
-  for (int i = 0; i < 4; i++) out->imu_quat[i] = d->xquat[4 * imu_body_ + i];
+  // The poses, velocities and accelerations at d's state, computed on a data of the sensors' own: the
+  // robot's data stays untouched (MuJoCo's next step depends on the last bits of what it holds).
+  mjData* s = scratch_.get();
+  mju_copy(s->qpos, d->qpos, m->nq);
+  mju_copy(s->qvel, d->qvel, m->nv);
+  mju_copy(s->qacc, d->qacc, m->nv);  // the last step's: the acceleration that took the velocity to this one
+  if (m->na > 0) mju_copy(s->act, d->act, m->na);
+  if (m->nmocap > 0) {
+    mju_copy(s->mocap_pos, d->mocap_pos, 3 * m->nmocap);
+    mju_copy(s->mocap_quat, d->mocap_quat, 4 * m->nmocap);
+  }
+  mj_kinematics(m, s);
+  mj_comPos(m, s);
+  mj_comVel(m, s);
+  mj_rnePostConstraint(m, s);  // cacc from qacc (the scratch has no contacts: its forces are not used)
+  for (int i = 0; i < 4; i++) out->imu_quat[i] = s->xquat[4 * imu_body_ + i];
   // The body frame (XBODY), where xquat is, not the inertial frame (mjOBJ_BODY), which turns with the mass.
   double velocity[6], acceleration[6];  // [angular; linear], in the body's frame
-  mj_objectVelocity(m, d, mjOBJ_XBODY, imu_body_, velocity, 1);
-  mj_objectAcceleration(m, d, mjOBJ_XBODY, imu_body_, acceleration, 1);
+  mj_objectVelocity(m, s, mjOBJ_XBODY, imu_body_, velocity, 1);
+  mj_objectAcceleration(m, s, mjOBJ_XBODY, imu_body_, acceleration, 1);
   for (int i = 0; i < 3; i++) {
     out->imu_gyro[i] = velocity[i] + Noise(spec_.gyro_noise);
     out->imu_accel[i] = acceleration[3 + i] + bias_[i] + Noise(spec_.accel_noise);

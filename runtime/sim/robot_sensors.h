@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/model/robot_models.h"
 #include "runtime/model/sensor_spec.h"
 
 namespace hmpc {
@@ -36,15 +37,16 @@ class RobotSensors {
   const double* accel_bias() const { return bias_; }
 
   /// Fills `out` (its vectors sized here once, then reused: no allocation after the first call). Call it after
-  /// mj_step (or mj_forward): it brings `d`'s poses and velocities to its qpos and qvel (mj_kinematics,
-  /// mj_comPos, mj_comVel) and runs mj_rnePostConstraint for the accelerations, the last step's. The next
-  /// mj_step computes all of these anew, so the simulation is unchanged.
-  void Read(const mjModel* m, mjData* d, SensorReading* out);
+  /// mj_step (or mj_forward): the IMU reads the pose and velocity of d's qpos and qvel and the acceleration of
+  /// its qacc (the last step's), computed on a data of its own; the feet read d's contact forces. `d` is not
+  /// touched, so reading the sensors leaves the simulation bit for bit as it was.
+  void Read(const mjModel* m, const mjData* d, SensorReading* out);
 
  private:
   double Noise(double sigma) { return sigma > 0 ? sigma * normal_(rng_) : 0; }
 
   SensorSpec spec_;
+  UniqueData scratch_;  // the IMU's kinematics, apart from the robot's data
   bool ok_ = false;
   std::string why_;
   int imu_body_ = -1;

@@ -107,7 +107,8 @@ TEST_CASE("sensors: orientation and angular velocity are the body's own, the fee
   Box box = SettledBox();
   RobotSensors sensors(box.model.get(), Spec(0, 0), 1);
   REQUIRE(sensors.ok());
-  // Spinning about z at 2 rad/s in the air (gravity off): the gyro reads it, the quaternion is xquat.
+  // Spinning about z at 2 rad/s in the air (gravity off): the gyro reads it, the quaternion is the state's
+  // after the step (the free joint's, the box being the root), not the stale xquat of the step's start.
   box.model->opt.gravity[2] = 0;
   box.data->qpos[2] = 1;
   box.data->qvel[5] = 2;
@@ -115,7 +116,7 @@ TEST_CASE("sensors: orientation and angular velocity are the body's own, the fee
   SensorReading r;
   sensors.Read(box.model.get(), box.data.get(), &r);
   CHECK(r.imu_gyro[2] == Approx(2).margin(1e-9));
-  for (int i = 0; i < 4; i++) CHECK(r.imu_quat[i] == box.data->xquat[4 * 1 + i]);
+  for (int i = 0; i < 4; i++) CHECK(r.imu_quat[i] == Approx(box.data->qpos[3 + i]).margin(1e-12));
   CHECK(r.joint_qpos.size() == 1);
   CHECK(r.joint_qpos[0] == box.data->qpos[7]);
   CHECK(r.foot_force == std::vector<double>{0, 0});  // in the air
@@ -210,6 +211,31 @@ TEST_CASE("sensors: on the humanoid, whose pelvis's inertial frame is turned, th
     CHECK(r.imu_gyro[k] == Approx(omega_body[k]).margin(1e-9));
   }
   for (int k = 0; k < 4; k++) CHECK(r.imu_quat[k] == Approx(fresh->xquat[4 * pelvis + k]).margin(1e-12));
+}
+
+TEST_CASE("sensors: reading them leaves the simulation bit for bit as it was", "[sensors]") {
+  // MuJoCo's next step depends on the last bits of what its data holds (mj_kinematics on it before mj_step
+  // changes the step's result at 1e-14): the sensors compute on a data of their own.
+  const std::string path = test::RobotModelPath(test::CompiledLibrary("stand"));
+  char error[1000] = "";
+  UniqueModel m(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
+  REQUIRE(m);
+  RobotSensors sensors(m.get(), SensorSpec(), 1);
+  std::vector<double> final_qpos[2];
+  for (int read = 0; read < 2; read++) {
+    UniqueData d(mj_makeData(m.get()));
+    d->qpos[2] = 1.3;
+    for (int i = 0; i < m->nv; i++) d->qvel[i] = 0.1 * std::sin(i);
+    mj_forward(m.get(), d.get());
+    SensorReading r;
+    for (int step = 0; step < 800; step++) {
+      for (int u = 0; u < m->nu; u++) d->ctrl[u] = 0.3 * std::sin(0.01 * step + u);
+      if (read == 1) sensors.Read(m.get(), d.get(), &r);
+      mj_step(m.get(), d.get());
+    }
+    final_qpos[read].assign(d->qpos, d->qpos + m->nq);
+  }
+  CHECK(final_qpos[0] == final_qpos[1]);
 }
 
 TEST_CASE("sensors: the description's section is checked as strictly as the rest", "[sensors]") {
