@@ -40,26 +40,15 @@ void StateEstimator::AxisFilter::Predict(double a, double dt, double q) {
   P[1][1] = p11 + q2 * dt * dt;
 }
 
-// A scalar measurement z of row h of the state, with variance r: the standard Kalman update.
-void StateEstimator::AxisFilter::MeasureVelocity(double z, double r) {
-  const double s = P[1][1] + r;
-  const double k0 = P[0][1] / s, k1 = P[1][1] / s;
-  const double innovation = z - v;
+// A scalar measurement z of the state's entry `row` (0 the position, 1 the velocity), with variance r: the
+// Kalman update, P kept symmetric.
+void StateEstimator::AxisFilter::Measure(int row, double z, double r) {
+  const double s = P[row][row] + r;
+  const double k0 = P[0][row] / s, k1 = P[1][row] / s;
+  const double innovation = z - (row == 0 ? p : v);
   p += k0 * innovation;
   v += k1 * innovation;
-  const double p00 = P[0][0] - k0 * P[1][0], p01 = P[0][1] - k0 * P[1][1], p11 = P[1][1] - k1 * P[1][1];
-  P[0][0] = p00;
-  P[0][1] = P[1][0] = p01;
-  P[1][1] = p11;
-}
-
-void StateEstimator::AxisFilter::MeasurePosition(double z, double r) {
-  const double s = P[0][0] + r;
-  const double k0 = P[0][0] / s, k1 = P[1][0] / s;
-  const double innovation = z - p;
-  p += k0 * innovation;
-  v += k1 * innovation;
-  const double p00 = P[0][0] - k0 * P[0][0], p01 = P[0][1] - k0 * P[0][1], p11 = P[1][1] - k1 * P[0][1];
+  const double p00 = P[0][0] - k0 * P[row][0], p01 = P[0][1] - k0 * P[row][1], p11 = P[1][1] - k1 * P[row][1];
   P[0][0] = p00;
   P[0][1] = P[1][0] = p01;
   P[1][1] = p11;
@@ -207,7 +196,7 @@ bool StateEstimator::Update(const SensorReading& r) {
   Correct(r);
   if (!status_.calibrated && status_.fault_time != r.time) {
     // Still: the velocity is zero (the no-slip prior says as much where the robot touches the ground).
-    for (AxisFilter& f : axis_) f.MeasureVelocity(0, 1e-6);
+    for (AxisFilter& f : axis_) f.Measure(1, 0, 1e-6);
   }
 
   // The root's state from the filter's point.
@@ -402,8 +391,8 @@ void StateEstimator::Correct(const SensorReading& r) {
   const double r_velocity = options_.contact_velocity_noise * options_.contact_velocity_noise / kept;
   // The ground is z = 0: along its normal the contacts sink and bounce, so the prior is looser there.
   const double vertical = options_.contact_vertical_velocity_noise;
-  for (int k = 0; k < 3; k++) axis_[k].MeasureVelocity(mean[k], k == 2 ? vertical * vertical / kept : r_velocity);
-  axis_[2].MeasurePosition(axis_[2].p - mean_distance, options_.height_noise * options_.height_noise);
+  for (int k = 0; k < 3; k++) axis_[k].Measure(1, mean[k], k == 2 ? vertical * vertical / kept : r_velocity);
+  axis_[2].Measure(0, axis_[2].p - mean_distance, options_.height_noise * options_.height_noise);
 }
 
 void StateEstimator::Estimate(State* state) const {

@@ -90,8 +90,7 @@ class StateEstimator {
     double p = 0, v = 0;
     double P[2][2] = {{1e-4, 0}, {0, 1e-4}};
     void Predict(double a, double dt, double q);
-    void MeasureVelocity(double z, double r);
-    void MeasurePosition(double z, double r);
+    void Measure(int row, double z, double r);
   };
   void Fault(const char* what, double time);
   bool Valid(const SensorReading& r) const;

@@ -66,8 +66,8 @@ TEST_CASE("state estimator: the harness calibrates the accelerometer's bias, and
     // 500 readings of 0.05 m/s^2 noise: the mean's spread is 0.0022 per axis.
     CHECK(bias_error < 0.01);
     // Standing, then falling, rolling and sliding on the floor: bounds with a margin over what was measured
-    // (velocity 0.094 m/s RMS, most of it where a body slides or strikes the floor and the no-slip prior is
-    // wrong; position 3.9 cm at most).
+    // (velocity 0.084 m/s RMS, most of it where a body slides or strikes the floor and the no-slip prior is
+    // wrong; position 1.8 cm at most).
     CHECK(report.velocity_rms < 0.15);
     CHECK(report.horizontal_max < 0.06);
     CHECK(report.height_rms < 0.02);
