@@ -199,6 +199,8 @@ int RunEstimate(const std::vector<std::string>& args, lcm::LCM* shared, const St
   ArgumentCursor cursor(args, "estimate");
   std::string url, model_file = kDefaultRobotModel;
   EstimatorOptions options;
+  // Sensors silent this long are said (a robot in lockstep waits for its planner: hmpc up gives it longer).
+  double silence_ms = 100;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
     if (a == "--url") {
@@ -207,8 +209,10 @@ int RunEstimate(const std::vector<std::string>& args, lcm::LCM* shared, const St
       model_file = cursor.Value(a);
     } else if (a == "--calibration-seconds") {
       options.calibration_seconds = cursor.Number(a, 0.01, 60);
+    } else if (a == "--silence-ms") {
+      silence_ms = cursor.Number(a, 10, 60000);
     } else {
-      cursor.Unknown(a, {"--url", "--model", "--calibration-seconds"});
+      cursor.Unknown(a, {"--url", "--model", "--calibration-seconds", "--silence-ms"});
     }
   }
   std::string path, error;
@@ -236,7 +240,7 @@ int RunEstimate(const std::vector<std::string>& args, lcm::LCM* shared, const St
     std::fflush(stdout);
     while (!stop.stop_requested()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      process.CheckSilence(100000);
+      process.CheckSilence(static_cast<int64_t>(silence_ms * 1000));
     }
     endpoint.reset();  // no handler runs after this
     process.Summary();

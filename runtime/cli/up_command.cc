@@ -242,6 +242,9 @@ int UpCommand(const std::vector<std::string>& args) {
     sim_extra.push_back(std::to_string(scenario->planning.lockstep_iteration.value_or(kDefaultLockstepIteration) * 1000));
   }
   if (estimate) sim_extra.push_back("--sensors");
+  // In lockstep the robot, and with it its sensors, waits for each plan: silence is a fault only past a second.
+  std::vector<std::string> estimate_args;
+  if (lockstep) estimate_args = {"--silence-ms", "1000"};
   if (url.rfind("memq", 0) == 0 && !in_process) {
     throw UsageError("up: memq:// reaches one process only: give --in-process, or a udpm URL");
   }
@@ -270,7 +273,7 @@ int UpCommand(const std::vector<std::string>& args) {
     std::atomic<bool> robot_done{false};  // the planner and the controller stop once the robot's run ends
     const StopToken after_robot(&robot_done);
     std::thread estimator;
-    if (estimate) estimator = std::thread([&] { estimate_status = RunEstimate({}, &shared, after_robot); });
+    if (estimate) estimator = std::thread([&] { estimate_status = RunEstimate(estimate_args, &shared, after_robot); });
     std::thread control([&] { control_status = RunControl({}, &shared, after_robot); });
     std::thread plan([&] { plan_status = RunPlan(plan_args, &shared, after_robot); });
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -320,7 +323,11 @@ int UpCommand(const std::vector<std::string>& args) {
       {"sim", {"sim", "--scenario", scenario_name, "--seconds", std::to_string(seconds), "--seed", seed}, -1, 0, false},
   };
   for (const std::string& a : sim_extra) children[2].args.push_back(a);
-  if (estimate) children.insert(children.begin(), Child{"estimate", {"estimate"}, -1, 0, false});
+  if (estimate) {
+    Child estimator{"estimate", {"estimate"}, -1, 0, false};
+    estimator.args.insert(estimator.args.end(), estimate_args.begin(), estimate_args.end());
+    children.insert(children.begin(), estimator);
+  }
   for (const std::string& a : plan_extra) children[1].args.push_back(a);
   const std::string self = SelfPath();
   const auto started = std::chrono::steady_clock::now();

@@ -20,10 +20,11 @@ up=$!
 for _ in $(seq 600); do grep -q "hmpc sim: released" "$work/up.log" && break; sleep 0.1; done
 "$inject" bad-sensors
 "$inject" garbage
-# The robot's sensors fall silent for half a second (its process stopped): said, and said again when they return.
+# The robot's sensors fall silent for 1.5 s (its process stopped): said (in lockstep past 1 s, as the robot
+# waits for each plan), and said again when they return.
 sim=$(grep -oE "started sim \(pid [0-9]+" "$work/up.log" | grep -oE "[0-9]+$")
 kill -STOP "$sim"
-sleep 0.5
+sleep 1.5
 kill -CONT "$sim"
 wait "$up"
 status=$?
@@ -37,7 +38,7 @@ check "$work/up.log" "hmpc estimate: t=[0-9.]+ s  refused: sensor message for an
 check "$work/up.log" "hmpc estimate: t=[0-9.]+ s  refused a malformed sensor message" "undecodable bytes are refused"
 check "$work/up.log" "hmpc estimate: [0-9]+ readings, [0-9]+ states published \([0-9]+ not confident\); 1 readings refused, [1-9][0-9]* malformed" "the estimator counts what it refused"
 check "$work/up.log" "hmpc sim: did not fall" "the robot stands on the estimate"
-check "$work/up.log" "hmpc estimate: no sensor reading for 100 ms: the robot's sensors are silent" "silent sensors are said"
+check "$work/up.log" "hmpc estimate: no sensor reading for 1000 ms: the robot's sensors are silent" "silent sensors are said"
 check "$work/up.log" "hmpc estimate: sensor readings again after [0-9]+ ms of silence" "and their return"
 check "$work/up.log" "\| estimate: confident" "hmpc up's status line shows the estimator"
 # Every channel of the estimated system, with its type, is in the log.
