@@ -8,10 +8,7 @@ hmpc=$1
 inject=$2
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
-failures=0
-check() {  # check FILE PATTERN WHAT
-  if grep -qE -- "$2" "$1"; then echo "ok: $3"; else echo "FAIL: $3 (no /$2/ in $(basename "$1")):"; tail -15 "$1"; failures=$((failures + 1)); fi
-}
+source "$(dirname "$0")/../fixtures/expect.sh"  # failures=0, check
 
 "$hmpc" control > "$work/control.log" 2>&1 &
 control=$!
