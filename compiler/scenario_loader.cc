@@ -27,6 +27,7 @@ class ScenarioReader {
     Number(top.Required("seconds"), "seconds", 0.001, 1e6, &s->seconds);
     if (const YAML::Node n = top.Optional("pushes"); n.IsDefined()) ReadPushes(n, s);
     if (const YAML::Node n = top.Optional("commands"); n.IsDefined()) ReadCommands(n, s);
+    if (const YAML::Node n = top.Optional("ground_patches"); n.IsDefined()) ReadGroundPatches(n, s);
     if (const YAML::Node n = top.Optional("planning"); n.IsDefined()) ReadPlanning(n, &s->planning);
     if (const YAML::Node n = top.Optional("measure"); n.IsDefined()) ReadMeasure(n, s);
     if (const YAML::Node n = top.Optional("pass"); n.IsDefined()) ReadPass(n, s);
@@ -149,6 +150,38 @@ class ScenarioReader {
       }
       item.Finish();
       s->pushes.push_back(p);
+    }
+  }
+
+  // Two numbers, each in [min, max].
+  bool Pair(const YAML::Node& node, const std::string& what, double min, double max, double* a, double* b) {
+    std::vector<double> v;
+    if (!ReadNumbers(source_, node, what, d_, &v)) return false;
+    if (v.size() != 2 || !(v[0] >= min && v[0] <= max) || !(v[1] >= min && v[1] <= max)) {
+      d_->Error(source_.Where(node), what + ": expected two numbers, each in " + RangeText(min, max));
+      return false;
+    }
+    *a = v[0];
+    *b = v[1];
+    return true;
+  }
+
+  void ReadGroundPatches(const YAML::Node& node, Scenario* s) {
+    if (!node.IsSequence()) {
+      d_->Error(source_.Where(node), "ground_patches: expected a sequence of patches {center, half_size, friction}, "
+                                     "found " + NodeKind(node));
+      return;
+    }
+    for (size_t i = 0; i < node.size(); i++) {
+      const std::string what = "ground_patches[" + std::to_string(i) + "]";
+      MappingReader item(source_, node[i], what, d_);
+      if (!item.ok()) continue;
+      GroundPatch p;
+      Pair(item.Required("center"), what + ": center", -1e4, 1e4, &p.center_x, &p.center_y);
+      Pair(item.Required("half_size"), what + ": half_size", 0.001, 1e4, &p.half_x, &p.half_y);
+      Number(item.Required("friction"), what + ": friction", 0.001, 10, &p.friction);
+      item.Finish();
+      s->ground_patches.push_back(p);
     }
   }
 

@@ -453,10 +453,10 @@ int RunCommand(const std::vector<std::string>& given) {
     std::fprintf(out, "estimate against the truth: root velocity error %.3f m/s RMS (max %.3f), drift %.1f cm "
                  "(%.1f cm per 10 s, max %.1f cm), height error %.1f mm RMS, orientation error %.2g rad max; %ld "
                  "spikes removed, %ld updates refused a slipping contact, %ld readings refused, %ld of %ld estimates "
-                 "not confident; an update %.1f us median, %.1f us p99%s\n",
+                 "not confident (a confident one off by %.3f m/s at most); an update %.1f us median, %.1f us p99%s\n",
                  e.velocity_rms, e.velocity_max, 100 * e.horizontal_final, 100 * e.drift_per_10s, 100 * e.horizontal_max,
                  1000 * e.height_rms, e.orientation_max, e.status.outliers, e.status.slips, e.status.refused_readings,
-                 e.not_confident, e.samples, e.update_median_us, e.update_p99_us, e.calibrated ? "" : "; NOT CALIBRATED");
+                 e.not_confident, e.samples, e.confident_velocity_max, e.update_median_us, e.update_p99_us, e.calibrated ? "" : "; NOT CALIBRATED");
   }
   if (result.non_finite_iterations > 0) {
     std::fprintf(out, "DIVERGED: %ld planning iterations met a value that is not finite and made no policy (the "
@@ -523,6 +523,7 @@ int RunCommand(const std::vector<std::string>& given) {
           .Add("slips", static_cast<int>(e.status.slips))
           .Add("refused_readings", static_cast<int>(e.status.refused_readings))
           .Add("not_confident", static_cast<int>(e.not_confident))
+          .Add("confident_velocity_max_m_s", e.confident_velocity_max)
           .Add("samples", static_cast<int>(e.samples))
           .Add("update_median_us", e.update_median_us)
           .Add("update_p99_us", e.update_p99_us)

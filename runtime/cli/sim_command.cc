@@ -240,11 +240,12 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
   endpoint->Subscribe(kStatusChannel, &ControlInbox::OnStatus, &inbox);
   endpoint->StartHandling();
 
-  std::printf("hmpc sim: %s, 1 kHz %s, %s, seed %u, mass x%g, friction x%g%s; publishes %s\n", path.c_str(),
+  std::printf("hmpc sim: %s, 1 kHz %s, %s, seed %u, mass x%g, friction x%g, %zu ground patches%s; publishes %s\n",
+              path.c_str(),
               lockstep > 0 ? ("in lockstep (" + std::to_string(lockstep * 1000).substr(0, 4) + " ms planning time)").c_str()
                            : "on the wall clock",
               scenario->start == Scenario::Start::kStanding ? "standing" : "lying", seed, model_options.mass_scale,
-              model_options.friction_scale, seconds > 0 ? "" : ", until stopped",
+              model_options.friction_scale, scenario->ground_patches.size(), seconds > 0 ? "" : ", until stopped",
               with_sensors ? "its sensor readings (HMPC_SENSORS) and, for evaluation, its true state (HMPC_TRUTH)"
                            : "its true state (HMPC_STATE)");
   std::fflush(stdout);

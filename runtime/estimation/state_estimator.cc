@@ -190,10 +190,14 @@ bool StateEstimator::Update(const SensorReading& r) {
     double proper[3], world[3];
     for (int i = 0; i < 3; i++) proper[i] = accel[i] - status_.accel_bias[i];
     mju_mulMatVec(world, imu_mat, proper, 3, 3);
-    for (int i = 0; i < 3; i++) axis_[i].Predict(world[i] + m->opt.gravity[i], dt, options_.process_acceleration);
+    for (int i = 0; i < 3; i++) {
+      world_acceleration_[i] = world[i] + m->opt.gravity[i];
+      axis_[i].Predict(world_acceleration_[i], dt, options_.process_acceleration);
+    }
   }
   Kinematics(r);
   Correct(r);
+  if (status_.calibrated) CheckInertial(r.time, dt);
   if (!status_.calibrated && status_.fault_time != r.time) {
     // Still: the velocity is zero (the no-slip prior says as much where the robot touches the ground).
     for (AxisFilter& f : axis_) f.Measure(1, 0, 1e-6);
@@ -208,7 +212,9 @@ bool StateEstimator::Update(const SensorReading& r) {
   }
   const double worst_velocity_std = std::max({status_.velocity_std[0], status_.velocity_std[1], status_.velocity_std[2]});
   status_.confident = status_.calibrated && worst_velocity_std < options_.confident_velocity_std &&
-                      (status_.fault_time < 0 || r.time - status_.fault_time > 0.05);
+                      (status_.fault_time < 0 || r.time - status_.fault_time > 0.05) &&
+                      confirming_since_ >= 0 && confirmed_time_ - confirming_since_ >= options_.confirm_time &&
+                      r.time - confirmed_time_ <= options_.max_unconfirmed;
   return true;
 }
 
@@ -356,13 +362,27 @@ void StateEstimator::Correct(const SensorReading& r) {
     several_bodies = several_bodies || contact_body[i] != first_body;
   }
   bool refused = kept < n;
+  // The consensus against the velocity the acceleration gave: when every contact agrees with it, it confirms
+  // the estimate.
+  double gap[3], spread = 0;
+  for (int k = 0; k < 3; k++) {
+    gap[k] = median[k] - axis_[k].v;
+    spread = std::max(spread, std::sqrt(std::max(0.0, axis_[k].P[1][1])));
+  }
+  const bool agrees = Norm3(gap) <= options_.slip_velocity + 3 * spread;
+  // Two contacts or more pin a body's motion where one point may roll or slide unseen; a confirmation counts
+  // once it has held for confirm_time (a moment's agreement with a wrong prediction is chance).
+  if (kept >= 2 && kept == n && Norm3(gap) <= options_.confirm_velocity + 3 * spread) {
+    if (confirmed_time_ < 0 || time - confirmed_time_ > 0.0015) confirming_since_ = time;
+    confirmed_time_ = time;
+  } else if (n > 0) {
+    confirming_since_ = -1;
+  }
+  if (kept > 0 && several_bodies && !agrees && status_.calibrated) {
+    Fault("the contacts agree with each other but not with the integrated acceleration (slipping together?)", time);
+  }
   if (kept > 0 && !several_bodies && status_.calibrated) {
-    double gap[3], spread = 0;
-    for (int k = 0; k < 3; k++) {
-      gap[k] = median[k] - axis_[k].v;
-      spread = std::max(spread, std::sqrt(std::max(0.0, axis_[k].P[1][1])));
-    }
-    if (Norm3(gap) > options_.slip_velocity + 3 * spread) {
+    if (!agrees) {
       if (disagreeing_since_ < 0) disagreeing_since_ = time;
       if (time - disagreeing_since_ < options_.max_disagreement) {
         refused = true;
@@ -393,6 +413,41 @@ void StateEstimator::Correct(const SensorReading& r) {
   const double vertical = options_.contact_vertical_velocity_noise;
   for (int k = 0; k < 3; k++) axis_[k].Measure(1, mean[k], k == 2 ? vertical * vertical / kept : r_velocity);
   axis_[2].Measure(0, axis_[2].p - mean_distance, options_.height_noise * options_.height_noise);
+}
+
+// Over a fraction of a second the accelerometer alone knows the velocity's change well (its calibrated bias
+// and noise add millimetres per second): a filter velocity that the contacts pull away from it follows a foot
+// that slides smoothly, which no contact check sees when that foot carries the robot alone. Two tracks of the
+// integrated acceleration, anchored to the filter half a window apart, each re-anchored once a window old: a
+// slide is disputed for half a window at least (a velocity kept wrong longer is taken up).
+void StateEstimator::CheckInertial(double time, double dt) {
+  const double window = options_.inertial_window;
+  if (!inertial_started_) {
+    inertial_started_ = true;
+    for (int t = 0; t < 2; t++) {
+      for (int k = 0; k < 3; k++) inertial_[t].v[k] = axis_[k].v;
+      inertial_[t].since = time - t * window / 2;
+    }
+    return;
+  }
+  bool disputed = false;
+  for (InertialTrack& track : inertial_) {
+    double gap[3];
+    for (int k = 0; k < 3; k++) {
+      track.v[k] += world_acceleration_[k] * dt;
+      gap[k] = axis_[k].v - track.v[k];
+    }
+    disputed = disputed || Norm3(gap) > options_.confirm_velocity;
+  }
+  if (disputed) {
+    status_.inertial_disputes++;
+    Fault("the contacts pull the velocity away from the accelerometer's (a foot sliding smoothly?)", time);
+  }
+  for (InertialTrack& track : inertial_) {
+    if (time - track.since < window) continue;
+    for (int k = 0; k < 3; k++) track.v[k] = axis_[k].v;
+    track.since = time;
+  }
 }
 
 void StateEstimator::Estimate(State* state) const {

@@ -35,18 +35,28 @@ struct EstimatorOptions {
   double max_acceleration = 300;      ///< m/s^2: a reading beyond this is out of range
   double max_angular_velocity = 50;   ///< rad/s
   double confident_velocity_std = 0.1;  ///< m/s: above this standard deviation the estimate is not confident
+  /// s: the estimate is confident only this long after the contacts last confirmed the velocity the acceleration
+  /// gave, all of them agreeing (a slip leaves an error the filter's spread misses).
+  double max_unconfirmed = 0.1;
+  double confirm_velocity = 0.05;    ///< m/s (and 3 sigma of the filter's): contacts this close to it confirm it
+  double confirm_time = 0.02;        ///< s: contacts confirm the velocity once they have agreed this long
+  /// s: how long the accelerometer alone is trusted to check the filter's velocity (within confirm_velocity)
+  double inertial_window = 0.5;
 };
 
 /// How the estimate stands: published with it.
 struct EstimateStatus {
   bool calibrated = false;
-  bool confident = false;       ///< calibrated, the filter's velocity spread small, the last reading good
+  /// Calibrated, the filter's velocity spread small, no fault in the last 50 ms, and every contact confirmed the
+  /// integrated velocity within the last max_unconfirmed.
+  bool confident = false;
   double calibration_progress = 0;  ///< 0-1
   double position_std[3] = {0, 0, 0};  ///< m, the filter's standard deviation of the IMU point's position
   double velocity_std[3] = {0, 0, 0};  ///< m/s
   double accel_bias[3] = {0, 0, 0};    ///< the calibrated bias, IMU frame
   int contacts = 0;             ///< contacts whose no-slip prior the last update used
   long readings = 0, refused_readings = 0, outliers = 0, slips = 0, stale_gaps = 0, calibration_restarts = 0;
+  long inertial_disputes = 0;   ///< updates whose velocity the accelerometer's own integration disputed
   /// The last fault (a static string; of several in one reading, the first), empty while none; `fault_time`
   /// when it happened. Every fault is counted in its own figure above.
   const char* fault = "";
@@ -97,6 +107,7 @@ class StateEstimator {
   void Calibrate(const SensorReading& r, const double* accel);
   void Kinematics(const SensorReading& r);
   void Correct(const SensorReading& r);
+  void CheckInertial(double time, double dt);
 
   const EstimatorOptions options_;
   const SensorSpec sensors_;
@@ -110,6 +121,17 @@ class StateEstimator {
   std::array<AxisFilter, 3> axis_;
   EstimateStatus status_;
   double last_time_ = 0, disagreeing_since_ = -1;
+  double confirmed_time_ = -1;  // when contacts last agreed with the integrated velocity
+  double confirming_since_ = -1;  // since when they have agreed without a break (-1: they disagree)
+  // The acceleration of the last reading (world frame, gravity removed), and the velocity it alone gives since
+  // each track's anchor.
+  double world_acceleration_[3] = {0, 0, 0};
+  struct InertialTrack {
+    double v[3] = {0, 0, 0};
+    double since = 0;
+  };
+  std::array<InertialTrack, 2> inertial_;
+  bool inertial_started_ = false;
   long update_calls_ = 0, fault_update_ = -1;  // which call to Update raised the last fault
   bool started_ = false;
   double start_x_ = 0, start_y_ = 0;

@@ -1,5 +1,6 @@
 #include "runtime/model/robot_models.h"
 
+#include <cstdio>
 #include <cstring>
 
 #include "runtime/cost/residual_sensor.h"
@@ -24,9 +25,58 @@ UniqueModel LoadXml(const std::string& path, const mjVFS* vfs, std::string* erro
   return UniqueModel(m);
 }
 
+// Loads `wrapper` (MJCF that includes the robot file) from a virtual file `wrapper_name` beside the robot file,
+// so that the robot's own includes and asset paths resolve against its folder as usual.
+UniqueModel LoadWrapped(const std::string& robot_path, const std::string& wrapper_name, const std::string& wrapper,
+                        std::string* error) {
+  std::unique_ptr<mjVFS> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), wrapper_name.c_str(), static_cast<int>(wrapper.size())) != 0) {
+    *error = "cannot create the model wrapper " + wrapper_name + " in MuJoCo's virtual file system";
+    return nullptr;
+  }
+  const int index = mj_findFileVFS(vfs.get(), wrapper_name.c_str());
+  std::memcpy(vfs->filedata[index], wrapper.data(), wrapper.size());
+  UniqueModel m = LoadXml(Directory(robot_path) + "/" + wrapper_name, vfs.get(), error);
+  mj_deleteVFS(vfs.get());
+  return m;
+}
+
 std::string SensorName(const mjModel* m, int id) {
   const char* name = mj_id2name(m, mjOBJ_SENSOR, id);
   return name ? name : "";
+}
+
+constexpr char kGroundPatchPrefix[] = "hmpc_ground_patch_";
+
+bool IsGroundPatch(const mjModel* m, int geom) {
+  const char* name = mj_id2name(m, mjOBJ_GEOM, geom);
+  return name && std::strncmp(name, kGroundPatchPrefix, sizeof(kGroundPatchPrefix) - 1) == 0;
+}
+
+std::string Number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.17g", v);
+  return text;
+}
+
+// The robot file wrapped with one box per patch on the floor. Priority 1 makes a contact with a patch take the patch's friction and
+// condim, whatever the robot's geom says.
+UniqueModel LoadWithGroundPatches(const std::string& robot_path, const std::vector<GroundPatch>& patches,
+                                  std::string* error) {
+  const std::string wrapper_name = "hmpc_simulation_wrapper.xml";
+  std::string wrapper = "<mujoco model=\"hmpc simulation model\">\n  <include file=\"" + BaseName(robot_path) +
+                        "\"/>\n  <worldbody>\n";
+  const double h = kGroundPatchThickness / 2;
+  for (size_t i = 0; i < patches.size(); i++) {
+    const GroundPatch& p = patches[i];
+    wrapper += "    <geom name=\"" + std::string(kGroundPatchPrefix) + std::to_string(i) + "\" type=\"box\" pos=\"" +
+               Number(p.center_x) + " " + Number(p.center_y) + " " + Number(h) + "\" size=\"" + Number(p.half_x) +
+               " " + Number(p.half_y) + " " + Number(h) + "\" friction=\"" + Number(p.friction) +
+               " 0.005 0.0001\" condim=\"3\" priority=\"1\" rgba=\"0.55 0.75 0.95 0.6\"/>\n";
+  }
+  wrapper += "  </worldbody>\n</mujoco>\n";
+  return LoadWrapped(robot_path, wrapper_name, wrapper, error);
 }
 
 }  // namespace
@@ -47,8 +97,6 @@ bool ChoosePlanningContacts(const RobotDescription* robot, const std::string& ro
 
 UniqueModel LoadPlanningModel(const std::string& robot_path, const BehaviorLibrary& library,
                               const PlanningModelOptions& options, std::string* error) {
-  // The wrapper lives in a virtual file beside the robot file, so that the robot's own includes and asset
-  // paths resolve against its folder as usual.
   const std::string wrapper_name = "hmpc_planning_wrapper.xml";
   const bool smooth = options.contacts == PlanningContacts::kSmooth;
   if (smooth && options.smooth.geoms.empty()) {
@@ -71,16 +119,7 @@ UniqueModel LoadPlanningModel(const std::string& robot_path, const BehaviorLibra
       "\" needstage=\"acc\" datatype=\"real\" objtype=\"body\" objname=\"world\"/>\n"
       "  </sensor>\n" +
       custom + "</mujoco>\n";
-  std::unique_ptr<mjVFS> vfs(new mjVFS);
-  mj_defaultVFS(vfs.get());
-  if (mj_makeEmptyFileVFS(vfs.get(), wrapper_name.c_str(), static_cast<int>(wrapper.size())) != 0) {
-    *error = "cannot create the planning-model wrapper in MuJoCo's virtual file system";
-    return nullptr;
-  }
-  const int index = mj_findFileVFS(vfs.get(), wrapper_name.c_str());
-  std::memcpy(vfs->filedata[index], wrapper.data(), wrapper.size());
-  UniqueModel m = LoadXml(Directory(robot_path) + "/" + wrapper_name, vfs.get(), error);
-  mj_deleteVFS(vfs.get());
+  UniqueModel m = LoadWrapped(robot_path, wrapper_name, wrapper, error);
   if (!m) return nullptr;
 
   for (int i = 0; i < m->nsensor; i++) {
@@ -122,7 +161,8 @@ UniqueModel LoadPlanningModel(const std::string& robot_path, const BehaviorLibra
 
 UniqueModel LoadSimulationModel(const std::string& robot_path, const SimulationModelOptions& options,
                                 std::string* error) {
-  UniqueModel m = LoadXml(robot_path, nullptr, error);
+  UniqueModel m = options.ground_patches.empty() ? LoadXml(robot_path, nullptr, error)
+                                                 : LoadWithGroundPatches(robot_path, options.ground_patches, error);
   if (!m) return nullptr;
   m->opt.timestep = options.timestep;
   if (options.contact_timeconst > 0) {
@@ -130,7 +170,9 @@ UniqueModel LoadSimulationModel(const std::string& robot_path, const SimulationM
       if (m->geom_solref[2 * i] > 0) m->geom_solref[2 * i] = options.contact_timeconst;
     }
   }
-  for (int i = 0; i < m->ngeom; i++) m->geom_friction[3 * i] *= options.friction_scale;
+  for (int i = 0; i < m->ngeom; i++) {
+    if (!IsGroundPatch(m.get(), i)) m->geom_friction[3 * i] *= options.friction_scale;
+  }
   if (options.mass_scale != 1.0) {
     for (int i = 0; i < m->nbody; i++) {
       m->body_mass[i] *= options.mass_scale;

@@ -7,8 +7,10 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "runtime/cost/behavior_library.h"
+#include "runtime/model/ground_patch.h"
 #include "runtime/model/robot_description.h"
 #include "runtime/model/smooth_contact.h"
 
@@ -46,7 +48,8 @@ struct SimulationModelOptions {
   double timestep = 0.001;  ///< 1 kHz physics
   double mass_scale = 1.0;  ///< multiplies every body mass and inertia
   double contact_timeconst = 0;  ///< when positive, every geom's solref time constant is set to this (s)
-  double friction_scale = 1.0;   ///< multiplies every geom's sliding friction
+  double friction_scale = 1.0;   ///< multiplies every geom's sliding friction (not the patches')
+  std::vector<GroundPatch> ground_patches;  ///< patches of the ground with a friction of their own
 };
 
 /// Sets options->contacts and options->smooth for a planning model of `robot_model`, described by `robot`
@@ -62,7 +65,8 @@ bool ChoosePlanningContacts(const RobotDescription* robot, const std::string& ro
 UniqueModel LoadPlanningModel(const std::string& robot_path, const BehaviorLibrary& library,
                               const PlanningModelOptions& options, std::string* error);
 
-/// Loads the robot file as the simulated robot's model.
+/// Loads the robot file as the simulated robot's model, with its ground patches (the robot file wrapped with
+/// one box geom per patch, named hmpc_ground_patch_N).
 UniqueModel LoadSimulationModel(const std::string& robot_path, const SimulationModelOptions& options,
                                 std::string* error);
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "runtime/agent/agent_command.h"
+#include "runtime/model/ground_patch.h"
 #include "runtime/planner/ilqg/planner_settings.h"
 #include "runtime/scenario/scenario_measure.h"
 #include "runtime/sim/push.h"
@@ -35,6 +36,7 @@ struct Scenario {
   std::optional<PeriodicPushes> periodic_pushes;
   std::vector<Push> pushes;  ///< pushes at fixed times and directions (besides periodic_pushes)
   std::vector<ScheduledCommand> commands;
+  std::vector<GroundPatch> ground_patches;  ///< the simulated robot's ground only (the planner knows none)
   PlannerSettings planning;  ///< over the robot's defaults and the behavior's; flags apply over it
   ScenarioMeasure::Kind measure = ScenarioMeasure::Kind::kNone;
   std::vector<double> target;  ///< the point the measure refers to (goal, look-at point, hand target)

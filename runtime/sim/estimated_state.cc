@@ -81,6 +81,9 @@ void EstimatedState::Read(const SimulatedRobot& robot, State* state) {
   const double n = static_cast<double>(report_.samples);
   report_.velocity_rms = std::sqrt(velocity_sq_ / n);
   report_.velocity_max = std::max(report_.velocity_max, std::sqrt(velocity));
+  if (report_.status.confident) {
+    report_.confident_velocity_max = std::max(report_.confident_velocity_max, std::sqrt(velocity));
+  }
   report_.angular_velocity_rms = std::sqrt(angular_sq_ / n);
   report_.height_rms = std::sqrt(height_sq_ / n);
   report_.horizontal_final = std::hypot(state->qpos[0] - truth->qpos[0], state->qpos[1] - truth->qpos[1]);

@@ -37,6 +37,8 @@ struct EstimationReport {
   double drift_per_10s = 0;         ///< horizontal_final per 10 s of the run
   double orientation_max = 0;       ///< root orientation error, rad
   long not_confident = 0;           ///< readings after the calibration whose estimate was not confident
+  /// The largest root velocity error of an estimate marked confident, m/s: how honest the confidence is.
+  double confident_velocity_max = 0;
   /// One StateEstimator::Update on the wall clock, over the run's first kTimedUpdates readings, us.
   double update_median_us = 0, update_p99_us = 0, update_max_us = 0;
   EstimateStatus status;            ///< the estimator's own counts at the end

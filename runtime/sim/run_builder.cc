@@ -29,6 +29,8 @@ std::unique_ptr<Run> BuildRun(const Scenario& scenario, const BehaviorLibrary& l
     }
   }
   options.simulation_model = request.simulation_model;
+  options.simulation_model.ground_patches.insert(options.simulation_model.ground_patches.end(),
+                                                 scenario.ground_patches.begin(), scenario.ground_patches.end());
   options.with_robot = request.with_robot;
   options.with_agent = request.with_agent;
   run->planning_model = options.planning_model;
