@@ -84,7 +84,7 @@ hmpc_system_test("LCM system: hmpc up --log records every channel and hmpc repla
                  ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/replay.sh $<TARGET_FILE:hmpc>)
 hmpc_system_test("plots: scripts/plot.py draws a trace, a run's report and an LCM log as PNG and SVG, and refuses malformed input"
                  ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/plot.sh $<TARGET_FILE:hmpc>)
-hmpc_system_test("hmpc view under Xvfb (over LCM, and in process with run --view) shows the robot and sends the operator's commands, which the planner acknowledges"
+hmpc_system_test("hmpc view under Xvfb (over LCM, on the estimate beside the truth, and in process with run --view) shows the robot and sends the operator's commands, which the planner acknowledges"
                  ${CMAKE_SOURCE_DIR}/scripts/netns-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/system/view.sh $<TARGET_FILE:hmpc>)
 # The same system as threads on one memq:// instance: no network at all.
 hmpc_system_test("LCM system in one process over memq://: sim, plan and control keep the humanoid standing 10 s"

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <array>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -29,6 +30,7 @@ class LiveFeed : public ViewSource {
   void OnState(const lcm::ReceiveBuffer* rbuf, const std::string&);
   void OnStatus(const lcm::ReceiveBuffer* rbuf, const std::string&);
   void OnPolicy(const lcm::ReceiveBuffer* rbuf, const std::string&);
+  void OnTruth(const lcm::ReceiveBuffer* rbuf, const std::string&);
   // Decodes a message into the newest of its kind and counts it (a malformed one is dropped).
   template <typename T>
   void Store(const lcm::ReceiveBuffer* rbuf, T LiveSnapshot::*newest, long LiveSnapshot::*count);
@@ -37,6 +39,9 @@ class LiveFeed : public ViewSource {
   std::unique_ptr<LcmEndpoint> endpoint_;
   std::mutex mutex_;
   LiveSnapshot latest_;
+  // The newest true states, to pair the state of an estimate with the truth of its time.
+  std::array<lcmt_robot_state, 64> truths_{};
+  long truth_count_ = 0;
   int64_t last_id_ = 0;
 };
 

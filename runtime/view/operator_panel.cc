@@ -59,6 +59,7 @@ void OperatorPanel::Build(const lcmt_planner_status& status, mjrContext* context
   defs.push_back(Item(mjITEM_CHECKINT, "Contacts", 1, &toggles_.contacts, ""));
   defs.push_back(Item(mjITEM_CHECKINT, "Plan", 1, &toggles_.plan, ""));
   defs.push_back(Item(mjITEM_CHECKINT, "Ghost", 1, &toggles_.ghost, ""));
+  defs.push_back(Item(mjITEM_CHECKINT, "Truth", 1, &toggles_.truth, ""));
   defs.push_back(Item(mjITEM_SECTION, "Cost", 1, nullptr, ""));
   std::string names;
   for (size_t i = 0; i < cost_names_.size() && i < mjMAXUIMULTI; i++) names += (i ? "\n" : "") + cost_names_[i];

@@ -1,5 +1,5 @@
 // The seed's operator controls in `hmpc view`, drawn with MuJoCo's mjui: pause and resume, what the 3D view
-// shows (contacts, the plan, its ghost), a menu of every cost
+// shows (contacts, the plan, its ghost, the true state beside the estimate), a menu of every cost
 // of the running behavior to switch to, a slider for every term weight of the active cost within its declared
 // range, and each parameter (a slider for a scalar with a finite range, edit fields otherwise). A change becomes
 // the operator command `hmpc op` would send.
@@ -23,6 +23,7 @@ struct ViewToggles {
   int contacts = 0;  ///< contact points and forces
   int plan = 1;      ///< the newest plan's paths of the torso, hands and feet
   int ghost = 0;     ///< a translucent robot at the plan's last knot
+  int truth = 1;     ///< the simulator's true state as a green ghost, when it is on the bus (HMPC_TRUTH)
 };
 
 class OperatorPanel {

@@ -20,6 +20,7 @@
 #include "runtime/policy/linear_feedback_policy.h"
 #include "runtime/view/operator_panel.h"
 #include "runtime/view/plan_overlay.h"
+#include "runtime/view/robot_ghost.h"
 
 namespace hmpc {
 namespace {
@@ -215,6 +216,12 @@ int RunOperatorWindow(ViewSource& source, const mjModel* robot_model, const Beha
     }
   }
   PlanOverlay plan(model.get());
+  // The true state beside the estimate (HMPC_TRUTH on the bus): its ghost's data, and how far the estimate was
+  // from it where the feed paired the two by their robot time.
+  UniqueData truth_data(mj_makeData(model.get()));
+  const float truth_colour[4] = {0.2f, 0.9f, 0.3f, 0.35f};
+  long truth_pairs = 0;
+  double truth_position_error = 0, truth_velocity_error = 0, truth_position_max = 0, truth_velocity_max = 0;
   // The panel (mjUI, about 1.3 MB) and the figure (about 0.8 MB) live on the heap, not on the stack.
   const std::unique_ptr<OperatorPanel> panel_owner = std::make_unique<OperatorPanel>(library, 1);
   OperatorPanel& panel = *panel_owner;
@@ -383,6 +390,22 @@ int RunOperatorWindow(ViewSource& source, const mjModel* robot_model, const Beha
     option.flags[mjVIS_CONTACTFORCE] = show.contacts;
     mjv_updateScene(model.get(), data.get(), &option, nullptr, &camera, mjCAT_ALL, &scene);
     plan.AddTo(option, show.plan != 0, show.ghost != 0, &scene);
+    const bool truth_fits = live.truths > 0 && live.truth.nq == model->nq && live.truth.nv == model->nv;
+    if (truth_fits && show.truth) {
+      AddRobotGhost(model.get(), truth_data.get(), option, live.truth.qpos.data(), truth_colour, &scene);
+    }
+    if (truth_fits && live.truth_paired && live.states > 0) {
+      double dp = 0, dv = 0;
+      for (int k = 0; k < 3; k++) {
+        dp += std::pow(live.state.qpos[k] - live.truth.qpos[k], 2);
+        dv += std::pow(live.state.qvel[k] - live.truth.qvel[k], 2);
+      }
+      truth_position_error = std::sqrt(dp);
+      truth_velocity_error = std::sqrt(dv);
+      truth_position_max = std::max(truth_position_max, truth_position_error);
+      truth_velocity_max = std::max(truth_velocity_max, truth_velocity_error);
+      truth_pairs++;
+    }
     if (library && live.status.spec_hash == library->content_hash) {
       AddParameterTargets(*library, live.status.parameters, &scene);
     }
@@ -405,15 +428,20 @@ int RunOperatorWindow(ViewSource& source, const mjModel* robot_model, const Beha
     } else {
       mjr_render(view, &scene, &context);
     }
-    char labels[512], values[768];
+    char labels[512], values[768], estimate[96] = "-";
+    if (truth_pairs > 0) {
+      std::snprintf(estimate, sizeof(estimate), "%.1f cm, %.3f m/s off the truth", 100 * truth_position_error,
+                    truth_velocity_error);
+    }
     std::snprintf(labels, sizeof(labels),
-                  "time\ncost\nplanner\niteration\npolicy lag\nregularization\nstep\nswitches\nlast switch\noperator");
-    std::snprintf(values, sizeof(values), "%.2f s\n%s\n%s, %d threads\n%.1f ms\n%.1f ms\n%.3g\n%.2f\n%d\n%s\n%s",
+                  "time\ncost\nplanner\niteration\npolicy lag\nregularization\nstep\nswitches\nlast switch\noperator\n"
+                  "estimate");
+    std::snprintf(values, sizeof(values), "%.2f s\n%s\n%s, %d threads\n%.1f ms\n%.1f ms\n%.3g\n%.2f\n%d\n%s\n%s\n%s",
                   data->time, live.status.active_cost.c_str(), live.status.paused ? "PAUSED" : "planning",
                   live.status.threads, live.status.iteration_ms, live.status.policy_lag_ms,
                   live.status.regularization, live.status.step, live.status.switch_count,
                   live.status.last_switch.empty() ? "-" : live.status.last_switch.c_str(),
-                  operator_line.empty() ? "-" : operator_line.c_str());
+                  operator_line.empty() ? "-" : operator_line.c_str(), estimate);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPRIGHT, view, labels, values, &context);
     // The live plot of the planner's timing, the newest 200 statuses.
     const int n = static_cast<int>(std::min<size_t>(200, iteration_history.size()));
@@ -463,8 +491,12 @@ int RunOperatorWindow(ViewSource& source, const mjModel* robot_model, const Beha
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   if (closed_by_user) *closed_by_user = glfwWindowShouldClose(window);
   std::printf("%s: %ld frames in %.2f s (%.1f a second, cap %g); received %ld states, %ld statuses, %ld "
-              "policies\n", name, frames, elapsed, frames / std::max(elapsed, 1e-9), fps, live.states, live.statuses,
-              live.policies);
+              "policies, %ld true states\n", name, frames, elapsed, frames / std::max(elapsed, 1e-9), fps, live.states,
+              live.statuses, live.policies, live.truths);
+  if (truth_pairs > 0) {
+    std::printf("%s: the estimate against the true state, at %ld frames where both were of one time: root off by "
+                "up to %.1f cm and %.3f m/s\n", name, truth_pairs, 100 * truth_position_max, truth_velocity_max);
+  }
   for (const Screenshot& s : screenshots) {
     if (!s.taken) std::fprintf(stderr, "%s: error: the window closed before the screenshot at %g s\n", name, s.shot.time);
   }

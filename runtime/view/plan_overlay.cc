@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "runtime/view/robot_ghost.h"
+
 namespace hmpc {
 namespace {
 
@@ -48,16 +50,7 @@ void PlanOverlay::AddTo(const mjvOption& option, bool paths, bool ghost, mjvScen
   }
   if (!ghost) return;
   // The ghost: the robot's own geoms at the plan's last knot, translucent.
-  mju_copy(data_->qpos, last_qpos_.data(), model_->nq);
-  mj_kinematics(model_, data_.get());
-  mj_camlight(model_, data_.get());
-  const int first = scene->ngeom;
-  mjvOption ghost_option = option;
-  mjv_addGeoms(model_, data_.get(), &ghost_option, nullptr, mjCAT_DYNAMIC, scene);
-  for (int g = first; g < scene->ngeom; g++) {
-    scene->geoms[g].rgba[3] = 0.25f;
-    scene->geoms[g].segid = -1;
-  }
+  AddRobotGhost(model_, data_.get(), option, last_qpos_.data(), nullptr, scene);
 }
 
 void AddParameterTargets(const BehaviorLibrary& library, const std::vector<double>& parameters, mjvScene* scene) {

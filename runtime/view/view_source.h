@@ -18,7 +18,12 @@ struct LiveSnapshot {
   lcmt_robot_state state{};    // generated LCM types leave members unset
   lcmt_planner_status status{};
   lcmt_policy policy{};
-  long states = 0, statuses = 0, policies = 0;
+  /// The simulator's true state (HMPC_TRUTH), on the bus when the system runs on the estimate (`hmpc up
+  /// --estimate`): for evaluation only, drawn beside the estimate. The one of `state`'s robot time when it came
+  /// (`truth_paired`), else the newest.
+  lcmt_robot_state truth{};
+  bool truth_paired = false;
+  long states = 0, statuses = 0, policies = 0, truths = 0;
 };
 
 class ViewSource {

@@ -2,7 +2,8 @@
 # The operator's window (inside a network namespace, via scripts/netns-run.sh), under Xvfb: hmpc view connected
 # to a lockstep system shows the robot (screenshots through mjr_readPixels: not blank, the robot's pixels in the
 # 3D view, changing as it moves), and a click on a weight's slider and on the cost menu (xdotool, at the places
-# --print-layout gives) sends the operator command, which the planner acknowledges.
+# --print-layout gives) sends the operator command, which the planner acknowledges. On the estimate (hmpc up
+# --estimate) it receives the true state beside it and says how far the estimate is from it.
 # The same window in process (`hmpc run reach --view`): its screenshots, a cost switch from the menu reaching the
 # run's agent, and pause and resume (a lockstep run holds the robot while paused).
 # Usage: view.sh HMPC
@@ -24,7 +25,8 @@ for _ in $(seq 100); do [ -s "$work/display" ] && break; sleep 0.1; done
 [ -s "$work/display" ] || { echo "FAIL: Xvfb did not start"; cat "$work/xvfb.log"; exit 1; }
 export DISPLAY=":$(cat "$work/display")"
 "$hmpc" up --scenario reach --seconds 60 --lockstep > "$work/up.log" 2>&1 &
-pids+=($!)
+up=$!
+pids+=($up)
 "$hmpc" view --size 800x1300 --seconds 40 --print-layout --screenshot "$work/a.ppm@8" --screenshot "$work/b.ppm@14" \
   > "$work/view.log" 2>&1 &
 view=$!
@@ -100,6 +102,26 @@ sys.exit(0 if ok else 1)
 PY
 }
 check_screenshots "$work/a.ppm" "$work/b.ppm" "$work/view.log" || failures=$((failures + 1))
+kill "$up" 2>/dev/null
+wait "$up" 2>/dev/null
+
+# On the estimate (hmpc up --estimate): the true state on HMPC_TRUTH is drawn beside the estimate, as a ghost,
+# and the window says how far the estimate is from it, pairing the two by robot time.
+"$hmpc" up --scenario stand --seconds 40 --lockstep --estimate > "$work/up-estimate.log" 2>&1 &
+up=$!
+pids+=($up)
+"$hmpc" view --size 800x1300 --seconds 12 > "$work/view-estimate.log" 2>&1
+check "$work/view-estimate.log" "received [1-9][0-9]* states, [0-9]+ statuses, [0-9]+ policies, [1-9][0-9]* true states" \
+  "the view receives the estimate and the true state"
+off=$(grep -oE "root off by up to [0-9.]+ cm" "$work/view-estimate.log" | grep -oE "[0-9.]+")
+if [ -n "$off" ] && awk -v o="$off" 'BEGIN { exit !(o < 5) }'; then
+  echo "ok: the view pairs the estimate with the truth: $(grep -oE 'at [0-9]+ frames.*' "$work/view-estimate.log")"
+else
+  echo "FAIL: the view paired no estimate with the truth, or finds it ${off:-?} cm off"; cat "$work/view-estimate.log"
+  failures=$((failures + 1))
+fi
+kill "$up" 2>/dev/null
+wait "$up" 2>/dev/null
 
 # In process: `hmpc run SCENARIO --view` shows its own closed loop, and the same controls act on it.
 "$hmpc" run reach --lockstep --seconds 10 --view --view-size 800x1300 --view-print-layout --view-priority normal \
