@@ -323,6 +323,8 @@ void StateEstimator::Correct(const SensorReading& r) {
       }
     }
     if (measured && !loaded) continue;
+    // Without a force sensor only nearness tells: a body a centimetre above the ground is moving over it.
+    if (!measured && contact.dist > options_.touch_distance) continue;
     // A body that has just struck the ground is not yet still: its contacts count once it has touched for
     // contact_settle.
     if (touched_[body] != updates_ - 1 && touched_[body] != updates_) touch_start_[body] = time;

@@ -22,7 +22,8 @@ struct EstimatorOptions {
   double still_angular_velocity = 0.1;  ///< rad/s: a gyro or encoder velocity above this while calibrating is motion
   double still_acceleration = 0.5;    ///< m/s^2: a reading this far from the calibration's running mean is motion
   double foot_force = 20;             ///< N: a measured foot carrying more than this touches the ground
-  double contact_distance = 0.01;     ///< m: another geom of the robot this close to the ground touches it
+  double contact_distance = 0.01;     ///< m: a foot this close to the ground touches it when its force says so
+  double touch_distance = 0.003;      ///< m: another geom of the robot this close to the ground touches it
   double process_acceleration = 2;    ///< m/s^2: what the filter allows the acceleration it integrates to be off
   double contact_velocity_noise = 0.02;  ///< m/s: the no-slip prior's spread along the ground, per contact
   double contact_vertical_velocity_noise = 0.1;  ///< m/s: its spread along the ground's normal (contacts sink)
