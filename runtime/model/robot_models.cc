@@ -49,11 +49,6 @@ std::string SensorName(const mjModel* m, int id) {
 
 constexpr char kGroundPatchPrefix[] = "hmpc_ground_patch_";
 
-bool IsGroundPatch(const mjModel* m, int geom) {
-  const char* name = mj_id2name(m, mjOBJ_GEOM, geom);
-  return name && std::strncmp(name, kGroundPatchPrefix, sizeof(kGroundPatchPrefix) - 1) == 0;
-}
-
 std::string Number(double v) {
   char text[32];
   std::snprintf(text, sizeof(text), "%.17g", v);
@@ -180,6 +175,11 @@ UniqueModel LoadSimulationModel(const std::string& robot_path, const SimulationM
     }
   }
   return m;
+}
+
+bool IsGroundPatch(const mjModel* m, int geom) {
+  const char* name = mj_id2name(m, mjOBJ_GEOM, geom);
+  return name && std::strncmp(name, kGroundPatchPrefix, sizeof(kGroundPatchPrefix) - 1) == 0;
 }
 
 UniqueModel CopyModel(const mjModel* m) { return UniqueModel(mj_copyModel(nullptr, m)); }

@@ -70,6 +70,9 @@ UniqueModel LoadPlanningModel(const std::string& robot_path, const BehaviorLibra
 UniqueModel LoadSimulationModel(const std::string& robot_path, const SimulationModelOptions& options,
                                 std::string* error);
 
+/// Whether geom `geom` of a simulation model is one of its ground patches.
+bool IsGroundPatch(const mjModel* m, int geom);
+
 /// A copy of `m` (for a planner worker that changes opt.timestep knot by knot).
 UniqueModel CopyModel(const mjModel* m);
 

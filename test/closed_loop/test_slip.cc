@@ -2,13 +2,13 @@
 // ground, the pushes make it slide, and the estimator must see the slide, say so, and never pass on a confident
 // state far from the truth. The planner does not know about the ice.
 #include <cmath>
-#include <cstring>
 #include <set>
 #include <string>
 
 #include <catch2/catch.hpp>
 
 #include "runtime/cli/robot_catalog.h"
+#include "runtime/model/robot_models.h"
 #include "runtime/sim/run_builder.h"
 #include "test/fixtures/test_models.h"
 
@@ -34,10 +34,7 @@ double PatchSlideSpeed(const mjModel* m, const mjData* d, std::vector<double>* j
   double fastest = 0;
   for (int c = 0; c < d->ncon; c++) {
     const mjContact& contact = d->contact[c];
-    const char* name1 = mj_id2name(m, mjOBJ_GEOM, contact.geom1);
-    const char* name2 = mj_id2name(m, mjOBJ_GEOM, contact.geom2);
-    const bool patch1 = name1 && std::strncmp(name1, "hmpc_ground_patch_", 18) == 0;
-    const bool patch2 = name2 && std::strncmp(name2, "hmpc_ground_patch_", 18) == 0;
+    const bool patch1 = IsGroundPatch(m, contact.geom1), patch2 = IsGroundPatch(m, contact.geom2);
     if (patch1 == patch2) continue;
     double force[6];
     mj_contactForce(m, d, c, force);
