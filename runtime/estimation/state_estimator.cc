@@ -375,8 +375,9 @@ void StateEstimator::Correct(const SensorReading& r) {
   // Two contacts or more pin a body's motion where one point may roll or slide unseen; a confirmation counts
   // once it has held for confirm_time (a moment's agreement with a wrong prediction is chance).
   if (kept >= 2 && kept == n && Norm3(gap) <= options_.confirm_velocity + 3 * spread) {
-    if (confirmed_time_ < 0 || time - confirmed_time_ > 0.0015) confirming_since_ = time;
+    if (confirmed_update_ != updates_ - 1) confirming_since_ = time;  // the agreement begins with this reading
     confirmed_time_ = time;
+    confirmed_update_ = updates_;
   } else if (n > 0) {
     confirming_since_ = -1;
   }

@@ -123,7 +123,8 @@ class StateEstimator {
   EstimateStatus status_;
   double last_time_ = 0, disagreeing_since_ = -1;
   double confirmed_time_ = -1;  // when contacts last agreed with the integrated velocity
-  double confirming_since_ = -1;  // since when they have agreed without a break (-1: they disagree)
+  double confirming_since_ = -1;  // since when they have agreed, reading after reading (-1: they disagree)
+  long confirmed_update_ = -10;   // the update in which they last agreed
   // The acceleration of the last reading (world frame, gravity removed), and the velocity it alone gives since
   // each track's anchor.
   double world_acceleration_[3] = {0, 0, 0};
