@@ -1,6 +1,6 @@
 // `hmpc up`: the whole system as separate processes on this machine: sim, plan and control (and, with
-// --estimate, the state estimator between the robot's sensors and the rest), each this program with its
-// subcommand. Prints a combined status line every second, stops every child cleanly at the end or on
+// --estimate, the state estimator between the robot's sensors and the rest: inside the controller, or with
+// --estimator process a process of its own), each this program with its subcommand. Prints a combined status line every second, stops every child cleanly at the end or on
 // Ctrl-C, and exits non-zero if any child failed (3 when the robot fell).
 #include <signal.h>
 #include <sys/resource.h>
@@ -176,6 +176,7 @@ int UpCommand(const std::vector<std::string>& args) {
   PlannerFlagValues planner_flags;
   bool lockstep = false, in_process = false;
   bool estimate = false;  // the estimator between the robot's sensors and the planner and controller
+  bool estimator_process = false;  // the estimator as a process of its own, not inside the controller
   std::string log_path, behaviors_file, start_cost;
   while (!cursor.done()) {
     const std::string a = cursor.Next();
@@ -206,13 +207,19 @@ int UpCommand(const std::vector<std::string>& args) {
       estimate = true;
     } else if (a == "--true-state") {
       estimate = false;
+    } else if (a == "--estimator") {
+      const std::string where = cursor.Value(a);
+      if (where != "control" && where != "process") {
+        throw UsageError("up: --estimator: '" + where + "' is not a place for the estimator (valid: control, process)");
+      }
+      estimator_process = where == "process";
     } else if (planner_flags.Parse(a, cursor)) {
       continue;
     } else {
       std::vector<std::string> valid = PlannerFlags();
       valid.insert(valid.end(), {"--scenario", "--seconds", "--seed", "--url", "--pushes", "--mass-scale",
                                  "--friction-scale", "--contact-timeconst", "--lockstep", "--log", "--in-process",
-                                 "--behaviors", "--cost", "--estimate", "--true-state"});
+                                 "--behaviors", "--cost", "--estimate", "--true-state", "--estimator"});
       cursor.Unknown(a, valid);
     }
   }
@@ -245,6 +252,13 @@ int UpCommand(const std::vector<std::string>& args) {
   // In lockstep the robot, and with it its sensors, waits for each plan: silence is a fault only past a second.
   std::vector<std::string> estimate_args;
   if (lockstep) estimate_args = {"--silence-ms", "1000"};
+  // By default the estimator runs inside the controller, which answers each reading on its estimate without an
+  // LCM hop between them; --estimator process runs it as `hmpc estimate`, a process of its own.
+  std::vector<std::string> control_args;
+  if (estimate && !estimator_process) {
+    control_args = {"--estimate"};
+    control_args.insert(control_args.end(), estimate_args.begin(), estimate_args.end());
+  }
   if (url.rfind("memq", 0) == 0 && !in_process) {
     throw UsageError("up: memq:// reaches one process only: give --in-process, or a udpm URL");
   }
@@ -273,8 +287,10 @@ int UpCommand(const std::vector<std::string>& args) {
     std::atomic<bool> robot_done{false};  // the planner and the controller stop once the robot's run ends
     const StopToken after_robot(&robot_done);
     std::thread estimator;
-    if (estimate) estimator = std::thread([&] { estimate_status = RunEstimate(estimate_args, &shared, after_robot); });
-    std::thread control([&] { control_status = RunControl({}, &shared, after_robot); });
+    if (estimate && estimator_process) {
+      estimator = std::thread([&] { estimate_status = RunEstimate(estimate_args, &shared, after_robot); });
+    }
+    std::thread control([&] { control_status = RunControl(control_args, &shared, after_robot); });
     std::thread plan([&] { plan_status = RunPlan(plan_args, &shared, after_robot); });
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     const int sim_status = RunSim(sim_args, &shared, StopToken());
@@ -317,18 +333,20 @@ int UpCommand(const std::vector<std::string>& args) {
 
   std::vector<std::string> common;
   if (!url.empty()) common = {"--url", url};
-  std::vector<Child> children = {
-      {"control", {"control"}, -1, 0, false},
-      {"plan", {"plan", "--scenario", scenario_name}, -1, 0, false},
-      {"sim", {"sim", "--scenario", scenario_name, "--seconds", std::to_string(seconds), "--seed", seed}, -1, 0, false},
-  };
-  for (const std::string& a : sim_extra) children[2].args.push_back(a);
-  if (estimate) {
+  std::vector<Child> children;
+  if (estimate && estimator_process) {
     Child estimator{"estimate", {"estimate"}, -1, 0, false};
     estimator.args.insert(estimator.args.end(), estimate_args.begin(), estimate_args.end());
-    children.insert(children.begin(), estimator);
+    children.push_back(estimator);
   }
-  for (const std::string& a : plan_extra) children[1].args.push_back(a);
+  Child control{"control", {"control"}, -1, 0, false};
+  control.args.insert(control.args.end(), control_args.begin(), control_args.end());
+  Child plan{"plan", {"plan", "--scenario", scenario_name}, -1, 0, false};
+  plan.args.insert(plan.args.end(), plan_extra.begin(), plan_extra.end());
+  Child sim{"sim", {"sim", "--scenario", scenario_name, "--seconds", std::to_string(seconds), "--seed", seed}, -1, 0,
+            false};
+  sim.args.insert(sim.args.end(), sim_extra.begin(), sim_extra.end());
+  children.insert(children.end(), {control, plan, sim});
   const std::string self = SelfPath();
   const auto started = std::chrono::steady_clock::now();
   for (Child& c : children) {

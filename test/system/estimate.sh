@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # The state estimator in the LCM system, inside a network namespace holding only lo (scripts/netns-run.sh):
 # hmpc up --estimate --lockstep. The robot publishes its sensor readings and, apart, its true state; the
-# estimator calibrates while the robot hangs in the harness, then the planner and the controller run on its
-# states and keep the humanoid standing. Bad sensor messages are refused and counted, never passed on.
+# estimator (inside the controller by default) calibrates while the robot hangs in the harness, then the
+# planner and the controller run on its states and keep the humanoid standing. Bad sensor messages are refused
+# and counted, never passed on. Then the estimator as a process of its own (--estimator process).
 # Usage: estimate.sh HMPC INJECT
 set -uo pipefail
 hmpc=$1
 inject=$2
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
-source "$(dirname "$0")/../fixtures/expect.sh"  # failures=0, check
+source "$(dirname "$0")/../fixtures/expect.sh"  # failures=0, check, refute, expect
 
 "$hmpc" up --estimate --lockstep --seconds 4 --log "$work/run.lcmlog" > "$work/up.log" 2>&1 &
 up=$!
@@ -38,6 +39,8 @@ check "$work/up.log" "hmpc sim: did not fall" "the robot stands on the estimate"
 check "$work/up.log" "hmpc estimate: no sensor reading for 1000 ms: the robot's sensors are silent" "silent sensors are said"
 check "$work/up.log" "hmpc estimate: sensor readings again after [0-9]+ ms of silence" "and their return"
 check "$work/up.log" "\| estimate: confident" "hmpc up's status line shows the estimator"
+check "$work/up.log" "hmpc control: the state estimator runs here" "the estimator runs inside the controller"
+refute "$work/up.log" "started estimate" "no estimate process beside the controller's estimator"
 # Every channel of the estimated system, with its type, is in the log.
 "$hmpc" spy --log "$work/run.lcmlog" --json > "$work/spy.json" 2>&1
 for pair in HMPC_SENSORS:lcmt_sensors HMPC_TRUTH:lcmt_robot_state HMPC_STATE:lcmt_robot_state HMPC_ESTIMATOR:lcmt_estimator_status; do
@@ -54,5 +57,18 @@ else
   echo "FAIL: hmpc spy's estimate_vs_truth: ${pairs:-none} pairs, velocity error ${velocity:-none}"; failures=$((failures + 1))
 fi
 grep -E "hmpc estimate|released|did not fall|FELL" "$work/up.log"
+
+# The estimator as a process of its own; the planner's flags still reach the planner (not the process beside
+# it in hmpc up's list).
+expect 2 "up: --estimator: 'gpu' is not a place for the estimator \(valid: control, process\)" -- \
+  "$hmpc" up --estimate --estimator gpu
+"$hmpc" up --estimate --estimator process --lockstep --seconds 2 --sweeps 1 > "$work/process.log" 2>&1
+status=$?
+[ "$status" -eq 0 ] && echo "ok: hmpc up --estimator process ran to its end" ||
+  { echo "FAIL: hmpc up --estimator process exited $status"; tail -20 "$work/process.log"; failures=$((failures + 1)); }
+check "$work/process.log" "hmpc up: started estimate \(pid [0-9]+\)" "the estimator runs as a process of its own"
+check "$work/process.log" "hmpc estimate: t=[0-9.]+ s  calibrated" "it calibrates"
+check "$work/process.log" "hmpc sim: did not fall" "the robot stands on its estimate"
+refute "$work/process.log" "hmpc control: the state estimator runs here" "the controller answers the estimate process's states"
 echo "$failures failures"
 exit $((failures > 0))

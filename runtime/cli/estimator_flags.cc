@@ -1,0 +1,25 @@
+#include "runtime/cli/estimator_flags.h"
+
+#include "runtime/cli/robot_catalog.h"
+
+namespace hmpc {
+
+bool EstimatorFlagValues::Parse(const std::string& flag, ArgumentCursor& cursor) {
+  if (flag == "--calibration-seconds") {
+    options.calibration_seconds = cursor.Number(flag, 0.01, 60);
+  } else if (flag == "--silence-ms") {
+    silence_ms = cursor.Number(flag, 10, 60000);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::vector<std::string> EstimatorFlags() { return {"--calibration-seconds", "--silence-ms"}; }
+
+SensorSpec SensorsOfRobot(const std::string& model_file) {
+  const RobotDescription* robot = FindRobotDescription(model_file);
+  return robot != nullptr ? robot->sensors : SensorSpec();
+}
+
+}  // namespace hmpc
