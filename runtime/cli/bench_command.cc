@@ -77,10 +77,11 @@ std::vector<State> BenchmarkStates(const Scenario& scenario, const BehaviorLibra
 
 int BenchCommand(const std::vector<std::string>& args) {
   ArgumentCursor cursor(args, "bench");
-  if (cursor.done()) throw UsageError("bench: name a benchmark (valid: plan, fidelity)");
+  if (cursor.done()) throw UsageError("bench: name a benchmark (valid: plan, fidelity, estimate)");
   const std::string what = cursor.Next();
   if (what == "fidelity") return BenchFidelityCommand(std::vector<std::string>(args.begin() + 1, args.end()));
-  if (what != "plan") throw UsageError("bench: unknown benchmark '" + what + "' (valid: plan, fidelity)");
+  if (what == "estimate") return BenchEstimateCommand(std::vector<std::string>(args.begin() + 1, args.end()));
+  if (what != "plan") throw UsageError("bench: unknown benchmark '" + what + "' (valid: plan, fidelity, estimate)");
   std::string robot_model;
   bool json = false;
   int passes = 5;

@@ -12,6 +12,8 @@ int RunCommand(const std::vector<std::string>& args);
 int BenchCommand(const std::vector<std::string>& args);
 /// `hmpc bench fidelity [SCENARIO] ...`: the planning contact models' open-loop predictions against the robot.
 int BenchFidelityCommand(const std::vector<std::string>& args);
+/// `hmpc bench estimate LOG ...`: this build's estimator on a log's sensor readings, against its true states.
+int BenchEstimateCommand(const std::vector<std::string>& args);
 class PlannerFlagValues;
 /// `hmpc bench plan --scenario NAME [--seconds S]`: every iteration of a lockstep run of the scenario, timed.
 int BenchScenarioCommand(const std::string& name, const PlannerFlagValues& flags, double seconds, bool json);

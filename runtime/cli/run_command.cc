@@ -294,7 +294,8 @@ int RunCommand(const std::vector<std::string>& given) {
                    error.c_str());
       return 1;
     }
-    feed = std::make_unique<RunFeed>(agent, robot_model, scenario, run->planning_model.contacts);
+    feed = std::make_unique<RunFeed>(agent, robot_model, scenario, run->planning_model.contacts,
+                                     run->estimated_state.get());
   }
   const std::function<void(const mjData*)> record = [&](const mjData* d) {
     if (!trace_file.empty()) trace.Record(d, agent.active_cost());
@@ -449,14 +450,7 @@ int RunCommand(const std::vector<std::string>& given) {
                Median(result.iteration_ms), Median(result.policy_lag_ms), result.min_torso_height,
                library.costs[agent.active_cost()].name.c_str(), measure.empty() ? "" : "; ", measure.c_str());
   if (outcome.estimation) {
-    const EstimationReport& e = *outcome.estimation;
-    std::fprintf(out, "estimate against the truth: root velocity error %.3f m/s RMS (max %.3f), drift %.1f cm "
-                 "(%.1f cm per 10 s, max %.1f cm), height error %.1f mm RMS, orientation error %.2g rad max; %ld "
-                 "spikes removed, %ld updates refused a slipping contact, %ld readings refused, %ld of %ld estimates "
-                 "not confident (a confident one off by %.3f m/s at most); an update %.1f us median, %.1f us p99%s\n",
-                 e.velocity_rms, e.velocity_max, 100 * e.horizontal_final, 100 * e.drift_per_10s, 100 * e.horizontal_max,
-                 1000 * e.height_rms, e.orientation_max, e.status.outliers, e.status.slips, e.status.refused_readings,
-                 e.not_confident, e.samples, e.confident_velocity_max, e.update_median_us, e.update_p99_us, e.calibrated ? "" : "; NOT CALIBRATED");
+    std::fprintf(out, "estimate against the truth: %s\n", DescribeEstimation(*outcome.estimation).c_str());
   }
   if (result.non_finite_iterations > 0) {
     std::fprintf(out, "DIVERGED: %ld planning iterations met a value that is not finite and made no policy (the "
@@ -508,27 +502,7 @@ int RunCommand(const std::vector<std::string>& given) {
         .AddRaw("pushes", push_list)
         .Add("state", outcome.estimation && !request.estimation->shadow ? "estimate" : "true");
     if (outcome.estimation) {
-      const EstimationReport& e = *outcome.estimation;
-      JsonObject est;
-      est.Add("calibrated", e.calibrated)
-          .Add("velocity_rms_m_s", e.velocity_rms)
-          .Add("velocity_max_m_s", e.velocity_max)
-          .Add("angular_velocity_rms_rad_s", e.angular_velocity_rms)
-          .Add("height_rms_m", e.height_rms)
-          .Add("drift_m", e.horizontal_final)
-          .Add("drift_per_10s_m", e.drift_per_10s)
-          .Add("horizontal_max_m", e.horizontal_max)
-          .Add("orientation_max_rad", e.orientation_max)
-          .Add("spikes_removed", static_cast<int>(e.status.outliers))
-          .Add("slips", static_cast<int>(e.status.slips))
-          .Add("refused_readings", static_cast<int>(e.status.refused_readings))
-          .Add("not_confident", static_cast<int>(e.not_confident))
-          .Add("confident_velocity_max_m_s", e.confident_velocity_max)
-          .Add("samples", static_cast<int>(e.samples))
-          .Add("update_median_us", e.update_median_us)
-          .Add("update_p99_us", e.update_p99_us)
-          .Add("update_max_us", e.update_max_us);
-      o.Add("estimation", est);
+      o.Add("estimation", EstimationJson(*outcome.estimation));
     }
     std::vector<std::string> switch_list;
     for (const CostSwitch& c : switches) {

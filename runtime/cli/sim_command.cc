@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hmpc/lcmt_control.hpp"
+#include "hmpc/lcmt_estimator_status.hpp"
 #include "hmpc/lcmt_heartbeat.hpp"
 #include "hmpc/lcmt_planner_status.hpp"
 #include "hmpc/lcmt_robot_state.hpp"
@@ -104,6 +105,18 @@ class ControlInbox {
     return plan_time_;
   }
 
+  // The estimator says when it has calibrated (the harness's clock stops then).
+  void OnEstimator(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    lcmt_estimator_status status{};  // generated LCM types leave members unset
+    if (!Decode(rbuf, &status)) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    estimator_calibrated_ = estimator_calibrated_ || status.calibrated;
+  }
+  bool estimator_calibrated() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return estimator_calibrated_;
+  }
+
   struct Counts {
     long received, malformed, refused, stale_ticks;
     bool fallback;
@@ -133,6 +146,7 @@ class ControlInbox {
   long received_ = 0, malformed_ = 0, refused_ = 0, stale_ticks_ = 0;
   bool fallback_ = false;
   bool policy_seen_ = false;
+  bool estimator_calibrated_ = false;
   int64_t answered_ = 0;
   double plan_time_ = -1e300;
 };
@@ -238,6 +252,7 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
   int64_t sequence = 0;
   endpoint->Subscribe(kControlChannel, &ControlInbox::OnControl, &inbox);
   endpoint->Subscribe(kStatusChannel, &ControlInbox::OnStatus, &inbox);
+  if (with_sensors) endpoint->Subscribe(kEstimatorChannel, &ControlInbox::OnEstimator, &inbox);
   endpoint->StartHandling();
 
   std::printf("hmpc sim: %s, 1 kHz %s, %s, seed %u, mass x%g, friction x%g, %zu ground patches%s; publishes %s\n",
@@ -254,8 +269,10 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
   SensorReading reading;
   // The harness: like a real robot hung on its crane until the controller is ready, the physics waits until a
   // control computed from a policy arrives, for at most --harness seconds. The state is published and time
-  // stands still; with --sensors the robot's clock runs (an estimator calibrates on the readings of the held,
-  // still robot: no velocity, no acceleration) and the pushes are put off by the time it hung.
+  // stands still. With --sensors the robot's clock runs until the estimator says it has calibrated (on the
+  // readings of the held, still robot: no velocity, no acceleration), and the pushes are put off by that time;
+  // then it stands still too, the readings repeating their time, so that the planner's warm-up and the cost
+  // machine's timed transitions see no time pass while the robot hangs, as on the true state.
   {
     int64_t waiting_sequence = 0;
     UniqueData held(mj_makeData(m));
@@ -272,7 +289,7 @@ int RunSim(const std::vector<std::string>& args, lcm::LCM* shared, const StopTok
         lcm->publish(kSensorsChannel, &sensor_msg);
         FillStateMessage(m, held.get(), waiting_sequence, NowMicros(), &state_msg);
         lcm->publish(kTruthChannel, &state_msg);
-        d->time += m->opt.timestep;
+        if (!inbox.estimator_calibrated()) d->time += m->opt.timestep;
         next_reading += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(m->opt.timestep));
         std::this_thread::sleep_until(next_reading);
         continue;

@@ -132,7 +132,9 @@ bool StateEstimator::Update(const SensorReading& r) {
     status_.confident = false;
     return false;
   }
-  if (started_ && r.time <= last_time_) {
+  // A held reading may repeat the last one's time: the harness stops the robot's clock while it waits.
+  const bool repeated_while_held = started_ && r.held && r.time == last_time_;
+  if (started_ && r.time <= last_time_ && !repeated_while_held) {
     status_.refused_readings++;
     Fault("refused a reading: not newer than the last (a stale IMU)", last_time_);
     status_.confident = false;
@@ -195,12 +197,28 @@ bool StateEstimator::Update(const SensorReading& r) {
       axis_[i].Predict(world_acceleration_[i], dt, options_.process_acceleration);
     }
   }
+  if (was_held_ && !r.held) {
+    // Let go: the harness's word ends, and the robot may leave it moving in a way no sensor saw (a real
+    // harness's release jolts it). Only the contacts confirm the velocity from here.
+    confirming_since_ = -1;
+    confirmed_time_ = -1;
+    confirmed_update_ = -10;
+  }
+  was_held_ = r.held;
   Kinematics(r);
   Correct(r);
   if (status_.calibrated) CheckInertial(r.time, dt);
   if (!status_.calibrated && status_.fault_time != r.time) {
     // Still: the velocity is zero (the no-slip prior says as much where the robot touches the ground).
     for (AxisFilter& f : axis_) f.Measure(1, 0, 1e-6);
+  } else if (r.held) {
+    // Calibrated and still in the harness, which may hold the robot clear of the ground for as long as the
+    // planner warms up (seconds): without this the filter would integrate the accelerometer's noise all that
+    // while. The harness's word confirms the velocity as contacts would.
+    for (AxisFilter& f : axis_) f.Measure(1, 0, 1e-6);
+    if (confirmed_update_ != updates_ - 1 && confirmed_update_ != updates_) confirming_since_ = r.time;
+    confirmed_time_ = r.time;
+    confirmed_update_ = updates_;
   }
 
   // The root's state from the filter's point.

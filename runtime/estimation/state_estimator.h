@@ -69,8 +69,9 @@ struct EstimateStatus {
 /// the IMU's drift-free orientation, gravity removed), and corrects with the no-slip prior: with the encoders'
 /// joint velocities, the contacts that touch the ground (MuJoCo's kinematics and collision detection on the
 /// robot's model at the estimated pose, or a foot's force sensor) do not move, and their distance to the ground
-/// is zero. A contact whose implied velocity disagrees with the others or the prediction is refused as
-/// slipping; an accelerometer spike (the seed's ODE artefact) is replaced by its median of three.
+/// is zero; while the harness says the robot hangs still (SensorReading::held), its velocity is zero. A contact
+/// whose implied velocity disagrees with the others or the prediction is refused as slipping; an accelerometer
+/// spike (the seed's ODE artefact) is replaced by its median of three.
 ///
 /// One call per sensor reading; no allocation after construction.
 class StateEstimator {
@@ -87,7 +88,8 @@ class StateEstimator {
   void SetStartMark(double x, double y);
 
   /// Takes one reading; returns false (and counts it, with the fault) when it is refused: not finite, out of
-  /// range, sized for another robot, or not newer than the last.
+  /// range, sized for another robot, or not newer than the last (a held reading may repeat the last one's
+  /// time: the harness's clock stands still).
   bool Update(const SensorReading& reading);
 
   /// The estimated state (root from the filter, joints from the encoders; act and mocap left as they are).
@@ -125,6 +127,7 @@ class StateEstimator {
   double confirmed_time_ = -1;  // when contacts last agreed with the integrated velocity
   double confirming_since_ = -1;  // since when they have agreed, reading after reading (-1: they disagree)
   long confirmed_update_ = -10;   // the update in which they last agreed
+  bool was_held_ = false;         // the last reading was in the harness
   // The acceleration of the last reading (world frame, gravity removed), and the velocity it alone gives since
   // each track's anchor.
   double world_acceleration_[3] = {0, 0, 0};

@@ -37,6 +37,7 @@ bool SensorReadingFromMessage(const lcmt_sensors& msg, int joint_positions, int 
   std::copy(msg.imu_angular_velocity.begin(), msg.imu_angular_velocity.end(), reading->imu_gyro);
   std::copy(msg.imu_linear_acceleration.begin(), msg.imu_linear_acceleration.end(), reading->imu_accel);
   reading->accel_outlier = false;
+  reading->held = msg.held;
   reading->joint_qpos.assign(msg.joint_position.begin(), msg.joint_position.end());
   reading->joint_qvel.assign(msg.joint_velocity.begin(), msg.joint_velocity.end());
   reading->foot_force.assign(msg.foot_force.begin(), msg.foot_force.end());

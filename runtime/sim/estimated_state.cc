@@ -34,6 +34,8 @@ void EstimatedState::Calibrate(const SimulatedRobot& robot) {
     d->time = robot.time() - (steps - n) * dt;
     mj_forward(m, d);
     std::fill(d->qacc, d->qacc + m->nv, 0.0);  // held: the harness takes what would accelerate it
+    // Not marked held (SensorReading::held): this harness ends with the calibration, where the estimator
+    // already takes the velocity as zero, so the mark would change only the last reading's arithmetic.
     sensors_.Read(m, d, &reading_);
     estimator_.Update(reading_);
   }
@@ -42,6 +44,7 @@ void EstimatedState::Calibrate(const SimulatedRobot& robot) {
 
 EstimationReport EstimatedState::report() const {
   EstimationReport r = report_;
+  meter_.Fill(&r);
   r.update_median_us = Median(update_us_);
   r.update_p99_us = Quantile(update_us_, 0.99);
   r.update_max_us = update_us_.empty() ? 0 : *std::max_element(update_us_.begin(), update_us_.end());
@@ -67,32 +70,8 @@ void EstimatedState::Read(const SimulatedRobot& robot, State* state) {
   report_.status = estimator_.status();
   report_.calibrated = report_.status.calibrated;
   if (!report_.status.calibrated) return;
-  if (report_.samples == 0) start_time_ = truth->time;
-  report_.samples++;
-  report_.not_confident += !report_.status.confident;
-  double velocity = 0, angular = 0;
-  for (int k = 0; k < 3; k++) {
-    velocity += std::pow(state->qvel[k] - truth->qvel[k], 2);
-    angular += std::pow(state->qvel[3 + k] - truth->qvel[3 + k], 2);
-  }
-  velocity_sq_ += velocity;
-  angular_sq_ += angular;
-  height_sq_ += std::pow(state->qpos[2] - truth->qpos[2], 2);
-  const double n = static_cast<double>(report_.samples);
-  report_.velocity_rms = std::sqrt(velocity_sq_ / n);
-  report_.velocity_max = std::max(report_.velocity_max, std::sqrt(velocity));
-  if (report_.status.confident) {
-    report_.confident_velocity_max = std::max(report_.confident_velocity_max, std::sqrt(velocity));
-  }
-  report_.angular_velocity_rms = std::sqrt(angular_sq_ / n);
-  report_.height_rms = std::sqrt(height_sq_ / n);
-  report_.horizontal_final = std::hypot(state->qpos[0] - truth->qpos[0], state->qpos[1] - truth->qpos[1]);
-  report_.horizontal_max = std::max(report_.horizontal_max, report_.horizontal_final);
-  const double elapsed = truth->time - start_time_;
-  report_.drift_per_10s = elapsed > 1 ? report_.horizontal_final * 10 / elapsed : 0;
-  double difference[3];
-  mju_subQuat(difference, state->qpos.data() + 3, truth->qpos + 3);
-  report_.orientation_max = std::max(report_.orientation_max, mju_norm3(difference));
+  meter_.Add(state->qpos.data(), state->qvel.data(), truth->qpos, truth->qvel, truth->time,
+             report_.status.confident);
 }
 
 }  // namespace hmpc

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/estimation/estimation_report.h"
 #include "runtime/estimation/state_estimator.h"
 #include "runtime/model/state.h"
 #include "runtime/sim/robot_sensors.h"
@@ -21,27 +22,6 @@ struct EstimationSetup {
   /// is measured against it. The robot's path then does not depend on the estimator, so estimators can be
   /// compared on one stream of readings.
   bool shadow = false;
-};
-
-/// How far the estimate was from the truth over a run (after the calibration), and what the estimator met.
-struct EstimationReport {
-  bool calibrated = false;
-  double calibration_seconds = 0;   ///< robot time the harness held the robot still
-  long samples = 0;
-  double velocity_rms = 0;          ///< root linear velocity error, m/s
-  double velocity_max = 0;
-  double angular_velocity_rms = 0;  ///< root angular velocity error (its own frame), rad/s
-  double height_rms = 0;            ///< root height error, m
-  double horizontal_final = 0;      ///< root x-y error at the end, m (the drift)
-  double horizontal_max = 0;
-  double drift_per_10s = 0;         ///< horizontal_final per 10 s of the run
-  double orientation_max = 0;       ///< root orientation error, rad
-  long not_confident = 0;           ///< readings after the calibration whose estimate was not confident
-  /// The largest root velocity error of an estimate marked confident, m/s: how honest the confidence is.
-  double confident_velocity_max = 0;
-  /// One StateEstimator::Update on the wall clock, over the run's first kTimedUpdates readings, us.
-  double update_median_us = 0, update_p99_us = 0, update_max_us = 0;
-  EstimateStatus status;            ///< the estimator's own counts at the end
 };
 
 /// Reads the simulated robot's sensors and estimates its state from them, measuring the estimate against
@@ -64,6 +44,8 @@ class EstimatedState {
   void Read(const SimulatedRobot& robot, State* state);
 
   EstimationReport report() const;
+  /// The estimate of the last reading (what the planner and the controller last got); no allocation.
+  void LastEstimate(State* state) const { estimator_.Estimate(state); }
   const EstimateStatus& status() const { return estimator_.status(); }
   /// The bias the sensors drew (the truth the calibration is measured against).
   const double* true_accel_bias() const { return sensors_.accel_bias(); }
@@ -76,9 +58,9 @@ class EstimatedState {
   const double calibration_seconds_;
   const bool shadow_;
   bool read_once_ = false;
-  double start_x_ = 0, start_y_ = 0, start_time_ = 0;
-  double velocity_sq_ = 0, angular_sq_ = 0, height_sq_ = 0;
+  double start_x_ = 0, start_y_ = 0;
   EstimationReport report_;
+  EstimateErrorMeter meter_;
   static constexpr size_t kTimedUpdates = 600000;  // ten minutes of readings
   std::vector<double> update_us_;
 };

@@ -27,6 +27,7 @@ RobotSensors::RobotSensors(const mjModel* m, const SensorSpec& spec, unsigned se
 
 void RobotSensors::Read(const mjModel* m, const mjData* d, SensorReading* out) {
   out->time = d->time;
+  out->held = false;
   // The poses, velocities and accelerations at d's state, computed on a data of the sensors' own: the
   // robot's data stays untouched (MuJoCo's next step depends on the last bits of what it holds).
   mjData* s = scratch_.get();

@@ -20,6 +20,9 @@ struct SensorReading {
   double imu_gyro[3] = {0, 0, 0};     ///< angular velocity, rad/s
   double imu_accel[3] = {0, 0, 0};    ///< proper acceleration (gravity included: +9.81 up at rest), m/s^2
   bool accel_outlier = false;         ///< a spike was added to this reading (for tests and evaluation only)
+  /// The robot hangs still in its harness: the test stand's word, not a sensor's (RobotSensors::Read leaves it
+  /// false; the harness sets it). The estimator takes the velocity as zero meanwhile.
+  bool held = false;
   std::vector<double> joint_qpos, joint_qvel;
   std::vector<double> foot_force;     ///< the normal contact force under each SensorSpec::feet body, N
 };

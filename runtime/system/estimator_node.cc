@@ -58,6 +58,8 @@ bool EstimatorNode::Take(const lcm::ReceiveBuffer* rbuf) {
                 "publishing the state\n", estimator_.time(), status.accel_bias[0], status.accel_bias[1],
                 status.accel_bias[2], calibration_seconds_, msg_.held ? " in the harness" : "");
     std::fflush(stdout);
+    // Said on the bus at once too: the harness stops the robot's clock on this news.
+    next_status_ = next_heartbeat_ = -1e300;
   }
   if (!taken || !status.calibrated) {
     MaybeStatus();

@@ -11,7 +11,8 @@
 
 namespace hmpc {
 
-RunFeed::RunFeed(MpcAgent& agent, const mjModel* robot_model, std::string scenario, PlanningContacts contacts)
+RunFeed::RunFeed(MpcAgent& agent, const mjModel* robot_model, std::string scenario, PlanningContacts contacts,
+                 const EstimatedState* estimated)
     : agent_(agent),
       robot_model_(robot_model),
       states_([robot_model] {
@@ -19,8 +20,19 @@ RunFeed::RunFeed(MpcAgent& agent, const mjModel* robot_model, std::string scenar
         s.qpos.assign(robot_model->nq, 0);
         s.qvel.assign(robot_model->nv, 0);
         s.act.assign(robot_model->na, 0);
+        s.truth_qpos.assign(robot_model->nq, 0);
+        s.truth_qvel.assign(robot_model->nv, 0);
         return s;
-      }()) {
+      }()),
+      estimated_(estimated != nullptr && !estimated->shadow() ? estimated : nullptr) {
+  estimate_.Allocate(robot_model);
+  truth_qpos_.assign(robot_model->nq, 0);
+  truth_qvel_.assign(robot_model->nv, 0);
+  truth_.nq = robot_model->nq;
+  truth_.nv = robot_model->nv;
+  truth_.na = 0;
+  truth_.qpos.assign(robot_model->nq, 0);
+  truth_.qvel.assign(robot_model->nv, 0);
   agent_.WatchPolicies();
   FillPlannerSettings(agent_.planner().options(), contacts, agent_.planner().threads(), &status_);
   status_.scenario = std::move(scenario);
@@ -34,10 +46,26 @@ RunFeed::RunFeed(MpcAgent& agent, const mjModel* robot_model, std::string scenar
 
 void RunFeed::Record(const mjData* d) {
   StateSample& s = states_.write_buffer();
-  s.time = d->time;
-  std::copy(d->qpos, d->qpos + robot_model_->nq, s.qpos.begin());
-  std::copy(d->qvel, d->qvel + robot_model_->nv, s.qvel.begin());
-  std::copy(d->act, d->act + robot_model_->na, s.act.begin());
+  const int nq = robot_model_->nq, nv = robot_model_->nv;
+  if (estimated_ != nullptr) {
+    // The estimate the loop read before this step, of the time the last step ended at.
+    estimated_->LastEstimate(&estimate_);
+    s.time = estimate_.time;
+    std::copy(estimate_.qpos.begin(), estimate_.qpos.end(), s.qpos.begin());
+    std::copy(estimate_.qvel.begin(), estimate_.qvel.end(), s.qvel.begin());
+    std::copy(d->act, d->act + robot_model_->na, s.act.begin());
+    s.has_truth = truth_time_ == estimate_.time;
+    std::copy(truth_qpos_.begin(), truth_qpos_.end(), s.truth_qpos.begin());
+    std::copy(truth_qvel_.begin(), truth_qvel_.end(), s.truth_qvel.begin());
+    truth_time_ = d->time;
+    std::copy(d->qpos, d->qpos + nq, truth_qpos_.begin());
+    std::copy(d->qvel, d->qvel + nv, truth_qvel_.begin());
+  } else {
+    s.time = d->time;
+    std::copy(d->qpos, d->qpos + nq, s.qpos.begin());
+    std::copy(d->qvel, d->qvel + nv, s.qvel.begin());
+    std::copy(d->act, d->act + robot_model_->na, s.act.begin());
+  }
   states_.Publish();
   recorded_.fetch_add(1, std::memory_order_release);
 }
@@ -61,6 +89,12 @@ void RunFeed::Read(LiveSnapshot* snapshot, bool with_policy) {
     std::copy(s.qvel.begin(), s.qvel.end(), state_.qvel.begin());
     std::copy(s.act.begin(), s.act.end(), state_.act.begin());
     states_read_++;
+    if (s.has_truth) {
+      truth_.time = s.time;
+      std::copy(s.truth_qpos.begin(), s.truth_qpos.end(), truth_.qpos.begin());
+      std::copy(s.truth_qvel.begin(), s.truth_qvel.end(), truth_.qvel.begin());
+      truths_read_++;
+    }
   }
   // A new status for every iteration, every command answered and every pause or resume, as the planner
   // process publishes one.
@@ -92,6 +126,11 @@ void RunFeed::Read(LiveSnapshot* snapshot, bool with_policy) {
     policies_++;
   }
   snapshot->state = state_;
+  if (truths_read_ > 0) {
+    snapshot->truth = truth_;
+    snapshot->truth_paired = truth_.time == state_.time;
+    snapshot->truths = truths_read_;
+  }
   snapshot->status = status_;
   snapshot->states = states_read_;
   snapshot->statuses = statuses_;

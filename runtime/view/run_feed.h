@@ -12,6 +12,7 @@
 
 #include "runtime/agent/mpc_agent.h"
 #include "runtime/model/robot_models.h"
+#include "runtime/sim/estimated_state.h"
 #include "runtime/util/triple_buffer.h"
 #include "runtime/view/view_source.h"
 
@@ -20,10 +21,14 @@ namespace hmpc {
 class RunFeed : public ViewSource {
  public:
   /// Watches `agent` (which must outlive the feed, and is asked to keep a copy of its policies) driving the
-  /// robot `robot_model` in the run of `scenario`, planned with `contacts`.
-  RunFeed(MpcAgent& agent, const mjModel* robot_model, std::string scenario, PlanningContacts contacts);
+  /// robot `robot_model` in the run of `scenario`, planned with `contacts`. `estimated` (null on the true
+  /// state, else outliving the feed): the run is on the estimate, which the window then shows as the robot,
+  /// with the simulator's truth beside it, as `hmpc view` does on `hmpc up --estimate`.
+  RunFeed(MpcAgent& agent, const mjModel* robot_model, std::string scenario, PlanningContacts contacts,
+          const EstimatedState* estimated = nullptr);
 
-  /// The robot's state after a physics step; on the 1 kHz thread: it neither locks nor allocates.
+  /// The robot's state after a physics step; on the 1 kHz thread: it neither locks nor allocates. On the
+  /// estimate, the state the planner and the controller last had (of the step before) and the truth of its time.
   void Record(const mjData* d);
 
   /// Read and Send are the window thread's (one thread).
@@ -35,6 +40,8 @@ class RunFeed : public ViewSource {
   struct StateSample {
     double time = 0;
     std::vector<double> qpos, qvel, act;
+    bool has_truth = false;  // on the estimate: the truth of `time` beside it
+    std::vector<double> truth_qpos, truth_qvel;
   };
   void FillStatus();
 
@@ -42,6 +49,13 @@ class RunFeed : public ViewSource {
   const mjModel* robot_model_;
   TripleBuffer<StateSample> states_;
   std::atomic<long> recorded_{0};
+  // On the estimate (the 1 kHz thread's): the estimate, and the truth of the last step, whose time it has.
+  const EstimatedState* estimated_;
+  State estimate_;
+  double truth_time_ = -1;
+  std::vector<double> truth_qpos_, truth_qvel_;
+  lcmt_robot_state truth_{};  // the window thread's
+  long truths_read_ = 0;
 
   // The window thread's.
   lcmt_robot_state state_{};  // generated LCM types leave members unset

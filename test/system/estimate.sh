@@ -58,6 +58,22 @@ else
 fi
 grep -E "hmpc estimate|released|did not fall|FELL" "$work/up.log"
 
+# This build's estimator on the log's readings, against its true states: the same figures as the estimates the
+# system published (one stream of readings, one estimator), within what the recorder may have missed.
+"$hmpc" bench estimate "$work/run.lcmlog" --json > "$work/bench.json" 2> "$work/bench.err"
+status=$?
+replayed=$(grep -oE '"estimation":\{"calibrated":true,"velocity_rms_m_s":[0-9.e-]+' "$work/bench.json" | grep -oE '[0-9.e-]+$')
+logged=$(grep -oE '"logged_estimation":\{"calibrated":true,"velocity_rms_m_s":[0-9.e-]+' "$work/bench.json" | grep -oE '[0-9.e-]+$')
+echo "bench estimate: exit $status, velocity error ${replayed:-?} m/s RMS replayed, ${logged:-?} as logged"
+if [ "$status" -eq 0 ] && awk -v r="${replayed:-1}" -v l="${logged:-0}" 'BEGIN { exit !(r < 0.05 && r <= 1.2 * l + 1e-4 && l <= 1.2 * r + 1e-4) }'; then
+  echo "ok: hmpc bench estimate replays the log's readings to the system's own figures"
+else
+  echo "FAIL: hmpc bench estimate"; cat "$work/bench.json" "$work/bench.err"; failures=$((failures + 1))
+fi
+expect 1 "has no true state \(HMPC_TRUTH\)" -- "$hmpc" bench estimate "$work/up.log"
+expect 1 "cannot read the log" -- "$hmpc" bench estimate "$work/missing.lcmlog"
+expect 2 "bench estimate: unknown argument '--silence-ms'" -- "$hmpc" bench estimate "$work/run.lcmlog" --silence-ms 5
+
 # The estimator as a process of its own; the planner's flags still reach the planner (not the process beside
 # it in hmpc up's list).
 expect 2 "up: --estimator: 'gpu' is not a place for the estimator \(valid: control, process\)" -- \

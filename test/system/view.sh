@@ -4,8 +4,9 @@
 # 3D view, changing as it moves), and a click on a weight's slider and on the cost menu (xdotool, at the places
 # --print-layout gives) sends the operator command, which the planner acknowledges. On the estimate (hmpc up
 # --estimate) it receives the true state beside it and says how far the estimate is from it.
-# The same window in process (`hmpc run reach --view`): its screenshots, a cost switch from the menu reaching the
-# run's agent, and pause and resume (a lockstep run holds the robot while paused).
+# The same window in process (`hmpc run reach --estimate --view`): its screenshots, a cost switch from the menu
+# reaching the run's agent, pause and resume (a lockstep run holds the robot while paused), and the estimate
+# beside the truth.
 # Usage: view.sh HMPC
 set -uo pipefail
 hmpc=$1
@@ -123,8 +124,9 @@ fi
 kill "$up" 2>/dev/null
 wait "$up" 2>/dev/null
 
-# In process: `hmpc run SCENARIO --view` shows its own closed loop, and the same controls act on it.
-"$hmpc" run reach --lockstep --seconds 10 --view --view-size 800x1300 --view-print-layout --view-priority normal \
+# In process: `hmpc run SCENARIO --view` shows its own closed loop, and the same controls act on it; on the
+# estimate, as over LCM, the robot is the estimate and the truth is beside it.
+"$hmpc" run reach --estimate --lockstep --seconds 10 --view --view-size 800x1300 --view-print-layout --view-priority normal \
   --view-screenshot "$work/c.ppm@3" --view-screenshot "$work/d.ppm@6" > "$work/run.log" 2>&1 &
 run=$!
 pids+=($run)
@@ -162,5 +164,7 @@ finished "$run" "$log" "hmpc run --view"
 [ "$(grep -c "^  operator: switched to cost 'stand'" "$log")" -ge 2 ] ||
   { echo "FAIL: the run did not report the menu's switch"; failures=$((failures + 1)); }
 check_screenshots "$work/c.ppm" "$work/d.ppm" "$log" || failures=$((failures + 1))
+check "$log" "^hmpc run: the estimate against the true state, at [1-9][0-9]* frames where both were of one time" \
+  "in process on the estimate, the window pairs the estimate with the truth"
 [ "$failures" -eq 0 ] && echo "all view checks passed"
 exit $((failures > 0))

@@ -91,32 +91,81 @@ TEST_CASE("state estimator: accelerometer spikes are removed and counted, and th
   CHECK(with_spikes.velocity_rms < without.velocity_rms * 1.25 + 0.005);
 }
 
-// Readings of the humanoid held still, one a millisecond from time 0.
+// Readings of the humanoid held still, one a millisecond from time 0; `lift` m above where it stands, and
+// `harness`: the readings say the robot is held.
 class HeldReadings {
  public:
-  explicit HeldReadings(const SensorSpec& spec) : robot_(Humanoid(), "torso"), sensors_(robot_.model(), spec, 7) {
+  explicit HeldReadings(const SensorSpec& spec, double lift = 0, bool harness = false)
+      : robot_(Humanoid(), "torso"), sensors_(robot_.model(), spec, 7), harness_(harness) {
     robot_.ResetStanding(0);
     held_.reset(mj_makeData(robot_.model()));
     mj_copyData(held_.get(), robot_.model(), robot_.data());
+    held_->qpos[2] += lift;
   }
-  SensorReading Next() {
+  SensorReading Next() { return Read(n_++ * 0.001); }
+  // Another reading at the last one's time (the harness's clock stopped).
+  SensorReading Again() { return Read((n_ - 1) * 0.001); }
+  SensorReading Read(double time) {
     mjData* d = held_.get();
-    d->time = n_++ * 0.001;
+    d->time = time;
     mj_forward(robot_.model(), d);
     std::fill(d->qacc, d->qacc + robot_.model()->nv, 0.0);
     SensorReading r;
     sensors_.Read(robot_.model(), d, &r);
+    r.held = harness_;
     return r;
   }
   const mjModel* model() const { return robot_.model(); }
+  const mjData* data() const { return held_.get(); }
   void Skip(int readings) { n_ += readings; }
 
  private:
   SimulatedRobot robot_;
   RobotSensors sensors_;
   UniqueData held_;
+  const bool harness_;
   long n_ = 0;
 };
+
+TEST_CASE("state estimator: a robot in its harness, clear of the ground, keeps a zero velocity while its clock "
+          "runs and while it stands still", "[state_estimator]") {
+  SensorSpec spec;
+  HeldReadings held(spec, 0.05, true);
+  StateEstimator estimator(held.model(), spec, EstimatorOptions());
+  REQUIRE(estimator.ok());
+  for (int i = 0; i < 600; i++) REQUIRE(estimator.Update(held.Next()));
+  REQUIRE(estimator.status().calibrated);
+  State start, now;
+  start.Allocate(held.model());
+  now.Allocate(held.model());
+  estimator.Estimate(&start);
+  // Seconds of a planner's warm-up: the clock runs, then stands still (the readings repeat their time).
+  for (int i = 0; i < 3000; i++) REQUIRE(estimator.Update(held.Next()));
+  for (int i = 0; i < 2000; i++) REQUIRE(estimator.Update(held.Again()));
+  estimator.Estimate(&now);
+  const EstimateStatus& status = estimator.status();
+  INFO("velocity " << now.qvel[0] << ", " << now.qvel[1] << ", " << now.qvel[2] << " m/s; moved "
+                   << now.qpos[0] - start.qpos[0] << ", " << now.qpos[1] - start.qpos[1] << ", "
+                   << now.qpos[2] - start.qpos[2] << " m; fault '" << status.fault << "'");
+  CHECK(status.contacts == 0);  // hung clear of the ground: no contact says it is still
+  CHECK(status.refused_readings == 0);
+  CHECK(status.confident);      // the harness's word confirms the velocity
+  for (int k = 0; k < 3; k++) {
+    CHECK(std::fabs(now.qvel[k]) < 1e-3);
+    CHECK(std::fabs(now.qpos[k] - start.qpos[k]) < 1e-3);
+  }
+  CHECK(estimator.time() == Approx(3.599));
+  // Let go: the harness's word no longer confirms the velocity (contacts must, and there are none here).
+  SensorReading released = held.Next();
+  released.held = false;
+  REQUIRE(estimator.Update(released));
+  CHECK_FALSE(estimator.status().confident);
+  // A reading that is not held may not repeat the last one's time.
+  SensorReading free = held.Again();
+  free.held = false;
+  CHECK_FALSE(estimator.Update(free));
+  CHECK(std::string(estimator.status().fault).find("refused a reading: not newer") == 0);
+}
 
 TEST_CASE("state estimator: motion while calibrating starts the calibration again, and says so",
           "[state_estimator]") {
