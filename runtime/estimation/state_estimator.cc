@@ -196,6 +196,11 @@ bool StateEstimator::Update(const SensorReading& r) {
       world_acceleration_[i] = world[i] + m->opt.gravity[i];
       axis_[i].Predict(world_acceleration_[i], dt, options_.process_acceleration);
     }
+    // The raw reading too, for the inertial check: a foot's impact is as short as a spike, and the median
+    // takes its velocity change away, while a spike of one reading adds only its magnitude times dt.
+    for (int i = 0; i < 3; i++) proper[i] = r.imu_accel[i] - status_.accel_bias[i];
+    mju_mulMatVec(world, imu_mat, proper, 3, 3);
+    for (int i = 0; i < 3; i++) raw_world_acceleration_[i] = world[i] + m->opt.gravity[i];
   }
   if (was_held_ && !r.held) {
     // Let go: the harness's word ends, and the robot may leave it moving in a way no sensor saw (a real
@@ -389,7 +394,15 @@ void StateEstimator::Correct(const SensorReading& r) {
     gap[k] = median[k] - axis_[k].v;
     spread = std::max(spread, std::sqrt(std::max(0.0, axis_[k].P[1][1])));
   }
-  const bool agrees = Norm3(gap) <= options_.slip_velocity + 3 * spread;
+  bool agrees = Norm3(gap) <= options_.slip_velocity + 3 * spread;
+  // And against the accelerometer's own integration over the longer of its two windows: a filter that has
+  // followed feet sliding together agrees with them, the accelerometer does not.
+  if (inertial_started_) {
+    const InertialTrack& older = inertial_[0].since <= inertial_[1].since ? inertial_[0] : inertial_[1];
+    double inertial_gap[3];
+    for (int k = 0; k < 3; k++) inertial_gap[k] = median[k] - older.v[k];
+    agrees = agrees && Norm3(inertial_gap) <= options_.inertial_gate + 3 * spread;
+  }
   // Two contacts or more pin a body's motion where one point may roll or slide unseen; a confirmation counts
   // once it has held for confirm_time (a moment's agreement with a wrong prediction is chance).
   if (kept >= 2 && kept == n && Norm3(gap) <= options_.confirm_velocity + 3 * spread) {
@@ -399,20 +412,20 @@ void StateEstimator::Correct(const SensorReading& r) {
   } else if (n > 0) {
     confirming_since_ = -1;
   }
-  if (kept > 0 && several_bodies && !agrees && status_.calibrated) {
-    Fault("the contacts agree with each other but not with the integrated acceleration (slipping together?)", time);
-  }
-  if (kept > 0 && !several_bodies && status_.calibrated) {
-    if (!agrees) {
-      if (disagreeing_since_ < 0) disagreeing_since_ = time;
-      if (time - disagreeing_since_ < options_.max_disagreement) {
-        refused = true;
-        kept = 0;
-      } else {
-        Fault("the contacts and the integrated acceleration disagree: the estimate follows the contacts", time);
+  // Contacts that disagree with the velocity the acceleration gives are refused for a while: one body's for
+  // max_disagreement, several bodies' (feet sliding together: a jolt, a fall) for max_disagreement_together;
+  // past that the integration, not the contacts, is taken to be wrong.
+  if (kept > 0 && status_.calibrated && !agrees) {
+    if (disagreeing_since_ < 0) disagreeing_since_ = time;
+    const double bound = several_bodies ? options_.max_disagreement_together : options_.max_disagreement;
+    if (time - disagreeing_since_ < bound) {
+      refused = true;
+      kept = 0;
+      if (several_bodies) {
+        Fault("the contacts agree with each other but not with the integrated acceleration (slipping together?)", time);
       }
     } else {
-      disagreeing_since_ = -1;
+      Fault("the contacts and the integrated acceleration disagree: the estimate follows the contacts", time);
     }
   } else {
     disagreeing_since_ = -1;
@@ -455,7 +468,7 @@ void StateEstimator::CheckInertial(double time, double dt) {
   for (InertialTrack& track : inertial_) {
     double gap[3];
     for (int k = 0; k < 3; k++) {
-      track.v[k] += world_acceleration_[k] * dt;
+      track.v[k] += raw_world_acceleration_[k] * dt;
       gap[k] = axis_[k].v - track.v[k];
     }
     disputed = disputed || Norm3(gap) > options_.confirm_velocity;

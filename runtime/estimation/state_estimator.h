@@ -31,6 +31,7 @@ struct EstimatorOptions {
   double height_noise = 0.003;        ///< m: a touching contact's distance to the ground as a height measurement
   double slip_velocity = 0.1;        ///< m/s: a contact this far from the others' (or the prediction's) slips
   double max_disagreement = 0.05;     ///< s: after this long the one body's contacts win over the prediction
+  double max_disagreement_together = 0.3;  ///< s: the same for contacts on several bodies that agree together
   double outlier_acceleration = 1.5;  ///< m/s^2 beyond 6 sigma of the noise: a reading this far from its median is a spike
   double max_reading_gap = 0.005;     ///< s: readings further apart than this mean a stale IMU
   double max_acceleration = 300;      ///< m/s^2: a reading beyond this is out of range
@@ -43,6 +44,10 @@ struct EstimatorOptions {
   double confirm_time = 0.02;        ///< s: contacts confirm the velocity once they have agreed this long
   /// s: how long the accelerometer alone is trusted to check the filter's velocity (within confirm_velocity)
   double inertial_window = 0.5;
+  /// m/s (and 3 sigma of the filter's): contacts whose consensus is farther than this from the accelerometer's
+  /// own integration over its longer window disagree, as they do with the prediction beyond slip_velocity
+  /// (a filter that has followed feet sliding together agrees with them; the accelerometer does not).
+  double inertial_gate = 0.1;
 };
 
 /// How the estimate stands: published with it.
@@ -70,8 +75,10 @@ struct EstimateStatus {
 /// joint velocities, the contacts that touch the ground (MuJoCo's kinematics and collision detection on the
 /// robot's model at the estimated pose, or a foot's force sensor) do not move, and their distance to the ground
 /// is zero; while the harness says the robot hangs still (SensorReading::held), its velocity is zero. A contact
-/// whose implied velocity disagrees with the others or the prediction is refused as slipping; an accelerometer
-/// spike (the seed's ODE artefact) is replaced by its median of three.
+/// whose implied velocity disagrees with the others is refused as slipping; contacts that agree together but
+/// not with the prediction or the accelerometer's own integration over the last half second (feet sliding
+/// together) are refused for a while. An accelerometer spike (the seed's ODE artefact) is replaced by its
+/// median of three.
 ///
 /// One call per sensor reading; no allocation after construction.
 class StateEstimator {
@@ -131,6 +138,7 @@ class StateEstimator {
   // The acceleration of the last reading (world frame, gravity removed), and the velocity it alone gives since
   // each track's anchor.
   double world_acceleration_[3] = {0, 0, 0};
+  double raw_world_acceleration_[3] = {0, 0, 0};  // the same without the median of three
   struct InertialTrack {
     double v[3] = {0, 0, 0};
     double since = 0;

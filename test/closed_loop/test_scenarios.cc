@@ -185,11 +185,10 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
 }
 
 TEST_CASE("on the estimate: the walk reaches its goal as on the true state", "[closed_loop][scenario][walk][estimate]") {
-  // 8 s: the goal's bound is 7.5 s. The estimate's velocity error meets issue 40's walking target (0.013 m/s
-  // RMS measured); its drift while walking on the estimate does not (3.3 cm per 10 s measured at seed 1, while
-  // beside the true state's walk, --shadow-estimate, the same estimator drifts 0.6 cm: the path differs, and
-  // why the drift grows on it is not measured yet), so the drift is held to 5 cm per 10 s here and the target
-  // stays in BENCHMARKS.md.
+  // 8 s: the goal's bound is 7.5 s. The estimate's velocity error meets issue 40's walking target (0.017 and
+  // 0.022 m/s RMS measured); its drift does not (2.8 and 4.7 cm per 10 s; beside the true state's walk,
+  // --shadow-estimate, it was 0.6 and 1.6 cm before the accelerometer's check: the path differs, and the feet
+  // creep and roll under load), so the drift is held to 5 cm per 10 s here and the target stays in BENCHMARKS.md.
   for (unsigned seed : {1u, 2u}) {
     const ScenarioOutcome o = RunNamed("walk", seed, 8, std::nullopt, std::nullopt, true);
     INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
@@ -265,11 +264,10 @@ TEST_CASE("shuffle-turn: the shuffle with face look-at turns gradually toward a 
 }
 
 TEST_CASE("on the estimate: the shuffle, seeds 1-4", "[closed_loop][scenario][estimate]") {
-  // The true state's shuffle test wants, of seeds 1-4, none to fall and two or more at shuffle.yaml's 6 phases.
-  // On the estimate two or more reach the bound, but seed 2 falls (its planner struggles from the first
-  // stance: line-search steps of 0.01, the cost climbing from 2.5 s), so this test holds what the estimate
-  // does: at most one of the four falls, two or more at the bound, and the estimate of those that stay up
-  // within 0.1 m/s RMS (the shuffle's landings are harder on it than the walk's).
+  // The true state's shuffle test wants, of seeds 1-4, none to fall and two or more at shuffle.yaml's 6 phases;
+  // so does this one on the estimate (it once let one fall: feet sliding together pulled the filter along until
+  // the contacts were judged against the accelerometer's own integration too), and the estimate of each within
+  // 0.1 m/s RMS (the shuffle's landings are harder on it than the walk's).
   int at_bound = 0, falls = 0;
   std::string runs;
   for (unsigned seed = 1; seed <= 4; ++seed) {
@@ -287,7 +285,7 @@ TEST_CASE("on the estimate: the shuffle, seeds 1-4", "[closed_loop][scenario][es
     }
   }
   INFO(runs);
-  CHECK(falls <= 1);
+  CHECK(falls == 0);
   CHECK(at_bound >= 2);
 }
 
