@@ -98,7 +98,8 @@ int BenchEstimateCommand(const std::vector<std::string>& args) {
   UniqueModel model = LoadProcessModel("bench estimate", model_file, &path);
   if (!model) return 1;
   const mjModel* m = model.get();
-  StateEstimator estimator(m, SensorsOfRobot(model_file), flags.options);
+  const SensorSpec sensors = SensorsOfRobot(model_file);
+  StateEstimator estimator(m, sensors, flags.options);
   if (!estimator.ok()) {
     std::fprintf(stderr, "hmpc bench estimate: error: %s\n", estimator.why().c_str());
     return 1;
@@ -144,8 +145,27 @@ int BenchEstimateCommand(const std::vector<std::string>& args) {
   lcmt_robot_state logged_msg{};  // generated LCM types leave members unset
   long sensor_messages = 0, held = 0, undecodable = 0, truths = 0, logged_states = 0;
   std::vector<double> update_us;
-  const int feet = static_cast<int>(SensorsOfRobot(model_file).feet.size());
   int64_t first_free = -1;
+  const int feet = static_cast<int>(sensors.feet.size());
+  // The log's own estimates beside their truths, each pair measured when its second message comes (a state
+  // and its reading's truth come from two processes, in either order).
+  EstimateRing truths_ring, states_ring;
+  truths_ring.Allocate(m);
+  states_ring.Allocate(m);
+  const auto pair_logged = [&](bool is_truth, const lcmt_robot_state& msg) {
+    if (first_free < 0 || msg.sequence < first_free) return;
+    EstimateRing::Entry* entry = (is_truth ? truths_ring : states_ring).Put(msg.sequence);
+    if (!StateFromMessage(msg, m, &entry->state, &why)) {
+      entry->sequence = -1;
+      return;
+    }
+    const EstimateRing::Entry* other = (is_truth ? states_ring : truths_ring).Find(msg.sequence);
+    if (other == nullptr) return;
+    const State& estimate = is_truth ? other->state : entry->state;
+    const State& true_state = is_truth ? entry->state : other->state;
+    logged_meter.Add(estimate.qpos.data(), estimate.qvel.data(), true_state.qpos.data(), true_state.qvel.data(),
+                     true_state.time, true);
+  };
   while (const lcm::LogEvent* e = log.readNextEvent()) {
     if (e->channel == kSensorsChannel) {
       if (sensor_msg.decode(e->data, 0, e->datalen) != e->datalen ||
@@ -173,12 +193,14 @@ int BenchEstimateCommand(const std::vector<std::string>& args) {
         continue;
       }
       logged_states++;
+      pair_logged(false, logged_msg);
     } else if (e->channel == kTruthChannel) {
       if (truth_msg.decode(e->data, 0, e->datalen) != e->datalen || !StateFromMessage(truth_msg, m, &truth, &why)) {
         undecodable++;
         continue;
       }
       truths++;
+      pair_logged(true, truth_msg);
       const EstimateRing::Entry* entry = replayed.Find(truth_msg.sequence);
       if (entry == nullptr) continue;
       const State& s = entry->state;
@@ -195,31 +217,6 @@ int BenchEstimateCommand(const std::vector<std::string>& args) {
         replayed_meter.Add(s.qpos.data(), s.qvel.data(), truth.qpos.data(), truth.qvel.data(), truth.time,
                            entry->confident);
       }
-    }
-  }
-  // The log's estimates beside their truths, a second pass: each pair is measured when its second message comes
-  // (a state and its reading's truth come from two processes, in either order).
-  {
-    lcm::LogFile again(log_path, "r");
-    EstimateRing truths_ring, states_ring;
-    truths_ring.Allocate(m);
-    states_ring.Allocate(m);
-    while (const lcm::LogEvent* e = again.readNextEvent()) {
-      const bool is_truth = e->channel == kTruthChannel;
-      if (!is_truth && e->channel != kStateChannel) continue;
-      lcmt_robot_state& msg = is_truth ? truth_msg : logged_msg;
-      if (msg.decode(e->data, 0, e->datalen) != e->datalen || first_free < 0 || msg.sequence < first_free) continue;
-      EstimateRing::Entry* entry = (is_truth ? truths_ring : states_ring).Put(msg.sequence);
-      if (!StateFromMessage(msg, m, &entry->state, &why)) {
-        entry->sequence = -1;
-        continue;
-      }
-      const EstimateRing::Entry* other = (is_truth ? states_ring : truths_ring).Find(msg.sequence);
-      if (other == nullptr) continue;
-      const State& estimate = is_truth ? other->state : entry->state;
-      const State& true_state = is_truth ? entry->state : other->state;
-      logged_meter.Add(estimate.qpos.data(), estimate.qvel.data(), true_state.qpos.data(), true_state.qvel.data(),
-                       true_state.time, true);
     }
   }
   EstimationReport replayed_report, logged_report;
