@@ -147,19 +147,23 @@ bool StateEstimator::Update(const SensorReading& r) {
   }
   status_.readings++;
 
-  // The median of the last three readings removes a single-reading spike.
+  // A spike (the seed's ODE artefact) is a reading far from the median of the last three; only a spike is
+  // replaced by that median. Taking the median of every reading would also take away the impacts of a foot
+  // that chatters on the ground (a few readings each), and the filter would integrate a velocity change the
+  // robot never had (2 m/s^2 for 0.1 s at reach-far's last step).
   for (int i = 0; i < 3; i++) {
     recent_[0][i] = recent_[1][i];
     recent_[1][i] = recent_[2][i];
     recent_[2][i] = r.imu_accel[i];
   }
   recent_count_ = std::min(recent_count_ + 1, 3);
-  double accel[3];
+  double accel[3], median[3];
   bool spike = false;
   for (int i = 0; i < 3; i++) {
-    accel[i] = recent_count_ < 3 ? r.imu_accel[i] : Median3(recent_[0][i], recent_[1][i], recent_[2][i]);
-    spike = spike || std::fabs(r.imu_accel[i] - accel[i]) > options_.outlier_acceleration + 6 * sensors_.accel_noise;
+    median[i] = recent_count_ < 3 ? r.imu_accel[i] : Median3(recent_[0][i], recent_[1][i], recent_[2][i]);
+    spike = spike || std::fabs(r.imu_accel[i] - median[i]) > options_.outlier_acceleration + 6 * sensors_.accel_noise;
   }
+  for (int i = 0; i < 3; i++) accel[i] = spike ? median[i] : r.imu_accel[i];
   if (spike) status_.outliers++;
 
   const mjModel* m = model_.get();
@@ -196,8 +200,8 @@ bool StateEstimator::Update(const SensorReading& r) {
       world_acceleration_[i] = world[i] + m->opt.gravity[i];
       axis_[i].Predict(world_acceleration_[i], dt, options_.process_acceleration);
     }
-    // The raw reading too, for the inertial check: a foot's impact is as short as a spike, and the median
-    // takes its velocity change away, while a spike of one reading adds only its magnitude times dt.
+    // The raw reading too, spikes and all, for the inertial check: a foot's impact may be as large and as
+    // short as a spike, and a spike of one reading adds only its magnitude times dt.
     for (int i = 0; i < 3; i++) proper[i] = r.imu_accel[i] - status_.accel_bias[i];
     mju_mulMatVec(world, imu_mat, proper, 3, 3);
     for (int i = 0; i < 3; i++) raw_world_acceleration_[i] = world[i] + m->opt.gravity[i];
@@ -381,6 +385,13 @@ void StateEstimator::Correct(const SensorReading& r) {
     double gap[3];
     for (int k = 0; k < 3; k++) gap[k] = implied[i][k] - median[k];
     keep[i] = Norm3(gap) <= options_.slip_velocity;
+    // A body whose own contacts disagree turns or rolls on the ground (a toe-off, a pivot): none of its
+    // points is still, and the median may fall on either side of it, so none of its contacts is believed.
+    for (int j = 0; j < n && keep[i]; j++) {
+      if (contact_body[j] != contact_body[i]) continue;
+      for (int k = 0; k < 3; k++) gap[k] = implied[i][k] - implied[j][k];
+      keep[i] = Norm3(gap) <= options_.slip_velocity;
+    }
     if (!keep[i]) continue;
     kept++;
     if (first_body < 0) first_body = contact_body[i];

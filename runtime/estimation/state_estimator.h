@@ -29,7 +29,9 @@ struct EstimatorOptions {
   double contact_vertical_velocity_noise = 0.1;  ///< m/s: its spread along the ground's normal (contacts sink)
   double contact_settle = 0.01;       ///< s: a body's contacts count once it has touched the ground this long
   double height_noise = 0.003;        ///< m: a touching contact's distance to the ground as a height measurement
-  double slip_velocity = 0.1;        ///< m/s: a contact this far from the others' (or the prediction's) slips
+  /// m/s: a contact this far from the others' (or the prediction's) slips; a body two of whose contacts are
+  /// this far apart turns or rolls on the ground, and all its contacts are refused.
+  double slip_velocity = 0.1;
   double max_disagreement = 0.05;     ///< s: after this long the one body's contacts win over the prediction
   double max_disagreement_together = 0.3;  ///< s: the same for contacts on several bodies that agree together
   double outlier_acceleration = 1.5;  ///< m/s^2 beyond 6 sigma of the noise: a reading this far from its median is a spike
@@ -75,10 +77,11 @@ struct EstimateStatus {
 /// joint velocities, the contacts that touch the ground (MuJoCo's kinematics and collision detection on the
 /// robot's model at the estimated pose, or a foot's force sensor) do not move, and their distance to the ground
 /// is zero; while the harness says the robot hangs still (SensorReading::held), its velocity is zero. A contact
-/// whose implied velocity disagrees with the others is refused as slipping; contacts that agree together but
+/// whose implied velocity disagrees with the others is refused as slipping, and so are all the contacts of a body
+/// that disagree among themselves (it turns or rolls on the ground); contacts that agree together but
 /// not with the prediction or the accelerometer's own integration over the last half second (feet sliding
-/// together) are refused for a while. An accelerometer spike (the seed's ODE artefact) is replaced by its
-/// median of three.
+/// together) are refused for a while. An accelerometer spike (the seed's ODE artefact: a reading far from the
+/// median of the last three) is replaced by that median; every other reading is integrated as it is.
 ///
 /// One call per sensor reading; no allocation after construction.
 class StateEstimator {
@@ -138,7 +141,7 @@ class StateEstimator {
   // The acceleration of the last reading (world frame, gravity removed), and the velocity it alone gives since
   // each track's anchor.
   double world_acceleration_[3] = {0, 0, 0};
-  double raw_world_acceleration_[3] = {0, 0, 0};  // the same without the median of three
+  double raw_world_acceleration_[3] = {0, 0, 0};  // the same with a spike left in
   struct InertialTrack {
     double v[3] = {0, 0, 0};
     double since = 0;

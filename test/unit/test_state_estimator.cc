@@ -167,6 +167,39 @@ TEST_CASE("state estimator: a robot in its harness, clear of the ground, keeps a
   CHECK(std::string(estimator.status().fault).find("refused a reading: not newer") == 0);
 }
 
+TEST_CASE("state estimator: a loaded foot that turns on the ground is not taken as still", "[state_estimator]") {
+  // Standing still, calibrated; then on the right foot alone (the left one's force sensor reads nothing) while
+  // the encoders say the right hip yaws at 2 rad/s: the foot turns about a point between its two capsules, whose
+  // contacts imply IMU velocities 0.2 m/s and more apart. The median of the four falls on one capsule's pair;
+  // none of them may be believed, or the estimate follows that capsule once it has disagreed with the
+  // prediction for max_disagreement.
+  SensorSpec spec;
+  HeldReadings held(spec);
+  StateEstimator estimator(held.model(), spec, EstimatorOptions());
+  REQUIRE(estimator.ok());
+  for (int i = 0; i < 600; i++) REQUIRE(estimator.Update(held.Next()));
+  REQUIRE(estimator.status().calibrated);
+  REQUIRE(estimator.status().contacts > 0);
+  const int hip_z = mj_name2id(held.model(), mjOBJ_JOINT, "right_hip_z");
+  REQUIRE(hip_z >= 0);
+  const int index = held.model()->jnt_dofadr[hip_z] - 6;
+  const long slips_before = estimator.status().slips;
+  State state;
+  state.Allocate(held.model());
+  for (int i = 0; i < 200; i++) {
+    SensorReading r = held.Next();
+    r.foot_force[1] = 0;
+    r.joint_qvel[index] = 2;
+    REQUIRE(estimator.Update(r));
+    INFO("reading " << i << ": " << estimator.status().contacts << " contacts believed");
+    CHECK(estimator.status().contacts == 0);
+  }
+  estimator.Estimate(&state);
+  INFO("velocity " << state.qvel[0] << ", " << state.qvel[1] << ", " << state.qvel[2] << " m/s");
+  CHECK(estimator.status().slips == slips_before + 200);
+  for (int k = 0; k < 3; k++) CHECK(std::fabs(state.qvel[k]) < 0.01);
+}
+
 TEST_CASE("state estimator: motion while calibrating starts the calibration again, and says so",
           "[state_estimator]") {
   SensorSpec spec;
