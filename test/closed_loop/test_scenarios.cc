@@ -185,10 +185,10 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
 }
 
 TEST_CASE("on the estimate: the walk reaches its goal as on the true state", "[closed_loop][scenario][walk][estimate]") {
-  // 8 s: the goal's bound is 7.5 s. The estimate's velocity error meets issue 40's walking target (0.017 and
-  // 0.022 m/s RMS measured); its drift does not (2.8 and 4.7 cm per 10 s; beside the true state's walk,
-  // --shadow-estimate, it was 0.6 and 1.6 cm before the accelerometer's check: the path differs, and the feet
-  // creep and roll under load), so the drift is held to 5 cm per 10 s here and the target stays in BENCHMARKS.md.
+  // 8 s: the goal's bound is 7.5 s. The estimate's velocity error meets issue 40's walking target (0.015 and
+  // 0.014 m/s RMS measured); its drift does not (2.9 and 2.4 cm per 10 s: the simulated feet slide under load,
+  // slower than a slip the estimator can tell), so the drift is held to 5 cm per 10 s here and the target stays
+  // in BENCHMARKS.md.
   for (unsigned seed : {1u, 2u}) {
     const ScenarioOutcome o = RunNamed("walk", seed, 8, std::nullopt, std::nullopt, true);
     INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
