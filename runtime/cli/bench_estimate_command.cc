@@ -16,6 +16,7 @@
 #include "runtime/cli/estimator_flags.h"
 #include "runtime/cli/process_model.h"
 #include "runtime/cli/usage_error.h"
+#include "runtime/estimation/contact_slide_meter.h"
 #include "runtime/estimation/estimation_report.h"
 #include "runtime/lcm/sensor_message.h"
 #include "runtime/lcm/state_message.h"
@@ -141,6 +142,10 @@ int BenchEstimateCommand(const std::vector<std::string>& args) {
   EstimateRing replayed;
   replayed.Allocate(m);
   EstimateErrorMeter replayed_meter, logged_meter;
+  // What the contacts the estimator believed still truly moved: measured on a truth that follows the reading
+  // the estimator took last (a truth logged before its reading, or after a later one, breaks the sum).
+  ContactSlideMeter slide(m);
+  int64_t last_taken = -1;
   SensorReading reading;
   lcmt_robot_state logged_msg{};  // generated LCM types leave members unset
   long sensor_messages = 0, held = 0, undecodable = 0, truths = 0, logged_states = 0;
@@ -180,6 +185,7 @@ int BenchEstimateCommand(const std::vector<std::string>& args) {
       const bool taken = estimator.Update(reading);
       update_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
       if (!taken || !estimator.status().calibrated) continue;
+      last_taken = sensor_msg.sequence;
       EstimateRing::Entry* entry = replayed.Put(sensor_msg.sequence);
       const EstimateStatus& status = estimator.status();
       entry->confident = status.confident;
@@ -217,10 +223,16 @@ int BenchEstimateCommand(const std::vector<std::string>& args) {
         replayed_meter.Add(s.qpos.data(), s.qvel.data(), truth.qpos.data(), truth.qvel.data(), truth.time,
                            entry->confident);
       }
+      if (!entry->held && truth_msg.sequence == last_taken) {
+        slide.Add(m, estimator, truth.qpos.data());
+      } else {
+        slide.Break();
+      }
     }
   }
   EstimationReport replayed_report, logged_report;
   replayed_meter.Fill(&replayed_report);
+  slide.Fill(&replayed_report);
   logged_meter.Fill(&logged_report);
   replayed_report.status = estimator.status();
   replayed_report.calibrated = estimator.status().calibrated;

@@ -19,9 +19,16 @@ struct EstimationReport {
   double angular_velocity_rms = 0;  ///< root angular velocity error (its own frame), rad/s
   double height_rms = 0;            ///< root height error, m
   double horizontal_final = 0;      ///< root x-y error at the end, m (the drift)
+  double horizontal_error[2] = {0, 0};  ///< that error, estimate less truth, world x and y, m
   double horizontal_max = 0;
   double drift_per_10s = 0;         ///< horizontal_final per 10 s of the run
+  double seconds = 0;               ///< robot time from the first estimate measured to the last
   double orientation_max = 0;       ///< root orientation error, rad
+  /// ContactSlideMeter: how far the contacts the estimator believed still truly moved over the run
+  /// (horizontal, m), and the drift less that slide (the estimator's own part of it, m).
+  bool slide_measured = false;
+  double contact_slide = 0, drift_less_slide = 0;
+  double drift_less_slide_per_10s = 0;  ///< drift_less_slide per 10 s of the run
   long not_confident = 0;           ///< readings after the calibration whose estimate was not confident
   /// The largest root velocity error of an estimate marked confident, m/s: how honest the confidence is.
   double confident_velocity_max = 0;

@@ -21,9 +21,6 @@ double Median3(double a, double b, double c) { return std::max(std::min(a, b), s
 
 double Norm3(const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
-// Contacts of one update at most; more (a lying robot) are sampled evenly.
-constexpr int kMaxContacts = 32;
-
 }  // namespace
 
 // Constant acceleration over dt with white acceleration noise of spread q: x = [p, v].
@@ -330,7 +327,7 @@ void StateEstimator::Correct(const SensorReading& r) {
   mjData* d = data_.get();
   mj_collision(m, d);
   updates_++;
-  double implied[kMaxContacts][3], distance[kMaxContacts];
+  double implied[kMaxContacts][3], distance[kMaxContacts], point[kMaxContacts][3];
   int contact_body[kMaxContacts];
   int n = 0;
   const int stride = std::max(1, d->ncon / kMaxContacts + (d->ncon % kMaxContacts != 0));
@@ -364,6 +361,7 @@ void StateEstimator::Correct(const SensorReading& r) {
       implied[n][k] = imu_relative_velocity_[k] - v;  // the IMU point's velocity if this point stands still
     }
     distance[n] = contact.dist;
+    mju_copy3(point[n], contact.pos);
     contact_body[n] = body;
     n++;
   }
@@ -446,7 +444,16 @@ void StateEstimator::Correct(const SensorReading& r) {
     Fault("a contact slips: its no-slip prior is refused", time);
   }
   status_.contacts = kept;
+  nbelieved_ = 0;
   if (kept == 0) return;
+  for (int i = 0; i < n; i++) {
+    if (!keep[i]) continue;
+    BelievedContact& b = believed_[nbelieved_++];
+    b.body = contact_body[i];
+    double offset[3];
+    mju_sub3(offset, point[i], d->xpos + 3 * b.body);
+    mju_mulMatTVec(b.local, d->xmat + 9 * b.body, offset, 3, 3);
+  }
   double mean[3] = {0, 0, 0}, mean_distance = 0;
   for (int i = 0; i < n; i++) {
     if (!keep[i]) continue;

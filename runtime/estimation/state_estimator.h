@@ -105,6 +105,15 @@ class StateEstimator {
   /// The estimated state (root from the filter, joints from the encoders; act and mocap left as they are).
   void Estimate(State* state) const;
   const EstimateStatus& status() const { return status_; }
+
+  /// A contact whose no-slip prior the last update used: the body, and the point in the body's frame.
+  struct BelievedContact {
+    int body = -1;
+    double local[3] = {0, 0, 0};
+  };
+  static constexpr int kMaxContacts = 32;  ///< contacts of one update at most; more (a lying robot) are sampled
+  int believed_contacts() const { return nbelieved_; }
+  const BelievedContact& believed_contact(int i) const { return believed_[i]; }
   /// The robot time of the last reading taken (0 before the first).
   double time() const { return last_time_; }
 
@@ -164,6 +173,8 @@ class StateEstimator {
   // Scratch, sized at construction.
   std::vector<double> qvel_, jacp_, jacr_;
   // Per body: the update in which it last touched the ground, and since when it has touched without a break.
+  std::array<BelievedContact, kMaxContacts> believed_{};
+  int nbelieved_ = 0;
   std::vector<long> touched_;
   std::vector<double> touch_start_;
   long updates_ = 0;

@@ -13,7 +13,8 @@ EstimatedState::EstimatedState(const SimulatedRobot& robot, const EstimationSetu
       estimator_(robot.model(), setup.sensors, setup.estimator),
       held_(mj_makeData(robot.model())),
       calibration_seconds_(setup.estimator.calibration_seconds),
-      shadow_(setup.shadow) {
+      shadow_(setup.shadow),
+      slide_(robot.model()) {
   update_us_.reserve(kTimedUpdates);
   // The robot starts on its start mark: the estimator is told where that is, as a real robot's would be.
   start_x_ = robot.data()->qpos[0];
@@ -45,6 +46,7 @@ void EstimatedState::Calibrate(const SimulatedRobot& robot) {
 EstimationReport EstimatedState::report() const {
   EstimationReport r = report_;
   meter_.Fill(&r);
+  slide_.Fill(&r);
   r.update_median_us = Median(update_us_);
   r.update_p99_us = Quantile(update_us_, 0.99);
   r.update_max_us = update_us_.empty() ? 0 : *std::max_element(update_us_.begin(), update_us_.end());
@@ -72,6 +74,7 @@ void EstimatedState::Read(const SimulatedRobot& robot, State* state) {
   if (!report_.status.calibrated) return;
   meter_.Add(state->qpos.data(), state->qvel.data(), truth->qpos, truth->qvel, truth->time,
              report_.status.confident);
+  slide_.Add(m, estimator_, truth->qpos);
 }
 
 }  // namespace hmpc

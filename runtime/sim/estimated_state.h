@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/estimation/contact_slide_meter.h"
 #include "runtime/estimation/estimation_report.h"
 #include "runtime/estimation/state_estimator.h"
 #include "runtime/model/state.h"
@@ -61,6 +62,7 @@ class EstimatedState {
   double start_x_ = 0, start_y_ = 0;
   EstimationReport report_;
   EstimateErrorMeter meter_;
+  ContactSlideMeter slide_;
   static constexpr size_t kTimedUpdates = 600000;  // ten minutes of readings
   std::vector<double> update_us_;
 };

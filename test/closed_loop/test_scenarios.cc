@@ -186,9 +186,10 @@ TEST_CASE("walk: the humanoid walks to a goal 3 m ahead and stands there", "[clo
 
 TEST_CASE("on the estimate: the walk reaches its goal as on the true state", "[closed_loop][scenario][walk][estimate]") {
   // 8 s: the goal's bound is 7.5 s. The estimate's velocity error meets issue 40's walking target (0.015 and
-  // 0.014 m/s RMS measured); its drift does not (2.9 and 2.4 cm per 10 s: the simulated feet slide under load,
-  // slower than a slip the estimator can tell), so the drift is held to 5 cm per 10 s here and the target stays
-  // in BENCHMARKS.md.
+  // 0.014 m/s RMS measured); its drift does not (2.9 and 2.4 cm per 10 s), because the contacts it believes
+  // still truly slide (2.0 and 1.7 cm over the run, at MuJoCo's own contact points too): the drift is held to
+  // 5 cm per 10 s here, and the estimator's own part of it, the drift less that slide, to the target (0.5 cm
+  // per 10 s measured).
   for (unsigned seed : {1u, 2u}) {
     const ScenarioOutcome o = RunNamed("walk", seed, 8, std::nullopt, std::nullopt, true);
     INFO("seed " << seed << ": " << Describe(o) << ", lowest torso " << o.result.min_torso_height);
@@ -196,6 +197,11 @@ TEST_CASE("on the estimate: the walk reaches its goal as on the true state", "[c
     CHECK(o.measure.reached_goal == true);
     CHECK(o.missed.empty());
     CheckEstimate(o, 0.05);
+    REQUIRE(o.estimation->slide_measured);
+    INFO("the contacts believed still slid " << o.estimation->contact_slide << " m, the drift less that "
+                                             << o.estimation->drift_less_slide << " m");
+    CHECK(o.estimation->contact_slide > 0.005);  // the simulated feet do slide: the measure sees it
+    CHECK(o.estimation->drift_less_slide_per_10s < 0.02);
   }
 }
 

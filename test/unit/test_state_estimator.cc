@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "runtime/estimation/contact_slide_meter.h"
 #include "runtime/model/robot_models.h"
 #include "runtime/sim/estimated_state.h"
 #include "runtime/sim/simulated_robot.h"
@@ -127,6 +128,13 @@ class HeldReadings {
   long n_ = 0;
 };
 
+// 0.6 s of the robot standing still: the estimator calibrated.
+void CalibrateStanding(HeldReadings* held, StateEstimator* estimator) {
+  REQUIRE(estimator->ok());
+  for (int i = 0; i < 600; i++) REQUIRE(estimator->Update(held->Next()));
+  REQUIRE(estimator->status().calibrated);
+}
+
 TEST_CASE("state estimator: a robot in its harness, clear of the ground, keeps a zero velocity while its clock "
           "runs and while it stands still", "[state_estimator]") {
   SensorSpec spec;
@@ -176,9 +184,7 @@ TEST_CASE("state estimator: a loaded foot that turns on the ground is not taken 
   SensorSpec spec;
   HeldReadings held(spec);
   StateEstimator estimator(held.model(), spec, EstimatorOptions());
-  REQUIRE(estimator.ok());
-  for (int i = 0; i < 600; i++) REQUIRE(estimator.Update(held.Next()));
-  REQUIRE(estimator.status().calibrated);
+  CalibrateStanding(&held, &estimator);
   REQUIRE(estimator.status().contacts > 0);
   const int hip_z = mj_name2id(held.model(), mjOBJ_JOINT, "right_hip_z");
   REQUIRE(hip_z >= 0);
@@ -198,6 +204,52 @@ TEST_CASE("state estimator: a loaded foot that turns on the ground is not taken 
   INFO("velocity " << state.qvel[0] << ", " << state.qvel[1] << ", " << state.qvel[2] << " m/s");
   CHECK(estimator.status().slips == slips_before + 200);
   for (int k = 0; k < 3; k++) CHECK(std::fabs(state.qvel[k]) < 0.01);
+}
+
+TEST_CASE("state estimator: feet that slide together unseen move the estimate, and the slide meter tells how far",
+          "[state_estimator]") {
+  // The readings of a robot standing still, while its truth glides along x at 0.1 m/s on both feet (no
+  // acceleration for the IMU to feel, no contact to disagree): the estimator keeps it where it stood, and its
+  // drift is the feet's slide, which ContactSlideMeter measures from the truth and the contacts believed.
+  SensorSpec spec;
+  HeldReadings held(spec);
+  StateEstimator estimator(held.model(), spec, EstimatorOptions());
+  CalibrateStanding(&held, &estimator);
+  ContactSlideMeter slide(held.model());
+  EstimateErrorMeter meter;
+  const mjModel* m = held.model();
+  State estimate;
+  estimate.Allocate(m);
+  std::vector<double> true_qpos(held.data()->qpos, held.data()->qpos + m->nq);
+  const std::vector<double> true_qvel(m->nv, 0.0);
+  const int readings = 200;
+  for (int i = 0; i < readings; i++) {
+    const SensorReading r = held.Next();
+    REQUIRE(estimator.Update(r));
+    REQUIRE(estimator.believed_contacts() > 0);
+    true_qpos[0] = held.data()->qpos[0] + 0.1 * 0.001 * i;
+    estimator.Estimate(&estimate);
+    meter.Add(estimate.qpos.data(), estimate.qvel.data(), true_qpos.data(), true_qvel.data(), r.time, true);
+    slide.Add(m, estimator, true_qpos.data());
+  }
+  EstimationReport report;
+  meter.Fill(&report);
+  slide.Fill(&report);
+  INFO("drift " << report.horizontal_error[0] << ", " << report.horizontal_error[1] << " m; slide " << slide.slide()[0]
+                << ", " << slide.slide()[1] << " m");
+  // The first reading has none before it: 199 steps of 0.1 mm.
+  CHECK(slide.slide()[0] == Approx(0.1 * 0.001 * (readings - 1)).epsilon(1e-9));
+  CHECK(std::fabs(slide.slide()[1]) < 1e-12);
+  CHECK(report.slide_measured);
+  CHECK(report.contact_slide == Approx(0.0199).epsilon(1e-6));
+  CHECK(report.horizontal_error[0] == Approx(-0.0199).margin(5e-4));
+  CHECK(report.drift_less_slide < 5e-4);
+  // A break forgets the reading before: the next one adds nothing.
+  slide.Break();
+  REQUIRE(estimator.Update(held.Next()));
+  true_qpos[0] += 0.05;
+  slide.Add(m, estimator, true_qpos.data());
+  CHECK(slide.slide()[0] == Approx(0.0199).epsilon(1e-9));
 }
 
 TEST_CASE("state estimator: motion while calibrating starts the calibration again, and says so",
@@ -233,9 +285,7 @@ TEST_CASE("state estimator: readings not finite, out of range, for another robot
   SensorSpec spec;
   HeldReadings held(spec);
   StateEstimator estimator(held.model(), spec, EstimatorOptions());
-  REQUIRE(estimator.ok());
-  for (int i = 0; i < 600; i++) REQUIRE(estimator.Update(held.Next()));
-  REQUIRE(estimator.status().calibrated);
+  CalibrateStanding(&held, &estimator);
   REQUIRE(estimator.status().confident);
   State before;
   before.Allocate(held.model());
