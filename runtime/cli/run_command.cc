@@ -270,7 +270,7 @@ int RunCommand(const std::vector<std::string>& given) {
   const unsigned seed = request.seed;
   // The trace samples every 10 ms of sim time (its rows are allocated here, not at 1 kHz).
   const mjModel* robot_model = run->system->robot->model();
-  StateTrace trace(robot_model, trace_file.empty() ? 0 : loop.seconds, 0.01);
+  StateTrace trace(robot_model, trace_file.empty() ? 0 : loop.seconds, 0.01, run->estimated_state.get());
   // The video's frames are recorded as the run goes (allocation-free at 1 kHz) and rendered beside it at
   // SCHED_IDLE, in the time the planner and the 1 kHz loop leave; what is left renders after the run.
   std::vector<std::string> cost_names;

@@ -7,8 +7,9 @@
 
 namespace hmpc {
 
-StateTrace::StateTrace(const mjModel* m, double seconds, double interval)
-    : model_(m),
+StateTrace::StateTrace(const mjModel* m, double seconds, double interval, const EstimatedState* estimate)
+    : estimate_(estimate),
+      model_(m),
       interval_(interval),
       torso_(mj_name2id(m, mjOBJ_BODY, "torso")),
       right_foot_(mj_name2id(m, mjOBJ_BODY, "right_foot")),
@@ -17,6 +18,7 @@ StateTrace::StateTrace(const mjModel* m, double seconds, double interval)
   for (int j = 0; j < m->njnt; j++) {
     if (m->jnt_type[j] == mjJNT_HINGE || m->jnt_type[j] == mjJNT_SLIDE) joints_.push_back(j);
   }
+  if (estimate_ != nullptr) estimated_.Allocate(m);
   const size_t capacity = static_cast<size_t>(std::ceil(seconds / interval)) + 2;
   rows_.resize(capacity * Columns());
   costs_.resize(capacity);
@@ -48,6 +50,18 @@ void StateTrace::Record(const mjData* d, int cost) {
     for (int i = 0; i < 3; i++) row[18 + 3 * k + i] = limbs_[k] >= 0 ? d->xpos[3 * limbs_[k] + i] : 0;
   }
   for (size_t k = 0; k < joints_.size(); k++) row[kFixedColumns + k] = d->qpos[model_->jnt_qposadr[joints_[k]]];
+  if (estimate_ != nullptr) {
+    double* e = row + kFixedColumns + joints_.size();
+    estimate_->LastEstimate(&estimated_);
+    for (int k = 0; k < 3; k++) {
+      e[k] = estimated_.qpos[k];
+      e[3 + k] = d->qpos[k];
+      e[6 + k] = estimated_.qvel[k];
+      e[9 + k] = d->qvel[k];
+    }
+    e[12] = estimate_->status().confident;
+    e[13] = estimate_->status().contacts;
+  }
   costs_[count_] = cost;
   count_++;
 }
@@ -69,6 +83,10 @@ bool StateTrace::Write(const std::string& path, const std::vector<std::string>& 
     } else {
       std::fprintf(f, ",qpos_joint%d", j);
     }
+  }
+  if (estimate_ != nullptr) {
+    std::fprintf(f, ",est_x,est_y,est_z,true_x,true_y,true_z,est_vx,est_vy,est_vz,true_vx,true_vy,true_vz,"
+                    "est_confident,est_contacts");
   }
   std::fprintf(f, "\n");
   for (size_t i = 0; i < count_; i++) {

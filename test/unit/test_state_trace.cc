@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -12,6 +13,8 @@
 #include <catch2/catch.hpp>
 
 #include "runtime/model/robot_models.h"
+#include "runtime/sim/estimated_state.h"
+#include "runtime/sim/simulated_robot.h"
 #include "test/fixtures/allocation_counter.h"
 #include "test/fixtures/test_models.h"
 
@@ -27,6 +30,27 @@ std::string ReadFile(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// The trace's first row by column name (written to a temporary file and read back).
+std::map<std::string, double> FirstRow(const StateTrace& trace) {
+  const std::string csv = std::string(P_tmpdir) + "/hmpc_trace_row_" + std::to_string(getpid()) + ".csv";
+  std::string why;
+  REQUIRE(trace.Write(csv, {"only"}, &why));
+  std::istringstream lines(ReadFile(csv));
+  std::remove(csv.c_str());
+  std::string header, row, cell;
+  REQUIRE(std::getline(lines, header));
+  REQUIRE(std::getline(lines, row));
+  std::vector<std::string> names, values;
+  for (std::istringstream h(header); std::getline(h, cell, ',');) names.push_back(cell);
+  for (std::istringstream r(row); std::getline(r, cell, ',');) values.push_back(cell);
+  REQUIRE(names.size() == values.size());
+  std::map<std::string, double> columns;
+  for (size_t i = 0; i < names.size(); i++) {
+    if (names[i] != "cost") columns[names[i]] = std::stod(values[i]);  // the cost is a name
+  }
+  return columns;
 }
 
 TEST_CASE("state trace: a row every interval, with each hinge and slide joint's qpos by name", "[trace]") {
@@ -85,24 +109,11 @@ TEST_CASE("state trace: the humanoid's limb columns are the named bodies' positi
   StateTrace trace(model.get(), 0.01, 0.01);
   trace.Record(data.get(), 0);
 
-  const std::string csv = std::string(P_tmpdir) + "/hmpc_trace_humanoid_" + std::to_string(getpid()) + ".csv";
-  std::string why;
-  REQUIRE(trace.Write(csv, {"only"}, &why));
-  std::istringstream lines(ReadFile(csv));
-  std::string header, row, cell;
-  REQUIRE(std::getline(lines, header));
-  REQUIRE(std::getline(lines, row));
-  std::remove(csv.c_str());
-  std::vector<std::string> names, values;
-  for (std::istringstream h(header); std::getline(h, cell, ',');) names.push_back(cell);
-  for (std::istringstream r(row); std::getline(r, cell, ',');) values.push_back(cell);
-  REQUIRE(names.size() == values.size());
+  const std::map<std::string, double> first = FirstRow(trace);
   const auto column = [&](const std::string& name) {
-    for (size_t i = 0; i < names.size(); i++) {
-      if (names[i] == name) return std::stod(values[i]);
-    }
-    FAIL("no column " << name);
-    return 0.0;
+    INFO("column " << name);
+    REQUIRE(first.count(name) == 1);
+    return first.at(name);
   };
   for (const char* body : {"head", "pelvis", "right_hand", "left_hand", "right_shin", "left_shin"}) {
     const int id = mj_name2id(model.get(), mjOBJ_BODY, body);
@@ -116,6 +127,45 @@ TEST_CASE("state trace: the humanoid's limb columns are the named bodies' positi
   const int pelvis = mj_name2id(model.get(), mjOBJ_BODY, "pelvis");
   CHECK(column("pelvis_up_z") == Approx(data->xmat[9 * pelvis + 8]).margin(1e-4));
   CHECK(column("pelvis_up_z") < 0.9);  // tipped: not the upright reference pose's 1
+}
+
+TEST_CASE("state trace: on the estimate, each row holds the estimated root beside its truth", "[trace]") {
+  std::string error;
+  UniqueModel model = LoadSimulationModel(test::RobotModelPath(test::CompiledLibrary("humanoid")),
+                                          SimulationModelOptions(), &error);
+  INFO(error);
+  REQUIRE(model);
+  SimulatedRobot robot(std::move(model), "torso");
+  robot.ResetStanding(1);  // the seed's velocity perturbation: the estimate and the truth differ at first
+  EstimatedState estimated(robot, EstimationSetup());
+  REQUIRE(estimated.ok());
+  estimated.Calibrate(robot);
+  State state;
+  state.Allocate(robot.model());
+  const std::vector<double> ctrl(robot.model()->nu, 0.0);
+  for (int i = 0; i < 30; i++) {
+    robot.Step(ctrl.data());
+    estimated.Read(robot, &state);
+  }
+  StateTrace trace(robot.model(), 0.01, 0.01, &estimated);
+  const size_t before = test::AllocationCount();
+  trace.Record(robot.data(), 0);
+  CHECK(test::AllocationCount() == before);
+  const std::map<std::string, double> row = FirstRow(trace);
+  const char* const axes[] = {"x", "y", "z"};
+  for (int k = 0; k < 3; k++) {
+    INFO("axis " << axes[k]);
+    CHECK(row.at(std::string("est_") + axes[k]) == Approx(state.qpos[k]).margin(1e-4));
+    CHECK(row.at(std::string("true_") + axes[k]) == Approx(robot.data()->qpos[k]).margin(1e-4));
+    CHECK(row.at(std::string("est_v") + axes[k]) == Approx(state.qvel[k]).margin(1e-4));
+    CHECK(row.at(std::string("true_v") + axes[k]) == Approx(robot.data()->qvel[k]).margin(1e-4));
+  }
+  CHECK(row.at("est_confident") == (estimated.status().confident ? 1 : 0));
+  CHECK(row.at("est_contacts") == estimated.status().contacts);
+  INFO("estimated velocity " << row.at("est_vx") << ", " << row.at("est_vy") << "; true " << row.at("true_vx") << ", "
+                               << row.at("true_vy"));
+  // The released robot's velocity (the seed's perturbation) is not the estimate's yet.
+  CHECK(std::fabs(row.at("est_vx") - row.at("true_vx")) + std::fabs(row.at("est_vy") - row.at("true_vy")) > 1e-3);
 }
 
 }  // namespace
