@@ -72,17 +72,20 @@ int BenchEstimateCommand(const std::vector<std::string>& args) {
       model_file = cursor.Value(a);
     } else if (a == "--trace") {
       trace_path = cursor.Value(a);
-    } else if (a == "--calibration-seconds" && flags.Parse(a, cursor)) {  // silence means nothing in a log
+    } else if (a != "--silence-ms" && flags.Parse(a, cursor)) {  // silence means nothing in a log
       continue;
     } else if (log_path.empty() && !a.empty() && a[0] != '-') {
       log_path = a;
     } else {
-      cursor.Unknown(a, {"LOG", "--json", "--model", "--trace", "--calibration-seconds"});
+      std::vector<std::string> valid = {"LOG", "--json", "--model", "--trace"};
+      const std::vector<std::string> estimator = EstimatorModelFlags();
+      valid.insert(valid.end(), estimator.begin(), estimator.end());
+      cursor.Unknown(a, valid);
     }
   }
   if (log_path.empty()) {
     throw UsageError("bench estimate: usage: hmpc bench estimate LOG [--json] [--trace FILE.csv] [--model FILE] "
-                     "[--calibration-seconds S] (LOG: from hmpc up --estimate --log)");
+                     "[--calibration-seconds S] [--contact-velocity-noise M] (LOG: from hmpc up --estimate --log)");
   }
   // Every estimate of this build's estimator beside its truth, a row each (the root's position and velocity).
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> trace(nullptr, &std::fclose);

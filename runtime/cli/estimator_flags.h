@@ -1,5 +1,5 @@
-// The state estimator's flags, one parser for the commands that run it: `hmpc estimate` (alone) and
-// `hmpc control --estimate` (inside the controller).
+// The state estimator's flags, one parser for the commands that run it: `hmpc estimate` (alone), `hmpc control
+// --estimate` (inside the controller), `hmpc run --estimate` and `hmpc bench estimate`.
 #pragma once
 
 #include <string>
@@ -21,8 +21,11 @@ struct EstimatorFlagValues {
   bool Parse(const std::string& flag, ArgumentCursor& cursor);
 };
 
-/// The flags EstimatorFlagValues takes: --calibration-seconds, --silence-ms.
+/// The flags EstimatorFlagValues takes: --calibration-seconds, --contact-velocity-noise, --silence-ms.
 std::vector<std::string> EstimatorFlags();
+/// Those of them that set the estimator itself (not how its process watches the bus): --calibration-seconds,
+/// --contact-velocity-noise. `hmpc run` and `hmpc bench estimate` take these.
+std::vector<std::string> EstimatorModelFlags();
 
 /// The sensors the robot's description for `model_file` declares (the seed's set when it has none).
 SensorSpec SensorsOfRobot(const std::string& model_file);

@@ -13,6 +13,7 @@
 #include "runtime/agent/command_check.h"
 #include "runtime/cli/behavior_selection.h"
 #include "runtime/cli/commands.h"
+#include "runtime/cli/estimator_flags.h"
 #include "runtime/cli/planner_flags.h"
 #include "runtime/cli/robot_catalog.h"
 #include "runtime/cli/usage_error.h"
@@ -96,6 +97,8 @@ int RunCommand(const std::vector<std::string>& given) {
   bool with_view = false;
   bool estimate = false;  // the planner and controller see the simulator's truth unless --estimate
   bool shadow_estimate = false;  // --shadow-estimate: the estimator beside the truth, measured, not used
+  EstimatorFlagValues estimator_flags;  // the estimator's own settings (--contact-velocity-noise, ...)
+  std::string estimator_flag;           // the last of them given, for the error when there is no estimator
   bool view_flag_given = false;
   ViewFlagValues view;
   std::vector<Push> pushes;
@@ -132,6 +135,8 @@ int RunCommand(const std::vector<std::string>& given) {
       estimate = false;
     } else if (a == "--shadow-estimate") {
       estimate = shadow_estimate = true;
+    } else if (a != "--silence-ms" && estimator_flags.Parse(a, cursor)) {
+      estimator_flag = a;
     } else if (a == "--json") {
       json = true;
     } else if (a == "--trace") {
@@ -196,6 +201,8 @@ int RunCommand(const std::vector<std::string>& given) {
       valid.insert(valid.end(), {"--lockstep", "--realtime", "--seconds", "--seed", "--push", "--no-push", "--json",
                                  "--plan-ms", "--progress", "--model", "--behaviors", "--cost", "--weight", "--param",
                                  "--trace", "--estimate", "--true-state", "--shadow-estimate"});
+      const std::vector<std::string> estimator = EstimatorModelFlags();
+      valid.insert(valid.end(), estimator.begin(), estimator.end());
       const std::vector<std::string> video_flags = VideoFlags(), view_flags = ViewFlags("view-");
       valid.insert(valid.end(), video_flags.begin(), video_flags.end());
       valid.push_back("--view");
@@ -231,8 +238,12 @@ int RunCommand(const std::vector<std::string>& given) {
     std::fprintf(stderr, "hmpc run: error: %s\n", error.c_str());
     return 1;
   }
+  if (!estimate && !estimator_flag.empty()) {
+    throw UsageError("run: " + estimator_flag + " sets the state estimator: add --estimate or --shadow-estimate");
+  }
   if (estimate) {
     EstimationSetup estimation;
+    estimation.estimator = estimator_flags.options;
     if (request.robot_description) estimation.sensors = request.robot_description->sensors;
     estimation.seed = request.seed;
     estimation.shadow = shadow_estimate;

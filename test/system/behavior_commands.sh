@@ -57,6 +57,12 @@ expect 0 "^0\.101,l_stance,1\.[0-9]{4}(,-?[0-9]+\.[0-9]{4}){55}$" -- cat "$work/
 rows=$(($(wc -l < "$work/trace.csv") - 1))
 if [ "$rows" -ne 30 ]; then echo "FAIL: the trace of 0.3 s has $rows rows, not 30"; failures=$((failures + 1)); fi
 expect 2 "run: unknown argument '--tarce'" -- "$hmpc" run stand --tarce x.csv
+# The estimator's own settings need an estimator, and their ranges are checked.
+expect 2 "run: --contact-velocity-noise sets the state estimator: add --estimate or --shadow-estimate" -- \
+  "$hmpc" run stand --contact-velocity-noise 0.1
+expect 2 "run: --contact-velocity-noise expects a number in \[0.001, 1\], got '5'" -- \
+  "$hmpc" run stand --estimate --contact-velocity-noise 5
+expect 2 "run: unknown argument '--silence-ms'" -- "$hmpc" run stand --estimate --silence-ms 50
 # --weight and --param that name nothing, or a value out of range, are usage errors before the run, with the
 # valid choices (checked against the cost active when they apply: reach starts in stand).
 expect 2 "run: --weight: cost 'stand' has no term 'stand_hieght' \(valid: joint_torques, .*stand_height" -- \
