@@ -27,7 +27,11 @@ kill -CONT "$sim"
 wait "$up"
 status=$?
 echo "hmpc up exited $status"
-[ "$status" -eq 0 ] && echo "ok: the system ran to its end and the robot did not fall" || { echo "FAIL: hmpc up exited $status"; failures=$((failures + 1)); }
+[ "$status" -eq 0 ] && echo "ok: the system ran to its end and the robot did not fall" || {
+  echo "FAIL: hmpc up exited $status; what its processes said last:"
+  grep -E "exited|error|FELL|fell|not keeping up|FALLBACK" "$work/up.log" | tail -n 20
+  failures=$((failures + 1))
+}
 check "$work/up.log" "hmpc sim: .*publishes its sensor readings \(HMPC_SENSORS\)" "the robot publishes its sensors, not its state"
 check "$work/up.log" "hmpc estimate: t=[0-9.]+ s  calibrated: accelerometer bias \(.*\) m/s\^2 over 0.50 s still in the harness" "the estimator calibrates in the harness"
 check "$work/up.log" "hmpc sim: released: the controller follows a policy" "the controller follows a policy planned on the estimate"
