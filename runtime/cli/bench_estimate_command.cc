@@ -72,7 +72,7 @@ int BenchEstimateCommand(const std::vector<std::string>& args) {
       model_file = cursor.Value(a);
     } else if (a == "--trace") {
       trace_path = cursor.Value(a);
-    } else if (a != "--silence-ms" && flags.Parse(a, cursor)) {  // silence means nothing in a log
+    } else if (flags.ParseModel(a, cursor)) {  // silence means nothing in a log
       continue;
     } else if (log_path.empty() && !a.empty() && a[0] != '-') {
       log_path = a;

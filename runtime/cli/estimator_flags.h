@@ -19,6 +19,8 @@ struct EstimatorFlagValues {
   /// When `flag` is one of EstimatorFlags(), reads its value from `cursor` and returns true; otherwise returns
   /// false and consumes nothing. A value out of range is a UsageError naming the flag.
   bool Parse(const std::string& flag, ArgumentCursor& cursor);
+  /// The same for EstimatorModelFlags() only (the commands with no bus to watch: hmpc run, hmpc bench estimate).
+  bool ParseModel(const std::string& flag, ArgumentCursor& cursor) { return flag != "--silence-ms" && Parse(flag, cursor); }
 };
 
 /// The flags EstimatorFlagValues takes: --calibration-seconds, --contact-velocity-noise, --silence-ms.

@@ -135,7 +135,7 @@ int RunCommand(const std::vector<std::string>& given) {
       estimate = false;
     } else if (a == "--shadow-estimate") {
       estimate = shadow_estimate = true;
-    } else if (a != "--silence-ms" && estimator_flags.Parse(a, cursor)) {
+    } else if (estimator_flags.ParseModel(a, cursor)) {
       estimator_flag = a;
     } else if (a == "--json") {
       json = true;
